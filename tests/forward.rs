@@ -6,7 +6,7 @@ use gait_dyn::gait::forward::{
     CodeQuirks, ForwardStudy, MetricJoints, Perturbation, Sample, StopReason, ThesisMap, Timing,
     TorqueMode,
 };
-use gait_dyn::gait::metrics::{abs_work, run_metrics};
+use gait_dyn::gait::forward::metrics::{abs_work, run_metrics};
 use gait_dyn::gait::skeleton::SkeletonParameters;
 use nalgebra::{DVector, Vector3};
 

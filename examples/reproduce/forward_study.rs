@@ -8,7 +8,7 @@ use gait_dyn::gait::forward::{
     run_all, CodeQuirks, ForwardRun, ForwardStudy, Perturbation, Sample, StopReason, Timing,
     Tolerances, TorqueMode,
 };
-use gait_dyn::gait::metrics::abs_work;
+use gait_dyn::gait::forward::metrics::abs_work;
 
 /// Per-case columns of a sweep: work over the common window, work over the whole run, run end,
 /// stop code, obliquity range.

@@ -68,7 +68,7 @@ use crate::gait::data::{
     DataError, GaitEvents, NormalGait, OpenSimAngles, OpenSimMoments, OpenSimToSkeleton,
 };
 use crate::gait::skeleton::{SkeletonError, SkeletonParameters};
-use crate::gait::trajectory::{
+use crate::signal::{
     FourierSeries, TrajectoryError, STANCE_SHIFT, SWING_SHIFT, THESIS_HARMONICS,
 };
 use crate::model::{FrameId, Model};

@@ -7,9 +7,8 @@
 //! | [`data`] | the normal-gait stride (OpenSim example trial) and the one OpenSim → skeleton conversion |
 //! | [`clinical`] | clinical joint angles ↔ the skeleton's 12 joint coordinates, with exact derivatives |
 //! | [`coordinates`] | the thesis's 6-DOF coordinates as `q = G·z + q0` on the skeleton |
-//! | [`trajectory`] | Fourier-series fits (thesis Appendix C) and smoothing splines, exact derivatives |
 //! | [`statics`] | the static planar crutch model (eqs. 1.1, 1.2, 4.1) and the slip limit |
-//! | [`forward`], [`metrics`] | the 6-DOF forward-dynamics studies and their measures |
+//! | [`forward`] (and [`forward::metrics`]) | the 6-DOF forward-dynamics studies and their measures |
 //! | [`inverse`] | the 10-DOF inverse-dynamics studies (torques, crutch force needed) |
 //!
 //! Each module has its own error enum; [`GaitError`] gathers them so that a caller can use `?`
@@ -20,10 +19,8 @@ pub mod coordinates;
 pub mod data;
 pub mod forward;
 pub mod inverse;
-pub mod metrics;
 pub mod skeleton;
 pub mod statics;
-pub mod trajectory;
 
 /// Any error of the gait layer (each variant wraps one module's error, which names what is at
 /// fault).
@@ -43,7 +40,7 @@ pub enum GaitError {
     Clinical(#[from] clinical::ClinicalError),
     /// From a trajectory fit.
     #[error(transparent)]
-    Trajectory(#[from] trajectory::TrajectoryError),
+    Trajectory(#[from] crate::signal::TrajectoryError),
     /// From the static model.
     #[error(transparent)]
     Statics(#[from] statics::StaticsError),

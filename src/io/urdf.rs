@@ -1,8 +1,8 @@
 //! URDF → [`Model`]: urdf-rs parses, we validate everything it lets through, then
-//! [`super::build`] orders the tree and merges fixed joints.
+//! [`crate::model::build`] orders the tree and merges fixed joints.
 
-use super::build::{self, DescKind, Description, JointDesc, LinkDesc};
-use super::{JointKind, Model};
+use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
+use crate::model::{JointKind, Model};
 use crate::error::{Error, Result};
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Matrix3, Rotation3, Vector3};

@@ -221,7 +221,7 @@ impl LinearCoordinates {
     /// Errors: everything [`Model::from_urdf_str`] rejects except `<mimic>`, plus a mimic of
     /// an unknown or fixed joint, a fixed mimic joint, and a cycle of mimics.
     pub fn from_urdf_str(xml: &str) -> Result<Self> {
-        let (desc, mimics) = super::urdf::parse_description_with_mimic(xml)?;
+        let (desc, mimics) = crate::io::urdf::parse_description_with_mimic(xml)?;
         let model = super::build::build(desc)?;
         let nq = model.nq();
         // Per joint: Some((mimicked joint index, multiplier, offset)).
@@ -302,13 +302,13 @@ impl LinearCoordinates {
             path: path.to_path_buf(),
             source,
         })?;
-        if meta.len() as usize > super::urdf::MAX_URDF_BYTES {
+        if meta.len() as usize > crate::io::urdf::MAX_URDF_BYTES {
             return Err(Error::TooLarge {
                 what: format!(
                     "{} is {} bytes, above the {} byte bound",
                     path.display(),
                     meta.len(),
-                    super::urdf::MAX_URDF_BYTES
+                    crate::io::urdf::MAX_URDF_BYTES
                 ),
             });
         }

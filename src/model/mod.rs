@@ -18,11 +18,10 @@
 //! results equal the uncollapsed tree's to rounding; [`Model::uncollapsed`] or
 //! [`LoadOptions`] turns it off. See docs/performance.md.
 
-mod build;
+pub(crate) mod build;
 mod data;
 pub mod linear;
 mod reduce;
-mod urdf;
 
 pub use data::Data;
 pub use linear::{LinearCoordinates, LinearData};

@@ -6,7 +6,6 @@
 //! file); 4 numerical failure (singular articulated inertia, integrator divergence, non-finite
 //! result); 5 the output could not be written.
 
-#[path = "gait_dyn_cli/mod.rs"]
 mod cli;
 
 fn main() {

@@ -11,7 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::gait::forward::{CodeQuirks, MetricJoints, Sample};
+use super::{CodeQuirks, MetricJoints, Sample};
 
 /// The code's work window, s (`time = 0.3`).
 pub const THESIS_WORK_WINDOW_S: f64 = 0.3;

@@ -54,6 +54,8 @@
 //! end of the swing shank) reaching the floor, or the pelvis centre of mass falling below a
 //! stated height. The toe-strike instant is always recorded, terminal or not.
 
+pub mod metrics;
+
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -65,9 +67,9 @@ use crate::algorithms::{forward_kinematics, frame_point_jacobian, rnea};
 use crate::gait::clinical::{segments_from_clinical, ClinicalAngles, Jet, SkeletonJoints};
 use crate::gait::coordinates::{SwingLegReading, ThesisCoordinates};
 use crate::gait::data::{DataError, NormalGait};
-use crate::gait::metrics::{run_metrics, RunMetrics};
+use metrics::{run_metrics, RunMetrics};
 use crate::gait::skeleton::{SkeletonError, SkeletonParameters};
-use crate::gait::trajectory::{FourierSeries, TrajectoryError, THESIS_HARMONICS};
+use crate::signal::{FourierSeries, TrajectoryError, THESIS_HARMONICS};
 use crate::integrate::{self, Direction, Event, IntegrateError, Status};
 use crate::model::linear::LinearData;
 use crate::model::{Data, FrameId, Model};

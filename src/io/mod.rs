@@ -1,0 +1,11 @@
+//! File formats, read and written in one place: each format in a file of its own.
+//!
+//! | file | what |
+//! |---|---|
+//! | [`urdf`](crate::model::Model::from_urdf) | URDF → the model description that `model::build` turns into a [`Model`](crate::model::Model) |
+//! | [`motion`] | motion tables: CSV, OpenSim `.mot`/`.sto` (read and write) |
+
+mod motion;
+pub(crate) mod urdf;
+
+pub use motion::*;
