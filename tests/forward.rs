@@ -2,11 +2,11 @@
 
 use gait_dyn::algorithms::{forward_kinematics, rnea, rnea_ext, ExternalForce};
 use gait_dyn::gait::coordinates::SwingLegReading;
+use gait_dyn::gait::forward::metrics::{abs_work, run_metrics};
 use gait_dyn::gait::forward::{
     CodeQuirks, ForwardStudy, MetricJoints, Perturbation, Sample, StopReason, ThesisMap, Timing,
     TorqueMode,
 };
-use gait_dyn::gait::forward::metrics::{abs_work, run_metrics};
 use gait_dyn::gait::skeleton::SkeletonParameters;
 use nalgebra::{DVector, Vector3};
 

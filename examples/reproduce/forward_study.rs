@@ -4,11 +4,11 @@
 use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, CASE_COLORS, GREY_C};
 use crate::summary::IntegratorInfo;
 use crate::{Ctx, Part};
+use gait_dyn::gait::forward::metrics::abs_work;
 use gait_dyn::gait::forward::{
     run_all, CodeQuirks, ForwardRun, ForwardStudy, Perturbation, Sample, StopReason, Timing,
     Tolerances, TorqueMode,
 };
-use gait_dyn::gait::forward::metrics::abs_work;
 
 /// Per-case columns of a sweep: work over the common window, work over the whole run, run end,
 /// stop code, obliquity range.

@@ -68,10 +68,8 @@ use crate::gait::data::{
     DataError, GaitEvents, NormalGait, OpenSimAngles, OpenSimMoments, OpenSimToSkeleton,
 };
 use crate::gait::skeleton::{SkeletonError, SkeletonParameters};
-use crate::signal::{
-    FourierSeries, TrajectoryError, STANCE_SHIFT, SWING_SHIFT, THESIS_HARMONICS,
-};
 use crate::model::{FrameId, Model};
+use crate::signal::{FourierSeries, TrajectoryError, STANCE_SHIFT, SWING_SHIFT, THESIS_HARMONICS};
 
 /// The frame the crutch force acts on (eq. 3.28, the code's `rcrutch`).
 pub const CRUTCH_FRAME: &str = "shoulder";

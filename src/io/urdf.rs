@@ -1,9 +1,9 @@
 //! URDF → [`Model`]: urdf-rs parses, we validate everything it lets through, then
 //! [`crate::model::build`] orders the tree and merges fixed joints.
 
+use crate::error::{Error, Result};
 use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
 use crate::model::{JointKind, Model};
-use crate::error::{Error, Result};
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use std::collections::HashMap;

@@ -3,10 +3,10 @@
 
 use gait_dyn::algorithms::{aba, forward_kinematics, rnea_ext, ExternalForce};
 use gait_dyn::error::Error as ModelError;
-use gait_dyn::signal::{CubicSpline, FourierSeries};
 use gait_dyn::integrate::{self, IntegrateError, Options};
 use gait_dyn::io::{self, IoError, MotionTable, OutputColumn, ReadOptions};
 use gait_dyn::model::{JointKind, Model};
+use gait_dyn::signal::{CubicSpline, FourierSeries};
 use nalgebra::Vector3;
 use std::collections::HashMap;
 use std::path::Path;

@@ -11,7 +11,17 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{CodeQuirks, MetricJoints, Sample};
+use super::config::CodeQuirks;
+use super::record::Sample;
+
+/// Joint indices the metrics need (model joint order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MetricJoints {
+    /// `st_hip_flex`.
+    pub st_hip_flex: usize,
+    /// `st_hip_add`.
+    pub st_hip_add: usize,
+}
 
 /// The code's work window, s (`time = 0.3`).
 pub const THESIS_WORK_WINDOW_S: f64 = 0.3;

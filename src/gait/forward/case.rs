@@ -1,0 +1,188 @@
+//! One case's right-hand side, events and torques.
+
+use nalgebra::{DVector, Isometry3, Point3, Vector3};
+
+use super::config::*;
+use super::map::*;
+use super::record::*;
+use super::reference::*;
+use crate::algorithms::{forward_kinematics, rnea};
+use crate::gait::coordinates::ThesisCoordinates;
+use crate::model::linear::LinearData;
+use crate::model::{Data, FrameId};
+
+pub(super) struct Case<'a> {
+    pub(super) map: &'a ThesisMap,
+    pub(super) coords: ThesisCoordinates,
+    pub(super) reference: &'a NormalGaitReference,
+    pub(super) mode: TorqueMode,
+    pub(super) strength: DVector<f64>,
+    pub(super) q0: DVector<f64>,
+    pub(super) q0_base: DVector<f64>,
+    pub(super) crutch: Option<Vector3<f64>>,
+    pub(super) mass: f64,
+    pub(super) flip_swing_knee: bool,
+}
+
+impl Case<'_> {
+    /// Baseline joint torques at `t` (model joint order), N·m.
+    pub(super) fn baseline(&self, data: &mut Data, t: f64) -> Result<DVector<f64>, ForwardError> {
+        let n = self.map.model.nv();
+        match self.mode {
+            TorqueMode::NormalGaitMoments => {
+                let m = self.reference.moments_per_kg(t);
+                let mut tau = DVector::zeros(n);
+                for (k, &v) in m.iter().enumerate() {
+                    tau[self.map.skel_to_model[k]] = v * self.mass;
+                }
+                if self.flip_swing_knee {
+                    tau[self.map.ix.sw_knee] = -tau[self.map.ix.sw_knee];
+                }
+                Ok(tau)
+            }
+            TorqueMode::InverseDynamicsBaseline => {
+                let (z, zd, zdd) = self.reference.state(t);
+                let q = self.map.q(&z, &self.q0_base);
+                let v = self.map.qd(&zd);
+                let a = self.map.qd(&zdd);
+                Ok(rnea(
+                    &self.map.model,
+                    data,
+                    q.as_slice(),
+                    v.as_slice(),
+                    a.as_slice(),
+                )?
+                .clone())
+            }
+        }
+    }
+
+    /// `Gᵀ M G z̈ = Gᵀ(τ − C q̇ − g + Jᵀ F)` by `LinearCoordinates::forward_dynamics_ext`
+    /// (Cholesky; RBDA §8.1).
+    pub(super) fn rhs(
+        &self,
+        data: &mut Data,
+        ld: &mut LinearData,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+    ) -> Result<(), ForwardError> {
+        let (z, zd) = y.split_at(6);
+        let base = self.baseline(data, t)?;
+        let tau = base.component_mul(&self.strength);
+        let tau_z = self.coords.generalized_forces(tau.as_slice())?;
+        let fext: Vec<_> = self
+            .crutch
+            .iter()
+            .map(|f| self.coords.crutch_force(*f))
+            .collect();
+        let a = self
+            .coords
+            .linear()
+            .forward_dynamics_ext(ld, z, zd, &tau_z, &fext)?;
+        dy[..6].copy_from_slice(zd);
+        dy[6..].copy_from_slice(a.as_slice());
+        Ok(())
+    }
+
+    pub(super) fn sample(
+        &self,
+        data: &mut Data,
+        t: f64,
+        y: &[f64],
+        radii: &CapsuleRadii,
+    ) -> Result<Sample, ForwardError> {
+        let (z, zd) = y.split_at(6);
+        let q = self.map.q(z, &self.q0);
+        let qd = self.map.qd(zd);
+        let base = self.baseline(data, t)?;
+        let tau = base.component_mul(&self.strength);
+        forward_kinematics(&self.map.model, data, q.as_slice())?;
+        let p = |f: FrameId| data.frame_position(f);
+        let ankle = p(self.map.f_shank);
+        let knee = p(self.map.f_thigh);
+        let hip = p(self.map.f_pelvis);
+        let sw_hip = p(self.map.f_sw_thigh);
+        let sw_knee = p(self.map.f_sw_shank);
+        let toe = p(self.map.toe);
+        let pelvis = data.frame_placement(self.map.f_pelvis) * Point3::from(self.map.pelvis_com);
+        let (d, d_axis) = leg_distance(
+            [ankle, knee, hip],
+            [sw_hip, sw_knee, toe],
+            radii.thigh,
+            radii.shank,
+        )?;
+        let (z_ref, _, _) = self.reference.state(t);
+        let arr = |s: &[f64]| {
+            let mut a = [0.0; 6];
+            a.copy_from_slice(s);
+            a
+        };
+        Ok(Sample {
+            t,
+            z: arr(z),
+            zd: arr(zd),
+            z_ref,
+            q: q.as_slice().to_vec(),
+            qd: qd.as_slice().to_vec(),
+            tau: tau.as_slice().to_vec(),
+            tau_base: base.as_slice().to_vec(),
+            pelvis_height: pelvis.z,
+            pelvis: [pelvis.x, pelvis.y, pelvis.z],
+            toe: [toe.x, toe.y, toe.z],
+            toe_height: toe.z,
+            swing_ground_clearance: sw_knee.z.min(toe.z) - radii.shank,
+            leg_distance: d,
+            leg_axis_distance: d_axis,
+            stance_knee_flexion: z[0] - z[1],
+        })
+    }
+}
+
+/// Smallest distance between the swing leg (thigh `sw[0]→sw[1]`, shank `sw[1]→sw[2]`) and the
+/// stance leg (shank `st[0]→st[1]`, thigh `st[1]→st[2]`) as capsules, and between their centre
+/// lines, with parry3d's distance query.
+pub fn leg_distance(
+    st: [Vector3<f64>; 3],
+    sw: [Vector3<f64>; 3],
+    thigh_radius: f64,
+    shank_radius: f64,
+) -> Result<(f64, f64), ForwardError> {
+    use parry3d_f64::query::distance;
+    use parry3d_f64::shape::Capsule;
+    let id = Isometry3::identity();
+    let cap = |a: Vector3<f64>, b: Vector3<f64>, r: f64| Capsule::new(a.into(), b.into(), r);
+    let stance = [(st[0], st[1], shank_radius), (st[1], st[2], thigh_radius)];
+    let swing = [(sw[0], sw[1], thigh_radius), (sw[1], sw[2], shank_radius)];
+    let mut best = f64::INFINITY;
+    let mut best_axis = f64::INFINITY;
+    for &(a, b, r) in &stance {
+        for &(c, d, s) in &swing {
+            let x = distance(&id, &cap(a, b, r), &id, &cap(c, d, s)).map_err(|_| {
+                ForwardError::Distance {
+                    what: "leg capsules",
+                }
+            })?;
+            let y = distance(&id, &cap(a, b, 0.0), &id, &cap(c, d, 0.0)).map_err(|_| {
+                ForwardError::Distance {
+                    what: "leg centre lines",
+                }
+            })?;
+            best = best.min(x);
+            best_axis = best_axis.min(y);
+        }
+    }
+    Ok((best, best_axis))
+}
+
+pub(super) fn check(name: &str, value: f64, ok: bool, reason: &str) -> Result<(), ForwardError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(ForwardError::InvalidParameter {
+            name: name.to_string(),
+            value,
+            reason: reason.to_string(),
+        })
+    }
+}
