@@ -3,8 +3,9 @@
 
 use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
 use crate::{Ctx, Part};
+use gait_dyn::gait::data::THESIS_HARMONICS;
 use gait_dyn::gait::data::{NormalGait, OpenSimToSkeleton};
-use gait_dyn::signal::{FourierSeries, THESIS_HARMONICS};
+use gait_dyn::signal::FourierSeries;
 use serde::Serialize;
 
 const STUDY: &str = "Normal-gait inputs and Fourier fits (§4.1.1, App. C)";

@@ -81,6 +81,14 @@ use crate::gait::clinical::{
     SkeletonJoints,
 };
 
+/// The thesis's time shift of the stance-side curves on the 1 s normalised cycle (Appendix C:
+/// `HAST = HA /. t -> t + 0.1`), for [`FourierSeries::shifted`](crate::signal::FourierSeries::shifted).
+pub const STANCE_SHIFT: f64 = 0.1;
+/// The thesis's time shift of the swing-side curves (Appendix C: `HASW = HA /. t -> t + 0.6`).
+pub const SWING_SHIFT: f64 = 0.6;
+/// The thesis's number of harmonics (`CurveParams` has `sin`/`cos` of `2πkt`, `k = 1..5`).
+pub const THESIS_HARMONICS: usize = 5;
+
 /// Errors of loading and converting the normal-gait data.
 #[derive(Debug, thiserror::Error)]
 pub enum DataError {

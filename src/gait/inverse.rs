@@ -67,9 +67,10 @@ use crate::gait::clinical::{clinical_to_joints_jet, ClinicalAngles, ClinicalErro
 use crate::gait::data::{
     DataError, GaitEvents, NormalGait, OpenSimAngles, OpenSimMoments, OpenSimToSkeleton,
 };
+use crate::gait::data::{STANCE_SHIFT, SWING_SHIFT, THESIS_HARMONICS};
 use crate::gait::skeleton::{SkeletonError, SkeletonParameters};
 use crate::model::{FrameId, Model};
-use crate::signal::{FourierSeries, TrajectoryError, STANCE_SHIFT, SWING_SHIFT, THESIS_HARMONICS};
+use crate::signal::{FourierSeries, TrajectoryError};
 
 /// The frame the crutch force acts on (eq. 3.28, the code's `rcrutch`).
 pub const CRUTCH_FRAME: &str = "shoulder";

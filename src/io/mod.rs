@@ -7,5 +7,6 @@
 
 mod motion;
 pub(crate) mod urdf;
+mod urdf_scan;
 
 pub use motion::*;

@@ -1,6 +1,129 @@
-//! Signal fits with exact derivatives, independent of any model: least-squares Fourier series and
-//! cubic (interpolating or smoothing) splines.
+//! Signal fits with exact derivatives, independent of any model: least-squares Fourier series
+//! ([`FourierSeries`], [`FourierSet`]) and cubic splines, interpolating or smoothing
+//! ([`CubicSpline`]).
 
+mod cubic_spline;
 mod fourier;
 
-pub use fourier::*;
+pub use cubic_spline::{CubicSpline, SplineEnd};
+pub use fourier::{FourierSeries, FourierSet};
+
+use thiserror::Error;
+
+/// Errors of the trajectory fits.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum TrajectoryError {
+    /// Fewer samples than the fit needs.
+    #[error("{fit} needs at least {needed} samples, got {got}")]
+    TooFewSamples {
+        /// Which fit.
+        fit: &'static str,
+        /// Samples needed.
+        needed: usize,
+        /// Samples given.
+        got: usize,
+    },
+    /// Times and values (or weights) have different lengths.
+    #[error("length mismatch: {times} times but {values} {what}")]
+    LengthMismatch {
+        /// Number of times.
+        times: usize,
+        /// Number of the other items.
+        values: usize,
+        /// What the other items are ("values", "weights").
+        what: &'static str,
+    },
+    /// A time, value or weight is NaN or infinite.
+    #[error("sample {index} is not finite (t = {t}, value = {value})")]
+    NonFinite {
+        /// Index of the sample.
+        index: usize,
+        /// Its time.
+        t: f64,
+        /// Its value (or weight).
+        value: f64,
+    },
+    /// Times must increase strictly.
+    #[error("times must increase strictly: t[{index}] = {t} follows t[{}] = {previous}", index - 1)]
+    NonIncreasingTime {
+        /// Index of the offending time.
+        index: usize,
+        /// The offending time.
+        t: f64,
+        /// The time before it.
+        previous: f64,
+    },
+    /// The sample times do not determine all coefficients (for example, every sample at the
+    /// same phase of the period).
+    #[error("the samples determine only {rank} of the {needed} Fourier coefficients")]
+    RankDeficient {
+        /// Numerical rank of the design matrix.
+        rank: usize,
+        /// Number of coefficients.
+        needed: usize,
+    },
+    /// A parameter is out of range (period, smoothing parameter, weights, lengths).
+    #[error("invalid parameter: {0}")]
+    InvalidParameter(String),
+}
+
+pub(crate) fn check_samples(times: &[f64], values: &[f64]) -> Result<(), TrajectoryError> {
+    if times.len() != values.len() {
+        return Err(TrajectoryError::LengthMismatch {
+            times: times.len(),
+            values: values.len(),
+            what: "values",
+        });
+    }
+    for (index, (&t, &value)) in times.iter().zip(values).enumerate() {
+        if !t.is_finite() || !value.is_finite() {
+            return Err(TrajectoryError::NonFinite { index, t, value });
+        }
+        // Both finite here, so `<=` is the negation of `>`.
+        if index > 0 && t <= times[index - 1] {
+            return Err(TrajectoryError::NonIncreasingTime {
+                index,
+                t,
+                previous: times[index - 1],
+            });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bad_samples_are_errors() {
+        let t = [0.0, 0.1, 0.1, 0.3];
+        let y = [0.0; 4];
+        assert!(matches!(
+            CubicSpline::interpolate(&t, &y, SplineEnd::Natural),
+            Err(TrajectoryError::NonIncreasingTime { index: 2, .. })
+        ));
+        let t = [0.0, 0.1, 0.2, 0.3];
+        let y = [0.0, f64::NAN, 0.0, 0.0];
+        assert!(matches!(
+            CubicSpline::smoothing(&t, &y, 1e-3, None),
+            Err(TrajectoryError::NonFinite { index: 1, .. })
+        ));
+        assert!(matches!(
+            CubicSpline::interpolate(&t[..3], &[0.0; 3], SplineEnd::NotAKnot),
+            Err(TrajectoryError::TooFewSamples {
+                needed: 4,
+                got: 3,
+                ..
+            })
+        ));
+        assert!(matches!(
+            CubicSpline::smoothing(&t, &[0.0; 4], -1.0, None),
+            Err(TrajectoryError::InvalidParameter(_))
+        ));
+        assert!(matches!(
+            FourierSeries::fit(&t, &[0.0; 3], 1.0, 1),
+            Err(TrajectoryError::LengthMismatch { .. })
+        ));
+    }
+}

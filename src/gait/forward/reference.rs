@@ -3,7 +3,8 @@
 use super::config::*;
 use crate::gait::clinical::{segments_from_clinical, ClinicalAngles, Jet, SkeletonJoints};
 use crate::gait::data::NormalGait;
-use crate::signal::{FourierSeries, THESIS_HARMONICS};
+use crate::gait::data::THESIS_HARMONICS;
+use crate::signal::FourierSeries;
 
 /// The normal-gait reference on the 6-DOF coordinates and the measured joint moments, as 5-harmonic
 /// Fourier series of the cycle fraction (the thesis's `Fit[…, CurveParams, t]`), evaluated on a
