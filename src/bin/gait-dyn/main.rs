@@ -6,11 +6,83 @@
 //! file); 4 numerical failure (singular articulated inertia, integrator divergence, non-finite
 //! result); 5 the output could not be written.
 
-mod cli;
+mod args;
+mod fd;
+mod files;
+mod id;
+mod inspect;
+
+use args::{usage, wants_help, CliError};
+use fd::FD_HELP;
+use id::ID_HELP;
+use inspect::INSPECT_HELP;
+
+const MAIN_HELP: &str = "\
+gait-dyn: rigid-body dynamics of URDF models for gait biomechanics
+
+USAGE:
+    gait-dyn inspect MODEL.urdf [--json]
+    gait-dyn id MODEL.urdf MOTION [OPTIONS]
+    gait-dyn fd MODEL.urdf TORQUES.csv --t-end T [OPTIONS]
+    gait-dyn help COMMAND | COMMAND --help
+
+COMMANDS:
+    inspect   bodies, joints, masses, degrees of freedom, frames, total mass
+    id        inverse dynamics: joint torques along a recorded motion
+    fd        forward dynamics: integrate the motion produced by joint torques
+
+EXIT CODES:
+    0 success, 2 usage error, 3 bad input file, 4 numerical failure, 5 cannot write output
+";
+
+/// Runs the tool on its arguments (without the program name).
+pub fn run(args: &[String]) -> Result<(), CliError> {
+    let Some(command) = args.first() else {
+        return Err(usage("no command given: inspect, id or fd"));
+    };
+    let rest = &args[1..];
+    match command.as_str() {
+        "-h" | "--help" => {
+            print!("{MAIN_HELP}");
+            Ok(())
+        }
+        "-V" | "--version" => {
+            println!("gait-dyn {}", env!("CARGO_PKG_VERSION"));
+            Ok(())
+        }
+        "help" => {
+            let text = match rest.first().map(String::as_str) {
+                None => MAIN_HELP,
+                Some("inspect") => INSPECT_HELP,
+                Some("id") => ID_HELP,
+                Some("fd") => FD_HELP,
+                Some(other) => return Err(usage(format!("no command `{other}`"))),
+            };
+            print!("{text}");
+            Ok(())
+        }
+        "inspect" if wants_help(rest) => {
+            print!("{INSPECT_HELP}");
+            Ok(())
+        }
+        "id" if wants_help(rest) => {
+            print!("{ID_HELP}");
+            Ok(())
+        }
+        "fd" if wants_help(rest) => {
+            print!("{FD_HELP}");
+            Ok(())
+        }
+        "inspect" => inspect::inspect(rest),
+        "id" => id::inverse(rest),
+        "fd" => fd::forward(rest),
+        other => Err(usage(format!("unknown command `{other}`"))),
+    }
+}
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    match cli::run(&args) {
+    match run(&args) {
         Ok(()) => {}
         Err(e) => {
             eprintln!("gait-dyn: error: {}", e.message);
