@@ -78,7 +78,7 @@ pub enum Error {
         kind: String,
     },
     /// A joint carries a `<mimic>` element, which plain models do not support.
-    #[error("joint '{joint}' mimics '{mimicked}': <mimic> needs linear coordinates (gait_dyn::model::LinearCoordinates), not a plain Model")]
+    #[error("joint '{joint}' mimics '{mimicked}': <mimic> needs linear coordinates (gait_dyn::linear::LinearCoordinates), not a plain Model")]
     Mimic {
         /// The mimicking joint.
         joint: String,

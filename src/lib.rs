@@ -32,6 +32,7 @@ pub mod error;
 pub mod gait;
 pub mod integrate;
 pub mod io;
+pub mod linear;
 pub mod model;
 pub mod spatial;
 

@@ -7,7 +7,7 @@ mod common;
 use common::{random_tree_urdf, rel_err, Rng};
 use gait_dyn::algorithms::*;
 use gait_dyn::error::Error;
-use gait_dyn::model::linear::LinearCoordinates;
+use gait_dyn::linear::LinearCoordinates;
 use gait_dyn::model::Model;
 use nalgebra::{DMatrix, DVector, Vector3};
 use proptest::prelude::*;

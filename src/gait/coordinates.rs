@@ -38,7 +38,7 @@
 
 use crate::algorithms::ExternalForce;
 use crate::error::{Error, Result};
-use crate::model::linear::{LinearCoordinates, LinearData};
+use crate::linear::{LinearCoordinates, LinearData};
 use crate::model::{FrameId, Model};
 use nalgebra::{DMatrix, DVector, Vector3};
 

@@ -19,7 +19,7 @@
 //! 3.29: `Q = F · ∂r_crutch/∂z`). `Gᵀ τ` reproduces the thesis's generalized forces (eqs.
 //! 3.46–3.60: `Q_φ1 = M1y − M2y`, `Q_φ2 = M2y − M3y`, `Q_θ3 = M3z`, `Q_ψ3 = M3x`,
 //! `Q_φ4 = M4y − M5y`, `Q_φ5 = M5y`). `G` and the reduced solve are
-//! `gait::coordinates::ThesisCoordinates` / `model::linear::LinearCoordinates`
+//! `gait::coordinates::ThesisCoordinates` / `linear::LinearCoordinates`
 //! (`forward_dynamics_ext`, the crutch as an external force at the shoulder).
 //!
 //! # Torque modes ([`TorqueMode`])
@@ -69,7 +69,7 @@ use crate::gait::metrics::{run_metrics, RunMetrics};
 use crate::gait::skeleton::{SkeletonError, SkeletonParameters};
 use crate::gait::trajectory::{FourierSeries, TrajectoryError, THESIS_HARMONICS};
 use crate::integrate::{self, Direction, Event, IntegrateError, Status};
-use crate::model::linear::LinearData;
+use crate::linear::LinearData;
 use crate::model::{Data, FrameId, Model};
 
 /// Names of the six coordinates `z`, in order (the thesis's `{phi1, phi2, theta3, psi3, phi4,
@@ -751,7 +751,7 @@ impl ThesisMap {
         self.reading
     }
 
-    /// The linear coordinates (reduced dynamics of `gait_dyn::model::linear`) for a torso tilt.
+    /// The linear coordinates (reduced dynamics of `gait_dyn::linear`) for a torso tilt.
     pub fn coordinates(&self, torso_tilt: f64) -> Result<ThesisCoordinates, ForwardError> {
         Ok(ThesisCoordinates::new(
             &self.model,

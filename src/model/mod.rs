@@ -20,12 +20,11 @@
 
 mod build;
 mod data;
-pub mod linear;
 mod reduce;
 mod urdf;
 
 pub use data::Data;
-pub use linear::{LinearCoordinates, LinearData};
+pub(crate) use urdf::MimicDesc;
 
 use crate::error::{Error, Result};
 use crate::spatial::{Inertia, Motion, Transform};
@@ -398,6 +397,13 @@ impl Model {
         let mut m = build::build_with(desc, self.collapse)?;
         m.gravity = self.gravity;
         Ok(m)
+    }
+
+    /// Loads URDF text whose `<mimic>` joints are kept as relations (for
+    /// `crate::linear::LinearCoordinates::from_urdf_str`), with the model of the other joints.
+    pub(crate) fn from_urdf_str_with_mimic(xml: &str) -> Result<(Model, Vec<MimicDesc>)> {
+        let (desc, mimics) = urdf::parse_description_with_mimic(xml)?;
+        Ok((build::build(desc)?, mimics))
     }
 
     pub(crate) fn check_q(&self, what: &'static str, x: &[f64]) -> Result<()> {

@@ -17,7 +17,7 @@
 //! [`LinearCoordinates::from_urdf_str`] (URDF `<mimic>` joints become rows of `G`).
 //! Every evaluation works in a [`LinearData`] workspace and allocates nothing.
 
-use super::{check_vector, Data, FrameId, Model};
+use crate::model::{check_vector, Data, FrameId, Model};
 use crate::algorithms::{
     crba, forward_kinematics, frame_point_jacobian, gravity_torques, kinetic_energy,
     nonlinear_effects, potential_energy, rnea, rnea_ext, ExternalForce,
@@ -221,8 +221,7 @@ impl LinearCoordinates {
     /// Errors: everything [`Model::from_urdf_str`] rejects except `<mimic>`, plus a mimic of
     /// an unknown or fixed joint, a fixed mimic joint, and a cycle of mimics.
     pub fn from_urdf_str(xml: &str) -> Result<Self> {
-        let (desc, mimics) = super::urdf::parse_description_with_mimic(xml)?;
-        let model = super::build::build(desc)?;
+        let (model, mimics) = Model::from_urdf_str_with_mimic(xml)?;
         let nq = model.nq();
         // Per joint: Some((mimicked joint index, multiplier, offset)).
         let mut follows: Vec<Option<(usize, f64, f64)>> = vec![None; nq];
@@ -302,13 +301,13 @@ impl LinearCoordinates {
             path: path.to_path_buf(),
             source,
         })?;
-        if meta.len() as usize > super::urdf::MAX_URDF_BYTES {
+        if meta.len() as usize > Model::MAX_URDF_BYTES {
             return Err(Error::TooLarge {
                 what: format!(
                     "{} is {} bytes, above the {} byte bound",
                     path.display(),
                     meta.len(),
-                    super::urdf::MAX_URDF_BYTES
+                    Model::MAX_URDF_BYTES
                 ),
             });
         }
