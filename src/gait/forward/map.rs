@@ -89,7 +89,7 @@ impl ThesisMap {
         self.reading
     }
 
-    /// The linear coordinates (reduced dynamics of `gait_dyn::model::linear`) for a torso tilt.
+    /// The linear coordinates (reduced dynamics of `gait_dyn::linear`) for a torso tilt.
     pub fn coordinates(&self, torso_tilt: f64) -> Result<ThesisCoordinates, ForwardError> {
         Ok(ThesisCoordinates::new(
             &self.model,

@@ -17,7 +17,7 @@
 //! [`LinearCoordinates::from_urdf_str`] (URDF `<mimic>` joints become rows of `G`).
 //! Every evaluation works in a [`LinearData`] workspace and allocates nothing.
 
-use super::{check_vector, Data, FrameId, Model};
+use crate::model::{check_vector, Data, FrameId, Model};
 use crate::algorithms::{
     crba, forward_kinematics, frame_point_jacobian, gravity_torques, kinetic_energy,
     nonlinear_effects, potential_energy, rnea, rnea_ext, ExternalForce,
@@ -222,7 +222,7 @@ impl LinearCoordinates {
     /// an unknown or fixed joint, a fixed mimic joint, and a cycle of mimics.
     pub fn from_urdf_str(xml: &str) -> Result<Self> {
         let (desc, mimics) = crate::io::urdf::parse_description_with_mimic(xml)?;
-        let model = super::build::build(desc)?;
+        let model = crate::model::build::build(desc)?;
         let nq = model.nq();
         // Per joint: Some((mimicked joint index, multiplier, offset)).
         let mut follows: Vec<Option<(usize, f64, f64)>> = vec![None; nq];
