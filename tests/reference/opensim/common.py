@@ -58,7 +58,18 @@ def write_json(name, script, what, payload):
     }
     doc.update(payload)
     with open(path, "w") as f:
-        json.dump(doc, f, indent=1)
+        # One line per top-level key and per state keeps the files small and diffable.
+        f.write("{\n")
+        items = list(doc.items())
+        for i, (key, value) in enumerate(items):
+            if key == "states":
+                f.write(f' "states": [\n')
+                f.write(",\n".join("  " + json.dumps(st) for st in value))
+                f.write("\n ]")
+            else:
+                f.write(f" {json.dumps(key)}: {json.dumps(value)}")
+            f.write(",\n" if i + 1 < len(items) else "\n")
+        f.write("}")
         f.write("\n")
     print(f"wrote {path}")
 
