@@ -33,6 +33,7 @@ pub mod gait;
 pub mod integrate;
 pub mod io;
 pub mod model;
+pub mod signal;
 pub mod spatial;
 
 /// The README's code, compiled and run as a doctest.

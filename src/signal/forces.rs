@@ -1,0 +1,107 @@
+//! Ground-reaction (and other external-load) columns evaluated at any time, as OpenSim's
+//! `ExternalForce` does: never filtered, one function per column through all its rows.
+
+use super::error::{check_columns, check_finite, check_increasing, SignalError};
+use super::gcv_spline::GcvSpline;
+
+/// OpenSim's `ROUNDOFF_ERROR` (end-knot snapping of `PiecewiseLinearFunction`).
+const ROUNDOFF: f64 = 0.0000000000002;
+/// OpenSim's `TINY_NUMBER` (smallest spacing `PiecewiseLinearFunction` divides by).
+const TINY: f64 = 0.0000001;
+
+/// The function `ExternalForce::extendConnectToModel` builds for one data column: a constant
+/// for 1 row, a piecewise-linear function for 2 or 3 rows, else `GCVSpline(3, …)` (a cubic
+/// GCVSPL spline at error variance 0, i.e. the natural cubic interpolating spline).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ColumnFunction {
+    /// One row.
+    Constant(f64),
+    /// Two or three rows: OpenSim's `PiecewiseLinearFunction`.
+    PiecewiseLinear {
+        /// Times.
+        x: Vec<f64>,
+        /// Values.
+        y: Vec<f64>,
+        /// Slopes per interval (the last repeated).
+        slope: Vec<f64>,
+    },
+    /// Four rows or more.
+    Spline(GcvSpline),
+}
+
+impl ColumnFunction {
+    /// The function for `values` sampled at `time` (finite; time strictly increasing).
+    pub fn new(time: &[f64], values: &[f64]) -> Result<Self, SignalError> {
+        if values.len() != time.len() {
+            return Err(SignalError::LengthMismatch { column: 0, len: values.len(), expected: time.len() });
+        }
+        check_increasing("time", time)?;
+        check_finite("values", None, values)?;
+        match time.len() {
+            0 => Err(SignalError::TooFewRows { what: "external force column", rows: 0, needed: 1 }),
+            1 => Ok(Self::Constant(values[0])),
+            2 | 3 => {
+                let n = time.len();
+                let mut slope: Vec<f64> =
+                    (0..n - 1).map(|i| (values[i + 1] - values[i]) / TINY.max(time[i + 1] - time[i])).collect();
+                slope.push(slope[n - 2]);
+                Ok(Self::PiecewiseLinear { x: time.to_vec(), y: values.to_vec(), slope })
+            }
+            _ => Ok(Self::Spline(GcvSpline::interpolating(3, time, values)?)),
+        }
+    }
+
+    /// The value at `t`. A spline refuses `t` outside its data (OpenSim would extrapolate its
+    /// end polynomial); the constant and piecewise-linear functions extrapolate as OpenSim's.
+    pub fn value(&self, t: f64) -> Result<f64, SignalError> {
+        if !t.is_finite() {
+            return Err(SignalError::InvalidArgument { argument: "t", value: t, reason: "must be finite" });
+        }
+        match self {
+            Self::Constant(v) => Ok(*v),
+            Self::PiecewiseLinear { x, y, slope } => {
+                let n = x.len();
+                if t < x[0] {
+                    return Ok(y[0] + (t - x[0]) * slope[0]);
+                } else if t > x[n - 1] {
+                    return Ok(y[n - 1] + (t - x[n - 1]) * slope[n - 1]);
+                }
+                if (t - x[0]).abs() <= ROUNDOFF {
+                    return Ok(y[0]);
+                } else if (t - x[n - 1]).abs() <= ROUNDOFF {
+                    return Ok(y[n - 1]);
+                }
+                let (mut i, mut j) = (0, n);
+                let k = loop {
+                    let k = (i + j) / 2;
+                    if t < x[k] {
+                        j = k;
+                    } else if t > x[k + 1] {
+                        i = k;
+                    } else {
+                        break k;
+                    }
+                };
+                Ok(y[k] + (t - x[k]) * slope[k])
+            }
+            Self::Spline(s) => s.value(t),
+        }
+    }
+}
+
+/// Each column of `columns` (sampled at `time`) evaluated at each of `at`, as `ExternalForce`
+/// evaluates its force, point and torque columns: `result[i][j]` is column `j` at `at[i]`.
+pub fn evaluate_columns<C: AsRef<[f64]>>(
+    time: &[f64],
+    columns: &[C],
+    at: &[f64],
+) -> Result<Vec<Vec<f64>>, SignalError> {
+    check_columns(time, columns)?;
+    let functions = columns
+        .iter()
+        .map(|c| ColumnFunction::new(time, c.as_ref()))
+        .collect::<Result<Vec<_>, _>>()?;
+    at.iter()
+        .map(|&t| functions.iter().map(|f| f.value(t)).collect::<Result<Vec<_>, _>>())
+        .collect()
+}

@@ -1,0 +1,781 @@
+//! OpenSim's `GCVSpline`: Woltring's GCVSPL smoothing spline, ported from Simbody's `gcvspl.cpp`.
+//!
+//! OpenSim's ID tool fits every coordinate with `GCVSplineSet(5, …)` (a quintic) and every
+//! ground-reaction column with `GCVSpline(3, …)` (a cubic), both at error variance 0. `GCVSpline`
+//! calls Simbody's `SplineFitter::fitFromErrorVariance(degree, x, y, 0)`, i.e. GCVSPL (Woltring
+//! 1986, *Adv. Eng. Software* 8(2):104–113) with unit weights in its known-variance mode, and
+//! evaluates with GCVSPL's `SPLDER`. With variance 0 the search drives the smoothing parameter
+//! to its floor (p·el = 1e-15), so the result is the natural spline of degree 2m−1 (derivatives
+//! m … 2m−2 zero at both ends) interpolating the data to about 1e-15 relative.
+//!
+//! The routines below (`basis`, `prep`, `splc`, `bandet`, `bansol`, `trinv`, `splder`, `search`)
+//! keep the Fortran's 1-based indices and its order of floating-point operations, so the numbers
+//! equal Simbody's bit for bit on the same platform, not just to a tolerance.
+
+use super::error::{check_finite, check_increasing, SignalError};
+
+/// How GCVSPL chooses its smoothing parameter (its argument `MD`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GcvCriterion {
+    /// The given smoothing parameter p ≥ 0 (MD = 1).
+    SmoothingParameter(f64),
+    /// Minimise the generalized cross-validation function (MD = 2).
+    Gcv,
+    /// Known error variance ≥ 0 of the data (MD = 3). OpenSim's `GCVSpline` default is 0.
+    ErrorVariance(f64),
+    /// Known number of degrees of freedom of the fit, in [0, n − m] (MD = 4).
+    DegreesOfFreedom(f64),
+}
+
+/// A fitted GCVSPL spline of odd degree 2m − 1 (m = 1 … 4, OpenSim's degrees 1, 3, 5, 7).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GcvSpline {
+    m: usize,
+    x: Vec<f64>,
+    c: Vec<f64>,
+    smoothing: f64,
+}
+
+/// Largest half-order OpenSim accepts (degree 7).
+const MAX_HALF_ORDER: usize = 4;
+
+impl GcvSpline {
+    /// OpenSim's `GCVSpline(degree, n, x, y)` (error variance 0): the spline the ID tool uses.
+    pub fn interpolating(degree: usize, x: &[f64], y: &[f64]) -> Result<Self, SignalError> {
+        Self::fit(degree, x, y, GcvCriterion::ErrorVariance(0.0))
+    }
+
+    /// Fits a spline of odd `degree` (1, 3, 5 or 7) to `(x, y)` with unit weights.
+    ///
+    /// Needs `x` finite and strictly increasing, `y` finite and as long, and at least
+    /// `degree + 1` points (GCVSPL's N ≥ 2M).
+    pub fn fit(degree: usize, x: &[f64], y: &[f64], criterion: GcvCriterion) -> Result<Self, SignalError> {
+        if degree % 2 == 0 || degree == 0 || degree > 2 * MAX_HALF_ORDER - 1 {
+            return Err(SignalError::InvalidArgument {
+                argument: "degree",
+                value: degree as f64,
+                reason: "must be 1, 3, 5 or 7",
+            });
+        }
+        let m = degree.div_ceil(2);
+        let n = x.len();
+        if n < 2 * m {
+            return Err(SignalError::TooFewRows { what: "GCVSpline", rows: n, needed: 2 * m });
+        }
+        if y.len() != n {
+            return Err(SignalError::LengthMismatch { column: 0, len: y.len(), expected: n });
+        }
+        check_increasing("x", x)?;
+        check_finite("y", None, y)?;
+        let (md, val) = match criterion {
+            GcvCriterion::SmoothingParameter(p) => (1, p),
+            GcvCriterion::Gcv => (2, 0.0),
+            GcvCriterion::ErrorVariance(v) => (3, v),
+            GcvCriterion::DegreesOfFreedom(d) => (4, d),
+        };
+        let domain_ok = match md {
+            1 | 3 => val >= 0.0 && val.is_finite(),
+            4 => val >= 0.0 && val <= (n - m) as f64,
+            _ => true,
+        };
+        if !domain_ok {
+            return Err(SignalError::InvalidArgument {
+                argument: "criterion",
+                value: val,
+                reason: "smoothing parameter and variance must be finite and >= 0; degrees of freedom in [0, n - m]",
+            });
+        }
+        let mut w = Work::new(m, n);
+        let (c, smoothing) = w.gcvspl(x, y, md, val);
+        if c.iter().any(|v| !v.is_finite()) {
+            return Err(SignalError::NumericalFailure { what: "GCVSpline fit" });
+        }
+        Ok(Self { m, x: x.to_vec(), c, smoothing })
+    }
+
+    /// The spline's degree 2m − 1.
+    pub fn degree(&self) -> usize {
+        2 * self.m - 1
+    }
+
+    /// The knots (the data's abscissae).
+    pub fn knots(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// GCVSPL's B-spline coefficients (Simbody's "control point values").
+    pub fn coefficients(&self) -> &[f64] {
+        &self.c
+    }
+
+    /// The smoothing parameter GCVSPL settled on (its `WK(4)`; 0 when it hit the floor p·el < 1e-15).
+    pub fn smoothing_parameter(&self) -> f64 {
+        self.smoothing
+    }
+
+    /// First and last knot.
+    pub fn range(&self) -> (f64, f64) {
+        (self.x[0], self.x[self.x.len() - 1])
+    }
+
+    /// The value at `t` (Simbody's `Spline::calcValue`).
+    pub fn value(&self, t: f64) -> Result<f64, SignalError> {
+        self.derivative(0, t)
+    }
+
+    /// The `order`-th derivative at `t` (0 = value); zero for `order ≥ 2m`.
+    ///
+    /// `t` must lie within the knots, where Simbody asserts it does.
+    pub fn derivative(&self, order: usize, t: f64) -> Result<f64, SignalError> {
+        let (min, max) = self.range();
+        if !(t >= min && t <= max) {
+            return Err(SignalError::OutOfRange { what: "GCVSpline", t, min, max });
+        }
+        let n = self.x.len();
+        // Simbody's first guess for the interval; `search` corrects it.
+        let mut l = (n as f64 * (t - min) / (max - min)).ceil() as isize;
+        let mut q = [0.0; 2 * MAX_HALF_ORDER + 1];
+        let v = splder(order as isize, self.m as isize, n as isize, t, &self.x, &self.c, &mut l, &mut q);
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(SignalError::NumericalFailure { what: "GCVSpline evaluation" })
+        }
+    }
+}
+
+/// GCVSPL's work arrays, each in its Fortran layout (column-major bands), 0-based storage.
+struct Work {
+    m: isize,
+    n: isize,
+    /// B(1−M:M−1, N): the B-spline basis at the knots.
+    b: Vec<f64>,
+    /// WE(−M:M, N): the weighted divided-difference matrix.
+    we: Vec<f64>,
+    /// BWE(−M:M, N): B + p·WE, then its LU factors and inverse bands.
+    bwe: Vec<f64>,
+    /// Scratch for `basis`, Q(1−M:M).
+    q: Vec<f64>,
+    /// WK(1..6): the fit's statistics (index 0 unused).
+    stat: [f64; 7],
+}
+
+impl Work {
+    fn new(m: usize, n: usize) -> Self {
+        Self {
+            m: m as isize,
+            n: n as isize,
+            b: vec![0.0; (2 * m - 1) * n],
+            we: vec![0.0; (2 * m + 1) * n],
+            bwe: vec![0.0; (2 * m + 1) * n],
+            q: vec![0.0; 2 * m],
+            stat: [0.0; 7],
+        }
+    }
+
+    /// Index of B(l, i).
+    fn bi(&self, l: isize, i: isize) -> usize {
+        ((l + self.m - 1) + (i - 1) * (2 * self.m - 1)) as usize
+    }
+
+    /// Index of WE(l, i) or BWE(l, i).
+    fn ei(&self, l: isize, i: isize) -> usize {
+        ((l + self.m) + (i - 1) * (2 * self.m + 1)) as usize
+    }
+
+    /// GCVSPL's main routine for one data column with unit weights; returns the coefficients
+    /// and WK(4), the smoothing parameter used.
+    fn gcvspl(&mut self, x: &[f64], y: &[f64], md: i32, val: f64) -> (Vec<f64>, f64) {
+        let eps = 1e-15;
+        let mut c = vec![0.0; x.len()];
+        let r1b = self.basis(x);
+        let mut el = self.prep(x);
+        el /= r1b;
+        let mut r1;
+        if md == 1 {
+            r1 = val;
+        } else {
+            r1 = 1.0 / el;
+            let mut r2 = r1 * 2.0;
+            let mut gf2 = self.splc(y, md, val, r2, eps, &mut c, el);
+            // L40: halve p while the criterion does not increase.
+            let mut done = false;
+            loop {
+                let gf1 = self.splc(y, md, val, r1, eps, &mut c, el);
+                if gf1 > gf2 {
+                    break;
+                }
+                if self.stat[4] <= 0.0 {
+                    done = true;
+                    break;
+                }
+                r2 = r1;
+                gf2 = gf1;
+                r1 /= 2.0;
+            }
+            if !done {
+                // L50/L60: double p while the criterion does not increase.
+                let mut r3 = r2 * 2.0;
+                loop {
+                    let gf3 = self.splc(y, md, val, r3, eps, &mut c, el);
+                    if gf3 > gf2 {
+                        break;
+                    }
+                    if self.stat[4] >= 999_999_999_999_999.88 {
+                        done = true;
+                        break;
+                    }
+                    // (GCVSPL also sets R2 = R3 here; L70 overwrites it before any use.)
+                    gf2 = gf3;
+                    r3 *= 2.0;
+                }
+                if !done {
+                    // L70/L80: golden-section search on [r1, r2].
+                    r2 = r3;
+                    let golden = 1.618_033_983;
+                    let mut alpha = (r2 - r1) / golden;
+                    let mut r4 = r1 + alpha;
+                    r3 = r2 - alpha;
+                    let mut gf3 = self.splc(y, md, val, r3, eps, &mut c, el);
+                    let mut gf4 = self.splc(y, md, val, r4, eps, &mut c, el);
+                    loop {
+                        if gf3 <= gf4 {
+                            r2 = r4;
+                            let err = (r2 - r1) / (r1 + r2);
+                            if err * err + 1.0 == 1.0 || err <= 1e-6 {
+                                break;
+                            }
+                            r4 = r3;
+                            gf4 = gf3;
+                            alpha /= golden;
+                            r3 = r2 - alpha;
+                            gf3 = self.splc(y, md, val, r3, eps, &mut c, el);
+                        } else {
+                            r1 = r3;
+                            let err = (r2 - r1) / (r1 + r2);
+                            if err * err + 1.0 == 1.0 || err <= 1e-6 {
+                                break;
+                            }
+                            r3 = r4;
+                            gf3 = gf4;
+                            alpha /= golden;
+                            r4 = r1 + alpha;
+                            gf4 = self.splc(y, md, val, r4, eps, &mut c, el);
+                        }
+                    }
+                    r1 = (r1 + r2) / 2.0;
+                }
+            }
+        }
+        // L100
+        self.splc(y, md, val, r1, eps, &mut c, el);
+        (c, self.stat[4])
+    }
+
+    /// BASIS: the B-spline basis at the knots (into `b`); returns BL, the mean absolute entry.
+    fn basis(&mut self, x: &[f64]) -> f64 {
+        let (m, n) = (self.m, self.n);
+        let xx = |i: isize| x[(i - 1) as usize];
+        let qi = |j: isize| (j + m - 1) as usize;
+        if m == 1 {
+            for i in 1..=n {
+                let k = self.bi(0, i);
+                self.b[k] = 1.0;
+            }
+            return 1.0;
+        }
+        let (mm1, mp1, m2) = (m - 1, m + 1, 2 * m);
+        for l in 1..=n {
+            for j in -mm1..=m {
+                self.q[qi(j)] = 0.0;
+            }
+            self.q[qi(mm1)] = 1.0;
+            if l != 1 && l != n {
+                self.q[qi(mm1)] = 1.0 / (xx(l + 1) - xx(l - 1));
+            }
+            let arg = xx(l);
+            for i in 3..=m2 {
+                let mut ir = mp1 - i;
+                let mut v = self.q[qi(ir)];
+                if l < i {
+                    for j in (l + 1)..=i {
+                        let u = v;
+                        v = self.q[qi(ir + 1)];
+                        self.q[qi(ir)] = u + (xx(j) - arg) * v;
+                        ir += 1;
+                    }
+                }
+                let j1 = (l - i + 1).max(1);
+                let j2 = (l - 1).min(n - i);
+                if j1 <= j2 {
+                    if i < m2 {
+                        for j in j1..=j2 {
+                            let y = xx(i + j);
+                            let u = v;
+                            v = self.q[qi(ir + 1)];
+                            self.q[qi(ir)] = u + (v - u) * (y - arg) / (y - xx(j));
+                            ir += 1;
+                        }
+                    } else {
+                        for j in j1..=j2 {
+                            let u = v;
+                            v = self.q[qi(ir + 1)];
+                            self.q[qi(ir)] = (arg - xx(j)) * u + (xx(i + j) - arg) * v;
+                            ir += 1;
+                        }
+                    }
+                }
+                let nmip1 = n - i + 1;
+                if nmip1 < l {
+                    for j in nmip1..=(l - 1) {
+                        let u = v;
+                        v = self.q[qi(ir + 1)];
+                        self.q[qi(ir)] = (arg - xx(j)) * u + v;
+                        ir += 1;
+                    }
+                }
+            }
+            for j in -mm1..=mm1 {
+                let k = self.bi(j, l);
+                self.b[k] = self.q[qi(j)];
+            }
+        }
+        for i in 1..=mm1 {
+            for k in i..=mm1 {
+                let a = self.bi(-k, i);
+                self.b[a] = 0.0;
+                let z = self.bi(k, n + 1 - i);
+                self.b[z] = 0.0;
+            }
+        }
+        let mut bl = 0.0;
+        for i in 1..=n {
+            for k in -mm1..=mm1 {
+                bl += self.b[self.bi(k, i)].abs();
+            }
+        }
+        bl / n as f64
+    }
+
+    /// PREP: the weighted divided-difference matrix (into `we`); returns EL, its mean |entry|.
+    fn prep(&mut self, x: &[f64]) -> f64 {
+        let (m, n) = (self.m, self.n);
+        let xx = |i: isize| x[(i - 1) as usize];
+        // WE addressed as the Fortran's flat 1-based WE(JJ).
+        let we = &mut self.we;
+        let wi = |jj: isize| (jj - 1) as usize;
+        let (m2, mp1) = (2 * m, m + 1);
+        let (m2m1, m2p1, nm) = (m2 - 1, m2 + 1, n - m);
+        let mut f1: f64 = -1.0;
+        if m != 1 {
+            for i in 2..=m {
+                f1 = -f1 * i as f64;
+            }
+            for i in mp1..=m2m1 {
+                f1 *= i as f64;
+            }
+        }
+        let (mut i1, mut i2, mut jm) = (1, m, mp1);
+        for j in 1..=n {
+            let mut inc = m2p1;
+            let f;
+            if j > nm {
+                f1 = -f1;
+                f = f1;
+            } else if j < mp1 {
+                inc = 1;
+                f = f1;
+            } else {
+                f = f1 * (xx(j + m) - xx(j - m));
+            }
+            if j > mp1 {
+                i1 += 1;
+            }
+            if i2 < n {
+                i2 += 1;
+            }
+            let mut jj = jm;
+            let mut ff = f;
+            let y = xx(i1);
+            let i1p1 = i1 + 1;
+            for i in i1p1..=i2 {
+                ff /= y - xx(i);
+            }
+            we[wi(jj)] = ff;
+            jj += m2;
+            let i2m1 = i2 - 1;
+            if i1p1 <= i2m1 {
+                for l in i1p1..=i2m1 {
+                    ff = f;
+                    let y = xx(l);
+                    for i in i1..=(l - 1) {
+                        ff /= y - xx(i);
+                    }
+                    for i in (l + 1)..=i2 {
+                        ff /= y - xx(i);
+                    }
+                    we[wi(jj)] = ff;
+                    jj += m2;
+                }
+            }
+            ff = f;
+            let y = xx(i2);
+            for i in i1..=i2m1 {
+                ff /= y - xx(i);
+            }
+            we[wi(jj)] = ff;
+            jm += inc;
+        }
+        let mut kl = 1;
+        let n2m = m2p1 * n + 1;
+        for i in 1..=m {
+            let ku = kl + m - i;
+            for k in kl..=ku {
+                we[wi(k)] = 0.0;
+                we[wi(n2m - k)] = 0.0;
+            }
+            kl += m2p1;
+        }
+        let mut el = 0.0;
+        // Unit weights: WE(JJ) / 1 is exact, so only the sum remains.
+        for v in we.iter() {
+            el += v.abs();
+        }
+        el / n as f64
+    }
+
+    /// SPLC: the fit for smoothing parameter `p` (coefficients into `c`), its statistics into
+    /// `stat`; returns the criterion the search minimises.
+    #[allow(clippy::too_many_arguments)]
+    fn splc(&mut self, y: &[f64], mode: i32, val: f64, p: f64, eps: f64, c: &mut [f64], el: f64) -> f64 {
+        let (m, n) = (self.m, self.n);
+        let mut dp = p;
+        self.stat[4] = p;
+        let pel = p * el;
+        if pel < eps {
+            dp = eps / el;
+            self.stat[4] = 0.0;
+        }
+        if pel * eps > 1.0 {
+            dp = 1.0 / (el * eps);
+            self.stat[4] = dp;
+        }
+        for i in 1..=n {
+            let km = -(m.min(i - 1));
+            let kp = m.min(n - i);
+            for l in km..=kp {
+                let e = self.ei(l, i);
+                self.bwe[e] = if l.abs() == m {
+                    dp * self.we[e]
+                } else {
+                    self.b[self.bi(l, i)] + dp * self.we[e]
+                };
+            }
+        }
+        self.bandet();
+        self.bansol(y, c);
+        self.stat[3] = self.trinv() * dp;
+        let trn = self.stat[3] / n as f64;
+        let mut esn = 0.0;
+        for i in 1..=n {
+            let mut dt = -y[(i - 1) as usize];
+            let km = -((m - 1).min(i - 1));
+            let kp = (m - 1).min(n - i);
+            for l in km..=kp {
+                dt += self.b[self.bi(l, i)] * c[(i + l - 1) as usize];
+            }
+            // × WX(I) × WY(J), both 1: exact.
+            esn += dt * dt;
+        }
+        esn /= n as f64;
+        self.stat[6] = esn / trn;
+        self.stat[1] = self.stat[6] / trn;
+        self.stat[2] = esn;
+        if mode != 3 {
+            self.stat[5] = self.stat[6] - esn;
+            match mode {
+                2 => self.stat[1],
+                4 => (self.stat[3] - val).abs(),
+                _ => 0.0,
+            }
+        } else {
+            self.stat[5] = esn - val * (trn * 2.0 - 1.0);
+            self.stat[5]
+        }
+    }
+
+    /// BANDET: LU decomposition of the band matrix BWE in place, without pivoting.
+    fn bandet(&mut self) {
+        let (m, n) = (self.m, self.n);
+        for i in 1..=n {
+            let mut di = self.bwe[self.ei(0, i)];
+            let mi = m.min(i - 1);
+            if mi >= 1 {
+                for k in 1..=mi {
+                    di -= self.bwe[self.ei(-k, i)] * self.bwe[self.ei(k, i - k)];
+                }
+                let e = self.ei(0, i);
+                self.bwe[e] = di;
+            }
+            let lm = m.min(n - i);
+            if lm >= 1 {
+                for l in 1..=lm {
+                    let mut dl = self.bwe[self.ei(-l, i + l)];
+                    let km = (m - l).min(i - 1);
+                    if km >= 1 {
+                        let mut du = self.bwe[self.ei(l, i)];
+                        for k in 1..=km {
+                            du -= self.bwe[self.ei(-k, i)] * self.bwe[self.ei(l + k, i - k)];
+                            dl -= self.bwe[self.ei(-l - k, l + i)] * self.bwe[self.ei(k, i - k)];
+                        }
+                        let e = self.ei(l, i);
+                        self.bwe[e] = du;
+                    }
+                    let e = self.ei(-l, i + l);
+                    self.bwe[e] = dl / di;
+                }
+            }
+        }
+    }
+
+    /// BANSOL: solves BWE·c = y with BANDET's factors.
+    fn bansol(&self, y: &[f64], c: &mut [f64]) {
+        let (m, n) = (self.m, self.n);
+        let e = |l: isize, i: isize| self.bwe[self.ei(l, i)];
+        let ci = |i: isize| (i - 1) as usize;
+        let nm1 = n - 1;
+        if m == 0 {
+            for i in 1..=n {
+                c[ci(i)] = y[ci(i)] / e(0, i);
+            }
+            return;
+        }
+        if m == 1 {
+            c[0] = y[0];
+            for i in 2..=n {
+                c[ci(i)] = y[ci(i)] - e(-1, i) * c[ci(i - 1)];
+            }
+            c[ci(n)] /= e(0, n);
+            for i in (1..=nm1).rev() {
+                c[ci(i)] = (c[ci(i)] - e(1, i) * c[ci(i + 1)]) / e(0, i);
+            }
+            return;
+        }
+        c[0] = y[0];
+        for i in 2..=n {
+            let mi = m.min(i - 1);
+            let mut d = y[ci(i)];
+            for l in 1..=mi {
+                d -= e(-l, i) * c[ci(i - l)];
+            }
+            c[ci(i)] = d;
+        }
+        c[ci(n)] /= e(0, n);
+        for i in (1..=nm1).rev() {
+            let mi = m.min(n - i);
+            let mut d = c[ci(i)];
+            for l in 1..=mi {
+                d -= e(l, i) * c[ci(i + l)];
+            }
+            c[ci(i)] = d / e(0, i);
+        }
+    }
+
+    /// TRINV: the central bands of BWE⁻¹ (in place) and trace(WE·BWE⁻¹).
+    fn trinv(&mut self) -> f64 {
+        let (m, n) = (self.m, self.n);
+        let en = self.ei(0, n);
+        self.bwe[en] = 1.0 / self.bwe[en];
+        for i in (1..n).rev() {
+            let mi = m.min(n - i);
+            let mut dd = 1.0 / self.bwe[self.ei(0, i)];
+            for k in 1..=mi {
+                let a = self.ei(k, n);
+                self.bwe[a] = self.bwe[self.ei(k, i)] * dd;
+                let b = self.ei(-k, 1);
+                self.bwe[b] = self.bwe[self.ei(-k, k + i)];
+            }
+            dd += dd;
+            for j in (1..=mi).rev() {
+                let mut du = 0.0;
+                let mut dl = 0.0;
+                for k in 1..=mi {
+                    du -= self.bwe[self.ei(k, n)] * self.bwe[self.ei(j - k, i + k)];
+                    dl -= self.bwe[self.ei(-k, 1)] * self.bwe[self.ei(k - j, i + j)];
+                }
+                let a = self.ei(j, i);
+                self.bwe[a] = du;
+                let b = self.ei(-j, j + i);
+                self.bwe[b] = dl;
+                dd -= self.bwe[self.ei(j, n)] * dl + self.bwe[self.ei(-j, 1)] * du;
+            }
+            let e = self.ei(0, i);
+            self.bwe[e] = dd / 2.0;
+        }
+        let mut dd = 0.0;
+        for i in 1..=n {
+            let mn = -(m.min(i - 1));
+            let mp = m.min(n - i);
+            for k in mn..=mp {
+                dd += self.we[self.ei(k, i)] * self.bwe[self.ei(-k, k + i)];
+            }
+        }
+        for k in 1..=m {
+            let a = self.ei(k, n);
+            self.bwe[a] = 0.0;
+            let b = self.ei(-k, 1);
+            self.bwe[b] = 0.0;
+        }
+        dd
+    }
+}
+
+/// SPLDER: the `ider`-th derivative at `t` of the spline (knots `x`, coefficients `c`);
+/// `l` is the interval guess, updated by `search`; `q` is scratch Q(1..2M) (index 0 unused).
+#[allow(clippy::too_many_arguments)]
+fn splder(ider: isize, m: isize, n: isize, t: f64, x: &[f64], c: &[f64], l: &mut isize, q: &mut [f64]) -> f64 {
+    let m2 = 2 * m;
+    let k = m2 - ider;
+    if k < 1 {
+        return 0.0;
+    }
+    search(n, x, t, l);
+    let l = *l;
+    let xx = |i: isize| x[(i - 1) as usize];
+    let qi = |i: isize| i as usize;
+    let tt = t;
+    let (mp1, npm, m2m1, k1, nk) = (m + 1, n + m, m2 - 1, k - 1, n - k);
+    let lk1 = l - k + 1;
+    let mut jl = l + 1;
+    let ju = l + m2;
+    let mut ii = n - m2;
+    let mut ml = -l;
+    for j in jl..=ju {
+        q[qi(j + ml)] = if j >= mp1 && j <= npm { c[(j - m - 1) as usize] } else { 0.0 };
+    }
+    if ider > 0 {
+        jl -= m2;
+        ml += m2;
+        for i in 1..=ider {
+            jl += 1;
+            ii += 1;
+            let j1 = jl.max(1);
+            let j2 = l.min(ii);
+            let mi = m2 - i;
+            let mut j = j2 + 1;
+            if j1 <= j2 {
+                for _ in j1..=j2 {
+                    j -= 1;
+                    let jm = ml + j;
+                    q[qi(jm)] = (q[qi(jm)] - q[qi(jm - 1)]) / (xx(j + mi) - xx(j));
+                }
+            }
+            if jl >= 1 {
+                continue;
+            }
+            let i1 = i + 1;
+            let mut j = ml + 1;
+            if i1 <= ml {
+                for _ in i1..=ml {
+                    j -= 1;
+                    q[qi(j)] = -q[qi(j - 1)];
+                }
+            }
+        }
+        for j in 1..=k {
+            q[qi(j)] = q[qi(j + ider)];
+        }
+    }
+    if k1 >= 1 {
+        for i in 1..=k1 {
+            let nki = nk + i;
+            let mut ir = k;
+            let mut jj = l;
+            let ki = k - i;
+            let nki1 = nki + 1;
+            if l >= nki1 {
+                for _ in nki1..=l {
+                    q[qi(ir)] = q[qi(ir - 1)] + (tt - xx(jj)) * q[qi(ir)];
+                    jj -= 1;
+                    ir -= 1;
+                }
+            }
+            let lk1i = lk1 + i;
+            let j1 = lk1i.max(1);
+            let j2 = l.min(nki);
+            if j1 <= j2 {
+                for _ in j1..=j2 {
+                    let xjki = xx(jj + ki);
+                    let z = q[qi(ir)];
+                    q[qi(ir)] = z + (xjki - tt) * (q[qi(ir - 1)] - z) / (xjki - xx(jj));
+                    ir -= 1;
+                    jj -= 1;
+                }
+            }
+            if lk1i <= 0 {
+                let mut jj = ki;
+                for _ in 1..=(1 - lk1i) {
+                    q[qi(ir)] += (xx(jj) - tt) * q[qi(ir - 1)];
+                    jj -= 1;
+                    ir -= 1;
+                }
+            }
+        }
+    }
+    let mut z = q[qi(k)];
+    if ider > 0 {
+        for j in k..=m2m1 {
+            z *= j as f64;
+        }
+    }
+    z
+}
+
+/// SEARCH: the interval `l` with x(l) ≤ t < x(l+1) (0 below the first knot, n at or above the last).
+fn search(n: isize, x: &[f64], t: f64, l: &mut isize) {
+    let xx = |i: isize| x[(i - 1) as usize];
+    if t < xx(1) {
+        *l = 0;
+        return;
+    }
+    if t >= xx(n) {
+        *l = n;
+        return;
+    }
+    *l = (*l).max(1);
+    if *l >= n {
+        *l = n - 1;
+    }
+    let (mut il, mut iu);
+    if t >= xx(*l) {
+        // L5
+        if t < xx(*l + 1) {
+            return;
+        }
+        *l += 1;
+        if t < xx(*l + 1) {
+            return;
+        }
+        il = *l + 1;
+        iu = n;
+    } else {
+        *l -= 1;
+        if t >= xx(*l) {
+            return;
+        }
+        il = 1;
+        iu = *l;
+    }
+    // L4 with the L3 branch folded in.
+    loop {
+        *l = (il + iu) / 2;
+        if iu - il <= 1 {
+            return;
+        }
+        if t < xx(*l) {
+            iu = *l;
+        } else {
+            il = *l;
+        }
+    }
+}

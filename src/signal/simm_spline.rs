@@ -1,0 +1,168 @@
+//! OpenSim's `SimmSpline`, the function .osim files call `NaturalCubicSpline`.
+//!
+//! OpenSim 4 reads `<NaturalCubicSpline>` as `SimmSpline` (`Object::renameType` in
+//! `RegisterTypes_osimCommon.cpp`): an interpolating cubic whose end conditions take the third
+//! derivative at each end from divided differences of the nearest four points (SIMM's, not a
+//! natural spline's zero curvature). Outside the data it extrapolates linearly with the end
+//! slope. This is a port of `SimmSpline::calcCoefficients`, `calcValue` and `calcDerivative`
+//! (opensim-core 4.6), operations in the same order.
+
+use super::error::{check_finite, SignalError};
+
+/// OpenSim's `TINY_NUMBER`: the smallest knot spacing the coefficients use.
+const TINY: f64 = 0.0000001;
+/// OpenSim's `ROUNDOFF_ERROR`: abscissae this close to an end knot evaluate as that knot.
+const ROUNDOFF: f64 = 0.0000000000002;
+
+/// An interpolating cubic with SIMM's end conditions (OpenSim's `SimmSpline`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimmSpline {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    b: Vec<f64>,
+    c: Vec<f64>,
+    d: Vec<f64>,
+}
+
+impl SimmSpline {
+    /// The spline through `(x, y)`: at least 2 points, `x` finite and strictly increasing.
+    pub fn new(x: &[f64], y: &[f64]) -> Result<Self, SignalError> {
+        let n = x.len();
+        if n < 2 {
+            return Err(SignalError::TooFewRows { what: "SimmSpline", rows: n, needed: 2 });
+        }
+        if y.len() != n {
+            return Err(SignalError::LengthMismatch { column: 0, len: y.len(), expected: n });
+        }
+        super::error::check_increasing("x", x)?;
+        check_finite("y", None, y)?;
+        let (mut b, mut c, mut d) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        if n == 2 {
+            let t = TINY.max(x[1] - x[0]);
+            b[0] = (y[1] - y[0]) / t;
+            b[1] = b[0];
+            return Ok(Self { x: x.to_vec(), y: y.to_vec(), b, c, d });
+        }
+        let (nm1, nm2) = (n - 1, n - 2);
+        d[0] = TINY.max(x[1] - x[0]);
+        c[1] = (y[1] - y[0]) / d[0];
+        for i in 1..nm1 {
+            d[i] = TINY.max(x[i + 1] - x[i]);
+            b[i] = 2.0 * (d[i - 1] + d[i]);
+            c[i + 1] = (y[i + 1] - y[i]) / d[i];
+            c[i] = c[i + 1] - c[i];
+        }
+        b[0] = -d[0];
+        b[nm1] = -d[nm2];
+        c[0] = 0.0;
+        c[nm1] = 0.0;
+        if n > 3 {
+            let d31 = TINY.max(x[3] - x[1]);
+            let d20 = TINY.max(x[2] - x[0]);
+            let d1 = TINY.max(x[nm1] - x[n - 3]);
+            let d2 = TINY.max(x[nm2] - x[n - 4]);
+            let d30 = TINY.max(x[3] - x[0]);
+            let d3 = TINY.max(x[nm1] - x[n - 4]);
+            c[0] = c[2] / d31 - c[1] / d20;
+            c[nm1] = c[nm2] / d1 - c[n - 3] / d2;
+            c[0] = c[0] * d[0] * d[0] / d30;
+            c[nm1] = -c[nm1] * d[nm2] * d[nm2] / d3;
+        }
+        for i in 1..n {
+            let t = d[i - 1] / b[i - 1];
+            b[i] -= t * d[i - 1];
+            c[i] -= t * c[i - 1];
+        }
+        c[nm1] /= b[nm1];
+        for j in 0..nm1 {
+            let i = nm2 - j;
+            c[i] = (c[i] - d[i] * c[i + 1]) / b[i];
+        }
+        b[nm1] = (y[nm1] - y[nm2]) / d[nm2] + d[nm2] * (c[nm2] + 2.0 * c[nm1]);
+        for i in 0..nm1 {
+            b[i] = (y[i + 1] - y[i]) / d[i] - d[i] * (c[i + 1] + 2.0 * c[i]);
+            d[i] = (c[i + 1] - c[i]) / d[i];
+            c[i] *= 3.0;
+        }
+        c[nm1] *= 3.0;
+        d[nm1] = d[nm2];
+        if b.iter().chain(&c).chain(&d).any(|v| !v.is_finite()) {
+            return Err(SignalError::NumericalFailure { what: "SimmSpline coefficients" });
+        }
+        Ok(Self { x: x.to_vec(), y: y.to_vec(), b, c, d })
+    }
+
+    /// The knots.
+    pub fn knots(&self) -> &[f64] {
+        &self.x
+    }
+
+    fn interval(&self, t: f64) -> usize {
+        let n = self.x.len();
+        if n < 3 {
+            return 0;
+        }
+        let (mut i, mut j) = (0, n);
+        loop {
+            let k = (i + j) / 2;
+            if t < self.x[k] {
+                j = k;
+            } else if t > self.x[k + 1] {
+                i = k;
+            } else {
+                return k;
+            }
+        }
+    }
+
+    /// The value at `t` (linear extrapolation outside the knots, as OpenSim).
+    pub fn value(&self, t: f64) -> Result<f64, SignalError> {
+        self.derivative(0, t)
+    }
+
+    /// The `order`-th derivative (0, 1 or 2) at `t`, as `SimmSpline::calcDerivative`.
+    pub fn derivative(&self, order: usize, t: f64) -> Result<f64, SignalError> {
+        if order > 2 {
+            return Err(SignalError::InvalidArgument {
+                argument: "order",
+                value: order as f64,
+                reason: "SimmSpline has derivatives of order 0, 1 and 2",
+            });
+        }
+        if !t.is_finite() {
+            return Err(SignalError::InvalidArgument { argument: "t", value: t, reason: "must be finite" });
+        }
+        let n = self.x.len();
+        let (x, y, b, c, d) = (&self.x, &self.y, &self.b, &self.c, &self.d);
+        let end = |k: usize| match order {
+            0 => y[k],
+            1 => b[k],
+            _ => 2.0 * c[k],
+        };
+        if t < x[0] {
+            return Ok(match order {
+                0 => y[0] + (t - x[0]) * b[0],
+                1 => b[0],
+                _ => 0.0,
+            });
+        } else if t > x[n - 1] {
+            return Ok(match order {
+                0 => y[n - 1] + (t - x[n - 1]) * b[n - 1],
+                1 => b[n - 1],
+                _ => 0.0,
+            });
+        }
+        if (t - x[0]).abs() <= ROUNDOFF {
+            return Ok(end(0));
+        } else if (t - x[n - 1]).abs() <= ROUNDOFF {
+            return Ok(end(n - 1));
+        }
+        let k = self.interval(t);
+        let dx = t - x[k];
+        Ok(match order {
+            0 => y[k] + dx * (b[k] + dx * (c[k] + dx * d[k])),
+            1 => b[k] + dx * (2.0 * c[k] + 3.0 * dx * d[k]),
+            _ => 2.0 * c[k] + 6.0 * dx * d[k],
+        })
+    }
+}
