@@ -20,6 +20,7 @@
 
 mod build;
 mod data;
+pub mod function;
 pub mod linear;
 mod reduce;
 mod urdf;
