@@ -36,6 +36,8 @@
 //! `st_knee [N·m]`), which [`parse_csv`] reads back; numbers are written so that they parse back
 //! to the same `f64`.
 
+pub mod osim;
+
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
