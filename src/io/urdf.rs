@@ -1,9 +1,9 @@
 //! URDF → [`Model`]: urdf-rs parses, we validate everything it lets through, then
-//! [`super::build`] orders the tree and merges fixed joints.
+//! [`crate::model::build`] orders the tree and merges fixed joints.
 
-use super::build::{self, DescKind, Description, JointDesc, LinkDesc};
-use super::{JointKind, Model};
 use crate::error::{Error, Result};
+use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
+use crate::model::{JointKind, Model};
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use std::collections::HashMap;
