@@ -20,6 +20,7 @@
 
 pub(crate) mod build;
 mod data;
+pub mod function;
 mod reduce;
 
 pub use data::Data;
