@@ -4,8 +4,10 @@
 //! |---|---|
 //! | [`urdf`](crate::model::Model::from_urdf) | URDF → the model description that `model::build` turns into a [`Model`](crate::model::Model) |
 //! | [`motion`] | motion tables: CSV, OpenSim `.mot`/`.sto` (read and write) |
+//! | [`osim`] | OpenSim model files (`.osim`) → [`osim::OsimModel`] |
 
 mod motion;
+pub mod osim;
 pub(crate) mod urdf;
 mod urdf_scan;
 

@@ -20,11 +20,10 @@
 
 pub(crate) mod build;
 mod data;
-pub mod linear;
+pub mod function;
 mod reduce;
 
 pub use data::Data;
-pub use linear::{LinearCoordinates, LinearData};
 
 use crate::error::{Error, Result};
 use crate::spatial::{Inertia, Motion, Transform};

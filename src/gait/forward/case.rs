@@ -8,7 +8,7 @@ use super::record::*;
 use super::reference::*;
 use crate::algorithms::{forward_kinematics, rnea};
 use crate::gait::coordinates::ThesisCoordinates;
-use crate::model::linear::LinearData;
+use crate::linear::LinearData;
 use crate::model::{Data, FrameId};
 
 pub(super) struct Case<'a> {

@@ -19,7 +19,7 @@
 //! 3.29: `Q = F · ∂r_crutch/∂z`). `Gᵀ τ` reproduces the thesis's generalized forces (eqs.
 //! 3.46–3.60: `Q_φ1 = M1y − M2y`, `Q_φ2 = M2y − M3y`, `Q_θ3 = M3z`, `Q_ψ3 = M3x`,
 //! `Q_φ4 = M4y − M5y`, `Q_φ5 = M5y`). `G` and the reduced solve are
-//! `gait::coordinates::ThesisCoordinates` / `model::linear::LinearCoordinates`
+//! `gait::coordinates::ThesisCoordinates` / `linear::LinearCoordinates`
 //! (`forward_dynamics_ext`, the crutch as an external force at the shoulder).
 //!
 //! # Torque modes ([`TorqueMode`])
