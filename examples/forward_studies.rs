@@ -10,11 +10,12 @@
 //! support) instead of the subject's events. `--thesis-code`: reproduce every quirk of the
 //! thesis's code (`CodeQuirks::thesis_code()`). Progress goes to stderr, the tables to stdout.
 
+use gait_dyn::gait::coordinates::COORDINATE_NAMES;
 use std::io::Write;
 
 use gait_dyn::gait::forward::{
     compare_baselines, run_all, CodeQuirks, ForwardError, ForwardRun, ForwardStudy, Perturbation,
-    StopReason, Timing, TorqueMode, COORDINATE_NAMES,
+    StopReason, Timing, TorqueMode,
 };
 use gait_dyn::gait::skeleton::SkeletonParameters;
 
@@ -152,7 +153,7 @@ fn main() {
     let timing = if args.iter().any(|a| a == "--thesis-timing") {
         Timing::Thesis
     } else {
-        Timing::SubjectEvents
+        Timing::DataEvents
     };
     let quirks = if args.iter().any(|a| a == "--thesis-code") {
         CodeQuirks::thesis_code()

@@ -11,10 +11,11 @@
 //! [`InverseReport`]: gait_dyn::gait::inverse::InverseReport
 
 use gait_dyn::gait::inverse::{
-    CrutchLoad, InverseOptions, InverseStudy, Timing, WorkRule, FIGURE_4_20_LOADS,
+    CrutchMagnitude, InverseOptions, InverseStudy, Timing, WorkRule, FIGURE_4_20_LOADS,
     THESIS_ANGLED_BETA, THESIS_CRUTCH_COEFFICIENT,
 };
 use gait_dyn::gait::statics::{self, StaticPlanarModel};
+use gait_dyn::model::STANDARD_GRAVITY;
 
 type R<T> = Result<T, Box<dyn std::error::Error>>;
 
@@ -122,22 +123,22 @@ fn abductor_with_crutch(s: &InverseStudy) -> R<()> {
     }
     println!();
     let sp = StaticPlanarModel::thesis();
-    let mut loads: Vec<(String, CrutchLoad, Option<f64>)> =
-        vec![("no crutch".into(), CrutchLoad::Newtons(0.0), Some(0.0))];
+    let mut loads: Vec<(String, CrutchMagnitude, Option<f64>)> =
+        vec![("no crutch".into(), CrutchMagnitude::Newtons(0.0), Some(0.0))];
     for f in FIGURE_4_20_LOADS {
         loads.push((
             format!("{:.1} % BW", 100.0 * f),
-            CrutchLoad::FractionOfWeight(f),
+            CrutchMagnitude::FractionOfWeight(f),
             Some(f),
         ));
     }
     loads.push((
         format!(
             "code 1.5·nBW ({:.2} % BW)",
-            100.0 * THESIS_CRUTCH_COEFFICIENT / 9.81
+            100.0 * THESIS_CRUTCH_COEFFICIENT / STANDARD_GRAVITY
         ),
-        CrutchLoad::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT),
-        Some(THESIS_CRUTCH_COEFFICIENT / 9.81),
+        CrutchMagnitude::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT),
+        Some(THESIS_CRUTCH_COEFFICIENT / STANDARD_GRAVITY),
     ));
     for (label, load, frac) in &loads {
         print!("  {:>26}", label);
@@ -171,12 +172,12 @@ fn work(s: &InverseStudy, reference: &Reference) -> R<()> {
         ("no crutch", normal.clone()),
         (
             "12.5 % BW vertical",
-            s.abductor_moment_with_crutch(CrutchLoad::FractionOfWeight(0.125), 0.0)?
+            s.abductor_moment_with_crutch(CrutchMagnitude::FractionOfWeight(0.125), 0.0)?
                 .torques,
         ),
         (
             "25 % BW vertical",
-            s.abductor_moment_with_crutch(CrutchLoad::FractionOfWeight(0.25), 0.0)?
+            s.abductor_moment_with_crutch(CrutchMagnitude::FractionOfWeight(0.25), 0.0)?
                 .torques,
         ),
         ("paralysed, CF(t) at 0", s.crutch_force_needed(0.0)?.torques),

@@ -2,6 +2,7 @@
 //! exit codes, stdout and stderr. Physics checked against closed forms (a pendulum), and
 //! forward dynamics against inverse dynamics (round trip) and locking against merging.
 
+use gait_dyn::model::STANDARD_GRAVITY;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -26,7 +27,7 @@ const PENDULUM: &str = r#"<robot name="pendulum">
 </robot>
 "#;
 const I_O: f64 = 0.51;
-const MGL: f64 = 2.0 * 9.81 * 0.5;
+const MGL: f64 = 2.0 * STANDARD_GRAVITY * 0.5;
 
 /// A double pendulum (hip, knee about y) and the single rigid pendulum it becomes with the
 /// knee locked at 0.4 rad (built by hand: the shank's mass placed where the lock puts it).

@@ -7,10 +7,11 @@ mod common;
 use common::{rel_err, Dual, Rng};
 use gait_dyn::algorithms::*;
 use gait_dyn::model::Model;
+use gait_dyn::model::STANDARD_GRAVITY;
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
 
-const G: f64 = 9.81;
+const G: f64 = STANDARD_GRAVITY;
 // Swing-leg double pendulum (thigh, shank) with the thesis's thigh/shank values.
 const M1: f64 = 10.34;
 const M2: f64 = 3.16;

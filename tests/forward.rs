@@ -8,6 +8,7 @@ use gait_dyn::gait::forward::{
     TorqueMode,
 };
 use gait_dyn::gait::skeleton::SkeletonParameters;
+use gait_dyn::model::STANDARD_GRAVITY;
 use nalgebra::{DVector, Vector3};
 
 fn no_stop(mut s: ForwardStudy) -> ForwardStudy {
@@ -22,12 +23,9 @@ fn no_stop(mut s: ForwardStudy) -> ForwardStudy {
 #[test]
 fn id_baseline_reproduces_normal_gait() {
     for (timing, reading) in [
-        (Timing::SubjectEvents, SwingLegReading::SagittalSwingLeg),
+        (Timing::DataEvents, SwingLegReading::SagittalSwingLeg),
         (Timing::Thesis, SwingLegReading::SagittalSwingLeg),
-        (
-            Timing::SubjectEvents,
-            SwingLegReading::PerpendicularToPelvis,
-        ),
+        (Timing::DataEvents, SwingLegReading::PerpendicularToPelvis),
     ] {
         let mut s = no_stop(ForwardStudy::new("id", Perturbation::none()))
             .with_mode(TorqueMode::InverseDynamicsBaseline);
@@ -175,15 +173,21 @@ fn crutch_force_is_jt_f_at_shoulder() {
     let model = map.model();
     let mut data = model.data();
     let z = [0.1, -0.2, 0.15, -0.08, -0.3, 0.4];
-    let q0 = map.q0(0.2);
-    let q = map.q(&z, &q0);
+    let coords = map.coordinates(0.2).expect("coordinates");
+    let mut ld = coords.data();
+    let q = DVector::from_column_slice(coords.linear().configuration(&mut ld, &z).expect("q"));
     let f = Vector3::new(0.0, -0.2f64.sin(), 0.2f64.cos()) * 105.9;
     let qf = map
         .crutch_generalized_force(&mut data, &q, &f)
         .expect("force");
     let shoulder = |z: &[f64], data: &mut gait_dyn::model::Data| {
-        let q = map.q(z, &q0);
-        forward_kinematics(model, data, q.as_slice()).expect("fk");
+        let mut ld = coords.data();
+        let q = coords
+            .linear()
+            .configuration(&mut ld, z)
+            .expect("q")
+            .to_vec();
+        forward_kinematics(model, data, &q).expect("fk");
         data.frame_position(map.shoulder())
     };
     let h = 1e-6;
@@ -201,7 +205,11 @@ fn crutch_force_is_jt_f_at_shoulder() {
         );
     }
     // Engine path: rnea(q, v, a) − rnea_ext(q, v, a, F) = Jᵀ F.
-    let v = map.qd(&[0.3, -0.1, 0.2, 0.1, -0.5, 0.7]);
+    let v = coords
+        .linear()
+        .velocity(&mut ld, &[0.3, -0.1, 0.2, 0.1, -0.5, 0.7])
+        .expect("v")
+        .to_vec();
     let a = DVector::from_element(model.nv(), 0.1);
     let tau = rnea(model, &mut data, q.as_slice(), v.as_slice(), a.as_slice())
         .expect("rnea")
@@ -284,7 +292,7 @@ fn quirk_switches() {
     let (ra, rb) = (a.run().expect("run"), b.run().expect("run"));
     let fa = ra.crutch_force_n.expect("crutch")[2];
     let fb = rb.crutch_force_n.expect("crutch")[2];
-    assert!((fa - 0.15 * 71.953 * 9.81).abs() < 1e-9, "{fa}");
+    assert!((fa - 0.15 * 71.953 * STANDARD_GRAVITY).abs() < 1e-9, "{fa}");
     assert!((fb - 1.5 * 71.953).abs() < 1e-9, "{fb}");
     let k = ra
         .joint_names

@@ -5,10 +5,11 @@
 use gait_dyn::algorithms::{aba_ext, forward_kinematics, rnea, rnea_ext, ExternalForce};
 use gait_dyn::gait::data::NormalGait;
 use gait_dyn::gait::inverse::{
-    CrutchLoad, InverseError, InverseOptions, InverseStudy, Timing, THESIS_ANGLED_BETA,
+    CrutchMagnitude, InverseError, InverseOptions, InverseStudy, Timing, THESIS_ANGLED_BETA,
 };
 use gait_dyn::gait::statics::{self, StaticPlanarModel};
 use gait_dyn::model::Model;
+use gait_dyn::model::STANDARD_GRAVITY;
 use nalgebra::{DVector, Vector3};
 
 type R = Result<(), Box<dyn std::error::Error>>;
@@ -208,7 +209,7 @@ fn static_limit_matches_the_lever_arms_and_the_static_model() -> R {
     // Standing on the stance leg, all segments vertical: the stance abductor holds the pelvis
     // (5 kg) and torso (39.953 kg) at a3 = L3/2 and the swing leg (13.5 kg) at L3 (Appendix C).
     let (l3, l6) = (0.171, 0.5319);
-    let expected = 9.81 * ((5.0 + 39.953) * l3 / 2.0 + (10.34 + 3.16) * l3);
+    let expected = STANDARD_GRAVITY * ((5.0 + 39.953) * l3 / 2.0 + (10.34 + 3.16) * l3);
     assert!((tau - expected).abs() < 1e-9, "{tau} vs {expected}");
     // The static planar model (eq. 4.1): 0.706 N·m/kg; ours 0.84 N·m/kg. Same order.
     let sp = StaticPlanarModel::thesis().abductor_moment_per_kg(statics::CrutchLoad::none())?;
@@ -257,9 +258,10 @@ fn outputs_are_finite_and_trends_are_physical() -> R {
         // A wider crutch has a longer arm (L3 cos β + L6 sin β > L3): less force needed.
         assert!(angled.mean_percent_bw < vertical.mean_percent_bw);
         // A heavier crutch load leaves less for the abductor, by exactly the crutch's moment.
-        let a0 = study.abductor_moment_with_crutch(CrutchLoad::Newtons(0.0), 0.0)?;
-        let a1 = study.abductor_moment_with_crutch(CrutchLoad::FractionOfWeight(0.125), 0.0)?;
-        let a2 = study.abductor_moment_with_crutch(CrutchLoad::FractionOfWeight(0.25), 0.0)?;
+        let a0 = study.abductor_moment_with_crutch(CrutchMagnitude::Newtons(0.0), 0.0)?;
+        let a1 =
+            study.abductor_moment_with_crutch(CrutchMagnitude::FractionOfWeight(0.125), 0.0)?;
+        let a2 = study.abductor_moment_with_crutch(CrutchMagnitude::FractionOfWeight(0.25), 0.0)?;
         assert!(a2.mean_nm_per_kg < a1.mean_nm_per_kg && a1.mean_nm_per_kg < a0.mean_nm_per_kg);
         // Affine in the load: equal steps.
         let (d1, d2) = (
@@ -297,7 +299,7 @@ fn bad_options_are_errors() -> R {
     assert!(study.crutch_force_needed(f64::NAN).is_err());
     assert!(study.crutch_force_needed(2.0).is_err());
     assert!(study
-        .abductor_moment_with_crutch(CrutchLoad::Newtons(-1.0), 0.0)
+        .abductor_moment_with_crutch(CrutchMagnitude::Newtons(-1.0), 0.0)
         .is_err());
     assert!(InverseStudy::with_options(InverseOptions {
         samples: 1,

@@ -13,6 +13,7 @@
 use gait_dyn::algorithms::center_of_mass;
 use gait_dyn::gait::coordinates::{SwingLegReading, ThesisCoordinates, NZ};
 use gait_dyn::model::Model;
+use gait_dyn::model::STANDARD_GRAVITY;
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use std::ops::{Add, Mul, Neg, Sub};
@@ -31,7 +32,7 @@ const A3: f64 = 0.171 / 2.0;
 const A4: f64 = 0.4095 * 0.4222;
 const A5: f64 = 0.4459 * 0.4344;
 const A6: f64 = 0.5534 * 0.5319;
-const G: f64 = 9.81;
+const G: f64 = STANDARD_GRAVITY;
 /// Inertia1…Inertia6, principal moments about each COM in body axes (Inertia3 = 0).
 const INERTIA: [[f64; 3]; 6] = [
     [0.0369, 0.0387, 0.0063],

@@ -6,6 +6,7 @@
 //! vectors eqs. 3.1–3.10 and 3.28 and the Appendix C code without using the engine.
 //! Part 2 loads both files with the engine (`Model::from_urdf_str`) and compares the models.
 
+use gait_dyn::model::STANDARD_GRAVITY;
 use std::collections::HashMap;
 
 use gait_dyn::gait::skeleton::{Segment, SkeletonParameters};
@@ -643,7 +644,7 @@ fn de_leva_subject_urdf_loads_with_the_right_mass_and_com_heights() {
         ),
         (p.torso.mass, l1 + l2 + p.torso.com_offset()),
     ];
-    let expect: f64 = heights.iter().map(|(m, z)| 9.81 * m * z).sum();
+    let expect: f64 = heights.iter().map(|(m, z)| STANDARD_GRAVITY * m * z).sum();
     let mut d = model.data();
     let pe = potential_energy(&model, &mut d, &[0.0; 12]).unwrap();
     assert!((pe - expect).abs() < 1e-9 * expect, "PE {pe} vs {expect}");

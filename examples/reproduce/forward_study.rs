@@ -80,13 +80,13 @@ pub fn study_name(mode: TorqueMode, timing: Timing) -> &'static str {
         (TorqueMode::NormalGaitMoments, Timing::Thesis) => {
             "Forward dynamics, 6 DOF, measured moments (thesis, §4.1), thesis timing"
         }
-        (TorqueMode::NormalGaitMoments, Timing::SubjectEvents) => {
+        (TorqueMode::NormalGaitMoments, Timing::DataEvents) => {
             "Forward dynamics, 6 DOF, measured moments (thesis, §4.1), subject's timing"
         }
         (TorqueMode::InverseDynamicsBaseline, Timing::Thesis) => {
             "Forward dynamics, 6 DOF, ID-baseline torques (not in the thesis), thesis timing"
         }
-        (TorqueMode::InverseDynamicsBaseline, Timing::SubjectEvents) => {
+        (TorqueMode::InverseDynamicsBaseline, Timing::DataEvents) => {
             "Forward dynamics, 6 DOF, ID-baseline torques (not in the thesis), subject's timing"
         }
     }
@@ -379,19 +379,15 @@ pub fn run_id_baseline(ctx: &Ctx) -> Result<Part, String> {
     run_mode(ctx, TorqueMode::InverseDynamicsBaseline, Timing::Thesis)
 }
 
-/// The thesis's study with the subject's own gait events (`Timing::SubjectEvents`, the
+/// The thesis's study with the subject's own gait events (`Timing::DataEvents`, the
 /// library's default).
 pub fn run_thesis_subject_timing(ctx: &Ctx) -> Result<Part, String> {
-    run_mode(ctx, TorqueMode::NormalGaitMoments, Timing::SubjectEvents)
+    run_mode(ctx, TorqueMode::NormalGaitMoments, Timing::DataEvents)
 }
 
 /// The ID-baseline cases with the subject's own gait events.
 pub fn run_id_baseline_subject_timing(ctx: &Ctx) -> Result<Part, String> {
-    run_mode(
-        ctx,
-        TorqueMode::InverseDynamicsBaseline,
-        Timing::SubjectEvents,
-    )
+    run_mode(ctx, TorqueMode::InverseDynamicsBaseline, Timing::DataEvents)
 }
 
 fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String> {
@@ -399,10 +395,10 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
     let (pre, suf) = match (mode, timing) {
         (TorqueMode::NormalGaitMoments, Timing::Thesis) => ("fd", ""),
         (TorqueMode::InverseDynamicsBaseline, Timing::Thesis) => ("fdid", "_id_baseline"),
-        (TorqueMode::NormalGaitMoments, Timing::SubjectEvents) => {
+        (TorqueMode::NormalGaitMoments, Timing::DataEvents) => {
             ("fd_subject_timing", "_subject_timing")
         }
-        (TorqueMode::InverseDynamicsBaseline, Timing::SubjectEvents) => {
+        (TorqueMode::InverseDynamicsBaseline, Timing::DataEvents) => {
             ("fdid_subject_timing", "_id_baseline_subject_timing")
         }
     };
@@ -1216,14 +1212,14 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
 
     let timing_text = match timing {
         Timing::Thesis => "the thesis's timing (1 s cycle, stance curves at t + 0.1, swing at t + 0.6, single support 0.4 s)".to_string(),
-        Timing::SubjectEvents => format!("the subject's own events (Timing::SubjectEvents: cycle 1.2317 s, single support from opposite toe-off to opposite heel strike, {ss:.3} s)"),
+        Timing::DataEvents => format!("the subject's own events (Timing::DataEvents: cycle 1.2317 s, single support from opposite toe-off to opposite heel strike, {ss:.3} s)"),
     };
     let figs = if suf.is_empty() {
         "figures without suffix".to_string()
     } else {
         format!("figures *{suf}")
     };
-    if timing == Timing::SubjectEvents {
+    if timing == Timing::DataEvents {
         for (f, t) in part.figures.iter_mut() {
             f.title.push_str(" [subject's timing]");
             t.push_str(" (subject's timing)");

@@ -6,9 +6,9 @@ use crate::plot::{
 };
 use crate::{Ctx, Part};
 use gait_dyn::gait::inverse::{
-    CrutchLoad, InverseOptions, InverseStudy, Timing, TorqueSeries, THESIS_CRUTCH_COEFFICIENT,
+    CrutchMagnitude, InverseOptions, InverseStudy, Timing, TorqueSeries, THESIS_CRUTCH_COEFFICIENT,
 };
-use gait_dyn::gait::statics::{slip_limit, CrutchLoad as StaticLoad, StaticPlanarModel};
+use gait_dyn::gait::statics::{slip_limit, CrutchLoad, StaticPlanarModel};
 use rayon::prelude::*;
 
 fn ie(e: gait_dyn::gait::inverse::InverseError) -> String {
@@ -58,7 +58,7 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
     let loads = [l125, l250];
     let fixed: Vec<_> = loads
         .par_iter()
-        .map(|&f| st.abductor_moment_with_crutch(CrutchLoad::FractionOfWeight(f), 0.0))
+        .map(|&f| st.abductor_moment_with_crutch(CrutchMagnitude::FractionOfWeight(f), 0.0))
         .collect::<Result<_, _>>()
         .map_err(ie)?;
     let cf_betas = [0.0, beta_code, deg12];
@@ -72,9 +72,9 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
     let beta_max = slip_limit(mu).map_err(|e| e.to_string())?;
     let dot_angles: Vec<f64> = (0..=8).map(|i| beta_max * i as f64 / 8.0).collect();
     let dot_loads = [
-        CrutchLoad::FractionOfWeight(l125),
-        CrutchLoad::FractionOfWeight(l250),
-        CrutchLoad::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT),
+        CrutchMagnitude::FractionOfWeight(l125),
+        CrutchMagnitude::FractionOfWeight(l250),
+        CrutchMagnitude::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT),
     ];
     let grid: Vec<(usize, f64)> = (0..dot_loads.len())
         .flat_map(|k| dot_angles.iter().map(move |&b| (k, b)))
@@ -150,13 +150,13 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
             vec![("crutch_angle".into(), "rad", dot_angles.clone())];
         for (k, l) in dot_loads.iter().enumerate() {
             let name = match l {
-                CrutchLoad::FractionOfWeight(f) => {
+                CrutchMagnitude::FractionOfWeight(f) => {
                     format!("mean_stance_abductor_cf_{:.1}pct_bw", 100.0 * f)
                 }
-                CrutchLoad::CoefficientTimesMass(c) => {
+                CrutchMagnitude::CoefficientTimesMass(c) => {
                     format!("mean_stance_abductor_cf_{c}_times_mass_N")
                 }
-                CrutchLoad::Newtons(n) => format!("mean_stance_abductor_cf_{n}N"),
+                CrutchMagnitude::Newtons(n) => format!("mean_stance_abductor_cf_{n}N"),
             };
             dcols.push((
                 name,
@@ -244,7 +244,7 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
             r,
             "code_crutch_force",
             Some(
-                CrutchLoad::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT)
+                CrutchMagnitude::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT)
                     .newtons(mass, st.gravity()),
             ),
             study_name,
@@ -254,7 +254,7 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
             r,
             "code_crutch_force_pct_bw",
             Some(
-                CrutchLoad::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT)
+                CrutchMagnitude::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT)
                     .newtons(mass, st.gravity())
                     / st.body_weight(),
             ),
@@ -383,7 +383,7 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
     for (k, f) in [0.0, l125, l250].iter().enumerate() {
         let y: Vec<f64> = line
             .iter()
-            .map(|&b| sm.abductor_moment_per_kg(StaticLoad::angled(*f, b)))
+            .map(|&b| sm.abductor_moment_per_kg(CrutchLoad::angled(*f, b)))
             .collect::<Result<_, _>>()
             .map_err(|e| e.to_string())?;
         p20 = p20.with(Series::new(
@@ -402,12 +402,12 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
     ));
     for (k, l) in dot_loads.iter().enumerate() {
         let name = match l {
-            CrutchLoad::FractionOfWeight(f) => format!("10-DOF ID, {:.1} % BW", 100.0 * f),
-            CrutchLoad::CoefficientTimesMass(c) => format!(
+            CrutchMagnitude::FractionOfWeight(f) => format!("10-DOF ID, {:.1} % BW", 100.0 * f),
+            CrutchMagnitude::CoefficientTimesMass(c) => format!(
                 "10-DOF ID, code's {c}·m N ({:.2} % BW)",
                 100.0 * c / st.gravity()
             ),
-            CrutchLoad::Newtons(n) => format!("10-DOF ID, {n} N"),
+            CrutchMagnitude::Newtons(n) => format!("10-DOF ID, {n} N"),
         };
         let pts: Vec<(f64, f64)> = dot_angles
             .iter()

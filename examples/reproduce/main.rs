@@ -167,7 +167,7 @@ fn run() -> Result<(), String> {
         all.summary.compare_timings(
             label,
             forward_study::study_name(mode, Timing::Thesis),
-            forward_study::study_name(mode, Timing::SubjectEvents),
+            forward_study::study_name(mode, Timing::DataEvents),
         );
     }
     fill_uncomputed(&ctx.reference, &mut all.summary)?;

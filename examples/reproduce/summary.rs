@@ -561,7 +561,7 @@ impl Summary {
             "Issue 4: the thesis normalises the cycle to 1 s (stance curves at t + 0.1 s, swing at \
              t + 0.6 s, single support 0.4 s); the subject's own events are a 1.2317 s cycle with \
              single support from opposite toe-off (0.176) to opposite heel strike (0.509), 0.410 s \
-             (`Timing::SubjectEvents`, the library's default). Every forward case runs in both \
+             (`Timing::DataEvents`, the library's default). Every forward case runs in both \
              timings; the thesis code's own arithmetic (`CodeQuirks::thesis_code`) is run with the \
              thesis timing only, its 0.3 s work sum being tied to the 1 s cycle.\n"
         );

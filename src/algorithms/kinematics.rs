@@ -2,7 +2,7 @@
 //! (RBDA §4.1: `i_X_λ(i) = X_J(q_i) · X_T(i)`, composed from the base outwards).
 
 use crate::error::Result;
-use crate::model::{AxisKind, Data, JointKind, Model, Segment};
+use crate::model::{AxisKind, Data, DynBody, JointKind, Model};
 use crate::spatial::{Force, Inertia, Motion, Transform};
 use nalgebra::{Matrix3, Matrix6, Vector3};
 
@@ -96,7 +96,7 @@ pub(crate) fn seg_rot<'a>(model: &Model, data: &'a Data, k: usize) -> Rot<'a> {
 
 /// The rotation of a segment's transform `x`, given the coordinates' `(sin, cos)`.
 #[inline(always)]
-pub(crate) fn rot_of<'a>(seg: &Segment, sincos: &[(f64, f64)], x: &'a Transform) -> Rot<'a> {
+pub(crate) fn rot_of<'a>(seg: &DynBody, sincos: &[(f64, f64)], x: &'a Transform) -> Rot<'a> {
     let (s, c) = sincos[seg.coords[0]];
     Rot {
         kind: seg.elem,
@@ -284,7 +284,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
-/// Segment transforms `s_X_λ(s)` and motion-subspace columns for configuration `q`, for the
+/// Dynamics-body transforms `s_X_λ(s)` and motion-subspace columns for configuration `q`, for the
 /// dynamics passes (no checks). A collapsed segment's transform is
 /// `X_J(q_k) X_T(k) ⋯ X_J(q_1) X_T(1)` with only `X_T(1)` translating, so it is a rotation
 /// product after one translation; its subspace columns are the joint axes carried into the last
@@ -336,7 +336,7 @@ pub(crate) fn update_segment_transforms(model: &Model, data: &mut Data, q: &[f64
 /// segment's `vi`; a massless link inside a collapsed joint has the uncollapsed recursion
 /// `v_{j+1} = X_{j+1} v_j + S_{j+1} q̇_{j+1}` run backwards (`X_{j+1}` a pure rotation here).
 #[inline]
-pub(crate) fn fill_body_velocities(seg: &Segment, data: &mut Data, vi: &Motion, qd: &[f64]) {
+pub(crate) fn fill_body_velocities(seg: &DynBody, data: &mut Data, vi: &Motion, qd: &[f64]) {
     data.v[seg.body] = *vi;
     let n = seg.n;
     if n == 1 {

@@ -75,6 +75,7 @@ use std::fmt;
 use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
 
 use crate::gait::clinical::{
     clinical_axes_world, clinical_to_joints, joint_axes_world, ClinicalAngles, ClinicalError,
@@ -88,6 +89,32 @@ pub const STANCE_SHIFT: f64 = 0.1;
 pub const SWING_SHIFT: f64 = 0.6;
 /// The thesis's number of harmonics (`CurveParams` has `sin`/`cos` of `2πkt`, `k = 1..5`).
 pub const THESIS_HARMONICS: usize = 5;
+
+/// The time base of single support: which events and which cycle the normal-gait curves are
+/// read on (the forward and the inverse studies share it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Timing {
+    /// The data's own events: the subject's 1.2317 s cycle; single support from opposite toe-off
+    /// (0.176) to opposite heel strike (0.509), ≈ 0.41 s; each leg's curves from its own data
+    /// (the swing leg is the left leg at the same instant).
+    #[default]
+    #[serde(alias = "SubjectEvents")]
+    DataEvents,
+    /// The thesis's timing (Appendix C): a 1 s normalised cycle, stance curves at `t + 0.1`,
+    /// swing curves at `t + 0.6`, single support `0 ≤ t ≤ 0.4`; the swing leg is the stance
+    /// (right) leg's curve half a cycle later, as the thesis had one leg's curves.
+    Thesis,
+}
+
+impl Timing {
+    /// Short name for tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            Timing::DataEvents => "data events",
+            Timing::Thesis => "thesis timing",
+        }
+    }
+}
 
 /// Errors of loading and converting the normal-gait data.
 #[derive(Debug, thiserror::Error)]
@@ -938,6 +965,7 @@ mod tests {
     //! (segment lengths of gait-model.md), plus loader errors.
     use super::*;
     use crate::gait::clinical::{joints_to_clinical, segments_from_joints, Jet};
+    use crate::model::STANDARD_GRAVITY;
 
     const L1: f64 = 0.4344;
     const L2: f64 = 0.4222;
@@ -1144,8 +1172,9 @@ mod tests {
         // torso at the pelvis COM side, swing leg under the swing hip; gait-model.md masses).
         let pts = points(&q);
         let axis = joint_axes_world(&q).st_hip_add;
-        let g_moment =
-            |r: Vector3<f64>, m: f64| (r - pts.hip_st).cross(&Vector3::new(0.0, 0.0, -9.81 * m));
+        let g_moment = |r: Vector3<f64>, m: f64| {
+            (r - pts.hip_st).cross(&Vector3::new(0.0, 0.0, -STANDARD_GRAVITY * m))
+        };
         let pel = (pts.hip_st + pts.hip_sw) / 2.0;
         let total = g_moment(pel, 5.0 + 39.953) + g_moment((pts.hip_sw + pts.knee_sw) / 2.0, 13.5);
         assert!(axis.dot(&total) < 0.0, "gravity must drop the swing side");

@@ -52,7 +52,7 @@
 //!
 //! # Quirks of the thesis kept as options
 //!
-//! * [`CrutchLoad::CoefficientTimesMass`]: the code's crutch force `1.5 nBW`, a coefficient
+//! * [`CrutchMagnitude::CoefficientTimesMass`]: the code's crutch force `1.5 nBW`, a coefficient
 //!   times the body mass with no g (107.93 N = 15.29 % BW; quirk Q2).
 //! * [`WorkRule::ThesisRectangles`]: the code's work sum `Σₙ₌₀ᴺ |P(tₙ)|·T/N` (both end points).
 //!
@@ -64,6 +64,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::algorithms::{frame_point_jacobian, rnea_ext, ExternalForce};
 use crate::gait::clinical::{clinical_to_joints_jet, ClinicalAngles, ClinicalError, Jet};
+pub use crate::gait::data::Timing;
 use crate::gait::data::{
     DataError, GaitEvents, NormalGait, OpenSimAngles, OpenSimMoments, OpenSimToSkeleton,
 };
@@ -136,27 +137,6 @@ pub enum InverseError {
     },
 }
 
-/// Which gait timing drives the model (module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub enum Timing {
-    /// The data's own events and cycle duration; swing leg = the left leg at the same instant.
-    #[default]
-    DataEvents,
-    /// The thesis's 1 s normalised cycle, +0.1 s stance shift, +0.6 s swing shift (right-leg
-    /// curves), 0.4 s single support.
-    Thesis,
-}
-
-impl Timing {
-    /// Short name for tables.
-    pub fn label(self) -> &'static str {
-        match self {
-            Timing::DataEvents => "data events",
-            Timing::Thesis => "thesis timing",
-        }
-    }
-}
-
 /// How the work integral is evaluated on the samples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum WorkRule {
@@ -167,9 +147,9 @@ pub enum WorkRule {
     ThesisRectangles,
 }
 
-/// A prescribed crutch load.
+/// How a prescribed crutch force's magnitude is given (its direction is the study's β).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum CrutchLoad {
+pub enum CrutchMagnitude {
     /// A fraction of body weight `m·g` (the text's "% BW").
     FractionOfWeight(f64),
     /// The code's `c · BW` with BW a mass: `c × m` newtons, no g (quirk Q2; `1.5` is C-4's).
@@ -178,13 +158,13 @@ pub enum CrutchLoad {
     Newtons(f64),
 }
 
-impl CrutchLoad {
+impl CrutchMagnitude {
     /// The force magnitude, N, for body mass `mass` (kg) and gravity `g` (m/s²).
     pub fn newtons(self, mass: f64, g: f64) -> f64 {
         match self {
-            CrutchLoad::FractionOfWeight(f) => f * mass * g,
-            CrutchLoad::CoefficientTimesMass(c) => c * mass,
-            CrutchLoad::Newtons(n) => n,
+            CrutchMagnitude::FractionOfWeight(f) => f * mass * g,
+            CrutchMagnitude::CoefficientTimesMass(c) => c * mass,
+            CrutchMagnitude::Newtons(n) => n,
         }
     }
 }
@@ -349,7 +329,7 @@ pub struct CrutchForceSeries {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AbductorSeries {
     /// The load as given.
-    pub load: CrutchLoad,
+    pub load: CrutchMagnitude,
     /// Crutch angle β, rad.
     pub beta: f64,
     /// Crutch force magnitude, N.
@@ -873,7 +853,7 @@ impl InverseStudy {
     /// The stance abductor moment with a constant crutch load at angle β (fig. 4.20 dots, C-4).
     pub fn abductor_moment_with_crutch(
         &self,
-        load: CrutchLoad,
+        load: CrutchMagnitude,
         beta: f64,
     ) -> Result<AbductorSeries, InverseError> {
         Self::check_beta(beta)?;
@@ -912,9 +892,9 @@ impl InverseStudy {
             .collect::<Result<Vec<_>, _>>()?;
         let mut abductor = Vec::new();
         let loads = [
-            CrutchLoad::FractionOfWeight(FIGURE_4_20_LOADS[0]),
-            CrutchLoad::FractionOfWeight(FIGURE_4_20_LOADS[1]),
-            CrutchLoad::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT),
+            CrutchMagnitude::FractionOfWeight(FIGURE_4_20_LOADS[0]),
+            CrutchMagnitude::FractionOfWeight(FIGURE_4_20_LOADS[1]),
+            CrutchMagnitude::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT),
         ];
         for load in loads {
             for beta in REPORT_BETAS {
@@ -924,7 +904,7 @@ impl InverseStudy {
         let mut work = vec![self.work_per_step(&normal)];
         let mut work_cases = vec!["no crutch".to_string()];
         for f in FIGURE_4_20_LOADS {
-            let a = self.abductor_moment_with_crutch(CrutchLoad::FractionOfWeight(f), 0.0)?;
+            let a = self.abductor_moment_with_crutch(CrutchMagnitude::FractionOfWeight(f), 0.0)?;
             work.push(self.work_per_step(&a.torques));
             work_cases.push(format!("{:.1} % BW vertical", 100.0 * f));
         }
@@ -1013,6 +993,7 @@ pub fn work_per_step(torques: &TorqueSeries, rule: WorkRule) -> WorkPerStep {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::STANDARD_GRAVITY;
 
     #[test]
     fn integrate_rules() {
@@ -1026,10 +1007,11 @@ mod tests {
     #[test]
     fn crutch_load_conventions() {
         let m = 71.953;
-        let q2 = CrutchLoad::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT).newtons(m, 9.81);
+        let q2 = CrutchMagnitude::CoefficientTimesMass(THESIS_CRUTCH_COEFFICIENT)
+            .newtons(m, STANDARD_GRAVITY);
         assert!((q2 - 107.9295).abs() < 1e-9);
-        let w = CrutchLoad::FractionOfWeight(0.125).newtons(m, 9.81);
-        assert!((w - 0.125 * m * 9.81).abs() < 1e-12);
+        let w = CrutchMagnitude::FractionOfWeight(0.125).newtons(m, STANDARD_GRAVITY);
+        assert!((w - 0.125 * m * STANDARD_GRAVITY).abs() < 1e-12);
     }
 
     #[test]

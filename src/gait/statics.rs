@@ -77,10 +77,10 @@
 //! * The x-axis range of fig. 4.20 is not stated in the text; [`StaticPlanarModel::figure_4_20`]
 //!   takes the angles from the caller.
 
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// Standard gravity used by the thesis's code (Appendix C: `g -> 9.81`), m/s².
-pub const THESIS_GRAVITY: f64 = 9.81;
+use crate::model::STANDARD_GRAVITY;
 
 /// The crutch loads drawn in fig. 4.20, as fractions of body weight: no crutch, 12.5 % and
 /// 25 % BW.
@@ -200,7 +200,7 @@ fn crutch_angle(beta: f64) -> Result<f64, StaticsError> {
 /// The load on a contralateral crutch or cane: a fraction of body weight, directed at an
 /// angle β from the vertical in the frontal plane (β > 0: wide stance, tip lateral to the
 /// shoulder).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrutchLoad {
     /// Crutch force magnitude CF as a fraction of body weight BW = m·g (0.1 = 10 % BW).
     pub load_fraction: f64,
@@ -277,7 +277,7 @@ impl StaticPlanarModel {
     pub fn thesis() -> Self {
         Self {
             body_mass: 77.0,
-            gravity: THESIS_GRAVITY,
+            gravity: STANDARD_GRAVITY,
             supported_weight_fraction: 5.0 / 6.0,
             d1: 0.0439,
             d2: 0.0864,

@@ -1,7 +1,7 @@
 //! From a validated link/joint description to a [`Model`]: tree ordering, fixed-joint merging,
 //! frames. Locking joints and editing inertias rebuild through here, so merging is done once.
 
-use super::{AxisKind, Frame, Joint, JointKind, Model, Segment, STANDARD_GRAVITY};
+use super::{AxisKind, DynBody, Frame, Joint, JointKind, Model, STANDARD_GRAVITY};
 use crate::error::{Error, Result};
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
@@ -116,14 +116,14 @@ fn is_zero_inertia(i: &Inertia) -> bool {
 /// `i` as its only moving child and `i`'s joint origin coincides with it (zero translation),
 /// and the segment has fewer than three coordinates. The segment then moves exactly as the
 /// chain (same coordinates), and its frame is its last body's.
-pub(crate) fn segments(m: &Model, collapse: bool) -> (Vec<Segment>, Vec<usize>) {
+pub(crate) fn segments(m: &Model, collapse: bool) -> (Vec<DynBody>, Vec<usize>) {
     let nb = m.joints.len();
     let mut moving_children = vec![0usize; nb];
     for p in m.parent.iter().flatten() {
         moving_children[*p] += 1;
     }
     let mut seg_of = vec![0usize; nb];
-    let mut segs: Vec<Segment> = Vec::with_capacity(nb);
+    let mut segs: Vec<DynBody> = Vec::with_capacity(nb);
     for i in 0..nb {
         let joint = &m.joints[i];
         let xt = &m.x_tree[i];
@@ -158,7 +158,7 @@ pub(crate) fn segments(m: &Model, collapse: bool) -> (Vec<Segment>, Vec<usize>) 
             }
         }
         seg_of[i] = segs.len();
-        segs.push(Segment {
+        segs.push(DynBody {
             parent: m.parent[i].map(|p| seg_of[p]),
             n: 1,
             coords: [i, 0, 0],
@@ -181,7 +181,7 @@ pub(crate) fn segments(m: &Model, collapse: bool) -> (Vec<Segment>, Vec<usize>) 
 }
 
 /// The coordinate before each coordinate on its way to the base (`usize::MAX` for none).
-pub(crate) fn coord_parents(segs: &[Segment], nv: usize) -> Vec<usize> {
+pub(crate) fn coord_parents(segs: &[DynBody], nv: usize) -> Vec<usize> {
     let mut out = vec![usize::MAX; nv];
     for seg in segs {
         out[seg.coords[0]] = seg

@@ -21,16 +21,16 @@ pub struct Data {
     pub(crate) v: Vec<Motion>,
     /// `(sin q, cos q)` of each coordinate, from the last segment-transform update.
     pub(crate) sincos: Vec<(f64, f64)>,
-    /// Segment link transforms `s_X_λ(s)` of the dynamics passes.
+    /// Dynamics-body link transforms `s_X_λ(s)` of the dynamics passes.
     pub(crate) seg_x: Vec<Transform>,
     /// Motion-subspace columns of each segment in its own coordinates: the joint axes
     /// (angular for revolute, linear for prismatic), first to last coordinate.
     pub(crate) seg_s: Vec<[Vector3<f64>; 3]>,
-    /// Segment spatial velocities.
+    /// Dynamics-body spatial velocities.
     pub(crate) seg_v: Vec<Motion>,
-    /// Segment spatial accelerations.
+    /// Dynamics-body spatial accelerations.
     pub(crate) seg_a: Vec<Motion>,
-    /// Segment forces (RNEA) / bias forces (ABA).
+    /// Dynamics-body forces (RNEA) / bias forces (ABA).
     pub(crate) seg_f: Vec<Force>,
     /// External forces per segment, segment coordinates.
     pub(crate) seg_fext: Vec<Force>,

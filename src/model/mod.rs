@@ -108,7 +108,7 @@ impl Joint {
 /// A body of the dynamics passes: one URDF joint, or a collapsed chain of up to three revolute
 /// joints through massless links with coincident origins (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Segment {
+pub(crate) struct DynBody {
     /// Parent segment (`None` = the fixed base); always a smaller index.
     pub parent: Option<usize>,
     /// Number of coordinates, 1 to 3.
@@ -187,7 +187,7 @@ pub struct Model {
     /// The link/joint description the model was built from (for locking and edits).
     pub(crate) desc: build::Description,
     /// The bodies of the dynamics passes (collapsed or one per joint).
-    pub(crate) segs: Vec<Segment>,
+    pub(crate) segs: Vec<DynBody>,
     /// The segment of each URDF body (= coordinate).
     pub(crate) seg_of: Vec<usize>,
     /// The coordinate before each coordinate on its way to the base (the previous joint of a

@@ -1,5 +1,7 @@
 //! One case's right-hand side, events and torques.
 
+use std::cell::RefCell;
+
 use nalgebra::{DVector, Isometry3, Point3, Vector3};
 
 use super::config::*;
@@ -17,14 +19,22 @@ pub(super) struct Case<'a> {
     pub(super) reference: &'a NormalGaitReference,
     pub(super) mode: TorqueMode,
     pub(super) strength: DVector<f64>,
-    pub(super) q0: DVector<f64>,
-    pub(super) q0_base: DVector<f64>,
+    /// Workspace of `map.coords` (ψ6 = 0), for the inverse-dynamics baseline.
+    pub(super) base_ld: RefCell<LinearData>,
+    /// Workspace of `coords`, for samples and event functions.
+    pub(super) ld: RefCell<LinearData>,
     pub(super) crutch: Option<Vector3<f64>>,
     pub(super) mass: f64,
     pub(super) flip_swing_knee: bool,
 }
 
 impl Case<'_> {
+    /// Joint positions `q = G·z + q0` of this case's coordinates.
+    pub(super) fn q(&self, z: &[f64]) -> Result<Vec<f64>, ForwardError> {
+        let mut ld = self.ld.borrow_mut();
+        Ok(self.coords.linear().configuration(&mut ld, z)?.to_vec())
+    }
+
     /// Baseline joint torques at `t` (model joint order), N·m.
     pub(super) fn baseline(&self, data: &mut Data, t: f64) -> Result<DVector<f64>, ForwardError> {
         let n = self.map.model.nv();
@@ -42,17 +52,12 @@ impl Case<'_> {
             }
             TorqueMode::InverseDynamicsBaseline => {
                 let (z, zd, zdd) = self.reference.state(t);
-                let q = self.map.q(&z, &self.q0_base);
-                let v = self.map.qd(&zd);
-                let a = self.map.qd(&zdd);
-                Ok(rnea(
-                    &self.map.model,
-                    data,
-                    q.as_slice(),
-                    v.as_slice(),
-                    a.as_slice(),
-                )?
-                .clone())
+                let lin = self.map.coords.linear();
+                let mut ld = self.base_ld.borrow_mut();
+                let q = lin.configuration(&mut ld, &z)?.to_vec();
+                let v = lin.velocity(&mut ld, &zd)?.to_vec();
+                let a = lin.velocity(&mut ld, &zdd)?.to_vec();
+                Ok(rnea(&self.map.model, data, &q, &v, &a)?.clone())
             }
         }
     }
@@ -93,8 +98,12 @@ impl Case<'_> {
         radii: &CapsuleRadii,
     ) -> Result<Sample, ForwardError> {
         let (z, zd) = y.split_at(6);
-        let q = self.map.q(z, &self.q0);
-        let qd = self.map.qd(zd);
+        let q = self.q(z)?;
+        let qd = DVector::from_column_slice(
+            self.coords
+                .linear()
+                .velocity(&mut self.ld.borrow_mut(), zd)?,
+        );
         let base = self.baseline(data, t)?;
         let tau = base.component_mul(&self.strength);
         forward_kinematics(&self.map.model, data, q.as_slice())?;

@@ -1,18 +1,17 @@
 //! A study's configuration: coordinates, torque modes, perturbations, code quirks, stop events,
 //! tolerances.
 
+use crate::gait::data::Timing;
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
+
+use crate::gait::statics::CrutchLoad;
 
 use crate::gait::coordinates::SwingLegReading;
 use crate::gait::data::DataError;
 use crate::gait::skeleton::{SkeletonError, SkeletonParameters};
 use crate::signal::TrajectoryError;
-
-/// Names of the six coordinates `z`, in order (the thesis's `{phi1, phi2, theta3, psi3, phi4,
-/// phi5}` of `NDSolve`).
-pub const COORDINATE_NAMES: [&str; 6] = ["phi1", "phi2", "theta3", "psi3", "phi4", "phi5"];
 
 /// The seven joints whose measured moments drive the thesis's model (M1y, M2y, M3y, M3x, M3z,
 /// M4y, M5y of Appendix C's `Forces`).
@@ -25,9 +24,6 @@ pub const THESIS_DRIVEN_JOINTS: [&str; 7] = [
     "sw_hip_flex",
     "sw_knee",
 ];
-
-/// Standard gravity used for the crutch load fraction of body weight, m/s².
-pub const G_ACCEL: f64 = 9.81;
 
 /// Errors of the forward-dynamics studies.
 #[derive(Debug, thiserror::Error)]
@@ -87,28 +83,6 @@ pub enum TorqueMode {
     InverseDynamicsBaseline,
 }
 
-/// The time base of single support.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Timing {
-    /// The subject's events: the 1.2317 s cycle; single support from opposite toe-off (0.176)
-    /// to opposite heel strike (0.509), ≈ 0.41 s; both legs' curves from their own data.
-    SubjectEvents,
-    /// The thesis's timing (Appendix C): a 1 s cycle, stance curves at `t + 0.1`, swing curves
-    /// at `t + 0.6`, single support `0 ≤ t ≤ 0.4`; the swing leg is the stance (right) leg's
-    /// curve half a cycle later, as the thesis had one leg's curves.
-    Thesis,
-}
-
-/// A contralateral crutch: a constant force at the swing-side shoulder.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Crutch {
-    /// Load as a fraction of body weight (0.15 = 15 % BW).
-    pub load_fraction_bw: f64,
-    /// Angle β of the force from vertical in the frontal plane, rad: force
-    /// `CF·(0, −sin β, cos β)` (pushes up and toward the stance side).
-    pub angle_rad: f64,
-}
-
 /// What a case changes relative to the baseline.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Perturbation {
@@ -120,8 +94,9 @@ pub struct Perturbation {
     pub torso_tilt_rad: f64,
     /// Added to the initial pelvic obliquity ψ3(0) (hip hiking), rad.
     pub initial_obliquity_rad: f64,
-    /// Optional contralateral crutch.
-    pub crutch: Option<Crutch>,
+    /// Optional contralateral crutch: a constant force at the swing-side shoulder,
+    /// `CF·(0, −sin β, cos β)` (pushes up and toward the stance side).
+    pub crutch: Option<CrutchLoad>,
 }
 
 impl Perturbation {
@@ -155,10 +130,7 @@ impl Perturbation {
 
     /// This perturbation with a crutch.
     pub fn with_crutch(mut self, load_fraction_bw: f64, angle_rad: f64) -> Self {
-        self.crutch = Some(Crutch {
-            load_fraction_bw,
-            angle_rad,
-        });
+        self.crutch = Some(CrutchLoad::angled(load_fraction_bw, angle_rad));
         self
     }
 }
@@ -308,7 +280,7 @@ impl Default for ForwardStudy {
             label: String::from("normal"),
             params: SkeletonParameters::thesis(),
             torque_mode: TorqueMode::NormalGaitMoments,
-            timing: Timing::SubjectEvents,
+            timing: Timing::DataEvents,
             perturbation: Perturbation::none(),
             quirks: CodeQuirks::corrected(),
             tolerances: Tolerances::default(),

@@ -15,7 +15,6 @@ pub(super) struct Ix {
     pub(super) st_hip_flex: usize,
     pub(super) st_hip_add: usize,
     pub(super) sw_knee: usize,
-    pub(super) lumbar_bend: usize,
 }
 
 /// The 6-DOF map `q = G z + q0` on a skeleton model, with the frames it needs.
@@ -23,7 +22,8 @@ pub(super) struct Ix {
 pub struct ThesisMap {
     pub(super) model: Model,
     pub(super) reading: SwingLegReading,
-    pub(super) g: DMatrix<f64>,
+    /// The thesis's coordinates at ψ6 = 0 (`G`, `q0`, the reduced dynamics).
+    pub(super) coords: ThesisCoordinates,
     pub(super) ix: Ix,
     /// Model joint index of each [`SkeletonJoints`] field.
     pub(super) skel_to_model: [usize; 12],
@@ -51,16 +51,12 @@ impl ThesisMap {
             st_hip_flex: j("st_hip_flex")?,
             st_hip_add: j("st_hip_add")?,
             sw_knee: j("sw_knee")?,
-            lumbar_bend: j("lumbar_bend")?,
         };
         let mut skel_to_model = [0usize; 12];
         for (k, n) in SkeletonJoints::<f64>::NAMES.iter().enumerate() {
             skel_to_model[k] = j(n)?;
         }
-        let g = ThesisCoordinates::new(&model, reading, 0.0)?
-            .linear()
-            .g()
-            .clone();
+        let coords = ThesisCoordinates::new(&model, reading, 0.0)?;
         let f = |n: &str| model.frame_id(n);
         Ok(Self {
             reading,
@@ -72,7 +68,7 @@ impl ThesisMap {
             f_sw_thigh: f("swing_thigh")?,
             f_sw_shank: f("swing_shank")?,
             pelvis_com: Vector3::new(0.0, params.pelvis.com_offset(), 0.0),
-            g,
+            coords,
             ix,
             skel_to_model,
             model,
@@ -89,8 +85,16 @@ impl ThesisMap {
         self.reading
     }
 
-    /// The linear coordinates (reduced dynamics of `gait_dyn::linear`) for a torso tilt.
+    /// The thesis's coordinates (`G`, `q0`, reduced dynamics of `gait_dyn::linear`) for a
+    /// torso tilt ψ6.
+    ///
+    /// # Errors
+    ///
+    /// A non-finite tilt.
     pub fn coordinates(&self, torso_tilt: f64) -> Result<ThesisCoordinates, ForwardError> {
+        if torso_tilt == 0.0 {
+            return Ok(self.coords.clone());
+        }
         Ok(ThesisCoordinates::new(
             &self.model,
             self.reading,
@@ -98,26 +102,9 @@ impl ThesisMap {
         )?)
     }
 
-    /// `G` (nv × 6).
+    /// `G` (nv × 6), the same for every torso tilt.
     pub fn g(&self) -> &DMatrix<f64> {
-        &self.g
-    }
-
-    /// `q0` for a torso tilt ψ6.
-    pub fn q0(&self, torso_tilt: f64) -> DVector<f64> {
-        let mut q0 = DVector::zeros(self.model.nv());
-        q0[self.ix.lumbar_bend] = torso_tilt;
-        q0
-    }
-
-    /// `q = G z + q0`.
-    pub fn q(&self, z: &[f64], q0: &DVector<f64>) -> DVector<f64> {
-        &self.g * DVector::from_column_slice(z) + q0
-    }
-
-    /// `q̇ = G ż`.
-    pub fn qd(&self, zd: &[f64]) -> DVector<f64> {
-        &self.g * DVector::from_column_slice(zd)
+        self.coords.linear().g()
     }
 
     /// Shoulder frame (crutch force point).
@@ -144,6 +131,6 @@ impl ThesisMap {
             self.shoulder,
             &Vector3::zeros(),
         )?;
-        Ok(self.g.transpose() * (j.transpose() * f))
+        Ok(self.g().transpose() * (j.transpose() * f))
     }
 }

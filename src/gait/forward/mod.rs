@@ -4,7 +4,7 @@
 //! # Model
 //!
 //! Coordinates `z = (φ1, φ2, θ3, ψ3, φ4, φ5)` (stance shank and thigh angles, pelvic rotation and
-//! obliquity, swing thigh and shank angles; [`COORDINATE_NAMES`]) drive the 12-joint gait
+//! obliquity, swing thigh and shank angles; [`COORDINATE_NAMES`](crate::gait::coordinates::COORDINATE_NAMES)) drive the 12-joint gait
 //! skeleton through the constant map `q = G·z + q0` (gait-model.md, "The thesis's two dynamic
 //! models"): `st_ankle_flex = φ1`, `st_knee = φ2 − φ1`, `st_hip_flex = −φ2` (pelvic tilt held at
 //! 0), `st_hip_add = ψ3`, `st_hip_rot = θ3`, `sw_hip_rot = −θ3`, `sw_hip_add = −ψ3`,
@@ -62,6 +62,7 @@ mod record;
 mod reference;
 mod run;
 
+pub use crate::gait::data::Timing;
 pub use case::leg_distance;
 pub use config::*;
 pub use map::ThesisMap;

@@ -1,5 +1,6 @@
 //! What a run records: why it stopped, its samples, the integrator's counters, the run.
 
+use crate::gait::data::Timing;
 use serde::{Deserialize, Serialize};
 
 use super::config::*;
@@ -29,7 +30,7 @@ pub enum StopReason {
 pub struct Sample {
     /// Run time from the start of single support, s.
     pub t: f64,
-    /// Coordinates `z` ([`COORDINATE_NAMES`]), rad.
+    /// Coordinates `z` ([`COORDINATE_NAMES`](crate::gait::coordinates::COORDINATE_NAMES)), rad.
     pub z: [f64; 6],
     /// Rates `ż`, rad/s.
     pub zd: [f64; 6],

@@ -3,6 +3,7 @@
 use super::config::*;
 use crate::gait::clinical::{segments_from_clinical, ClinicalAngles, Jet, SkeletonJoints};
 use crate::gait::data::NormalGait;
+use crate::gait::data::Timing;
 use crate::gait::data::THESIS_HARMONICS;
 use crate::signal::FourierSeries;
 
@@ -66,7 +67,7 @@ impl NormalGaitReference {
         let (th3, ps3) = (fit("theta3", &cols[2])?, fit("psi3", &cols[3])?);
         let mut torque: Vec<Option<(FourierSeries, bool)>> = vec![None; 12];
         let (z, cycle_s, stance_c0, swing_c0, single_support_s) = match timing {
-            Timing::SubjectEvents => {
+            Timing::DataEvents => {
                 let ev = gait.events;
                 let z = [
                     phi1,

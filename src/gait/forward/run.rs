@@ -1,5 +1,7 @@
 //! Running studies: one, many in parallel, and baseline comparisons.
 
+use crate::gait::data::Timing;
+use std::cell::RefCell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::{DVector, Point3, Vector3};
@@ -18,6 +20,7 @@ use crate::gait::coordinates::SwingLegReading;
 use crate::gait::data::NormalGait;
 use crate::gait::skeleton::SkeletonParameters;
 use crate::integrate::{self, Direction, Event, IntegrateError, Status};
+use crate::model::STANDARD_GRAVITY;
 
 impl ForwardStudy {
     /// The default study (thesis parameters, measured moments, subject timing) with a label and
@@ -60,15 +63,15 @@ impl ForwardStudy {
         )?;
         if let Some(c) = p.crutch {
             check(
-                "crutch.load_fraction_bw",
-                c.load_fraction_bw,
-                c.load_fraction_bw.is_finite() && (0.0..=2.0).contains(&c.load_fraction_bw),
+                "crutch.load_fraction",
+                c.load_fraction,
+                c.load_fraction.is_finite() && (0.0..=2.0).contains(&c.load_fraction),
                 "must be in [0, 2]",
             )?;
             check(
-                "crutch.angle_rad",
-                c.angle_rad,
-                c.angle_rad.is_finite() && c.angle_rad.abs() < 1.5,
+                "crutch.angle",
+                c.angle,
+                c.angle.is_finite() && c.angle.abs() < 1.5,
                 "must be finite and below 1.5 rad in magnitude",
             )?;
         }
@@ -159,20 +162,21 @@ impl ForwardStudy {
         }
         let crutch = self.perturbation.crutch.map(|c| {
             let magnitude = if self.quirks.crutch_force_mass_not_weight {
-                10.0 * c.load_fraction_bw * mass
+                10.0 * c.load_fraction * mass
             } else {
-                c.load_fraction_bw * mass * G_ACCEL
+                c.load_fraction * mass * STANDARD_GRAVITY
             };
-            magnitude * Vector3::new(0.0, -c.angle_rad.sin(), c.angle_rad.cos())
+            magnitude * Vector3::new(0.0, -c.angle.sin(), c.angle.cos())
         });
+        let coords = map.coordinates(self.perturbation.torso_tilt_rad)?;
         let case = Case {
             map: &map,
-            coords: map.coordinates(self.perturbation.torso_tilt_rad)?,
+            base_ld: RefCell::new(map.coords.data()),
+            ld: RefCell::new(coords.data()),
+            coords,
             reference,
             mode: self.torque_mode,
             strength,
-            q0: map.q0(self.perturbation.torso_tilt_rad),
-            q0_base: map.q0(0.0),
             crutch,
             mass,
             flip_swing_knee: self.quirks.same_sign_knees,
@@ -201,17 +205,21 @@ impl ForwardStudy {
         // Event functions need kinematics: their own Data (they take `&self`).
         let ev_data = std::cell::RefCell::new(model.data());
         let toe_height = |_t: f64, y: &[f64]| -> f64 {
-            let q = map.q(&y[..6], &case.q0);
+            let Ok(q) = case.q(&y[..6]) else {
+                return f64::NAN;
+            };
             let mut d = ev_data.borrow_mut();
-            match forward_kinematics(model, &mut d, q.as_slice()) {
+            match forward_kinematics(model, &mut d, &q) {
                 Ok(()) => d.frame_position(map.toe).z,
                 Err(_) => f64::NAN,
             }
         };
         let pelvis_h = |_t: f64, y: &[f64]| -> f64 {
-            let q = map.q(&y[..6], &case.q0);
+            let Ok(q) = case.q(&y[..6]) else {
+                return f64::NAN;
+            };
             let mut d = ev_data.borrow_mut();
-            match forward_kinematics(model, &mut d, q.as_slice()) {
+            match forward_kinematics(model, &mut d, &q) {
                 Ok(()) => (d.frame_placement(map.f_pelvis) * Point3::from(map.pelvis_com)).z,
                 Err(_) => f64::NAN,
             }
@@ -323,7 +331,7 @@ pub fn run_all(
 ) -> Vec<Result<ForwardRun, ForwardError>> {
     let refs = NormalGait::embedded().map(|gait| {
         (
-            NormalGaitReference::new(&gait, Timing::SubjectEvents),
+            NormalGaitReference::new(&gait, Timing::DataEvents),
             NormalGaitReference::new(&gait, Timing::Thesis),
         )
     });
@@ -338,7 +346,7 @@ pub fn run_all(
                 ))),
                 Ok((a, b)) => {
                     let reference = match s.timing {
-                        Timing::SubjectEvents => a,
+                        Timing::DataEvents => a,
                         Timing::Thesis => b,
                     };
                     match reference {
@@ -379,20 +387,21 @@ pub fn compare_baselines(
     let reference = NormalGaitReference::new(&gait, timing)?;
     let map = ThesisMap::new(params, SwingLegReading::SagittalSwingLeg)?;
     let nv = map.model.nv();
+    let coords = map.coordinates(0.0)?;
     let mut case = Case {
         map: &map,
-        coords: map.coordinates(0.0)?,
+        base_ld: RefCell::new(map.coords.data()),
+        ld: RefCell::new(coords.data()),
+        coords,
         reference: &reference,
         mode: TorqueMode::NormalGaitMoments,
         strength: DVector::from_element(nv, 1.0),
-        q0: map.q0(0.0),
-        q0_base: map.q0(0.0),
         crutch: None,
         mass: params.total_mass(),
         flip_swing_knee: false,
     };
     let mut data = map.model.data();
-    let gt = map.g.transpose();
+    let gt = map.g().transpose();
     let n = n.max(1);
     let mut out = Vec::with_capacity(n + 1);
     for k in 0..=n {
