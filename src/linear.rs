@@ -17,12 +17,12 @@
 //! [`LinearCoordinates::from_urdf_str`] (URDF `<mimic>` joints become rows of `G`).
 //! Every evaluation works in a [`LinearData`] workspace and allocates nothing.
 
-use crate::model::{check_vector, Data, FrameId, Model};
 use crate::algorithms::{
     crba, forward_kinematics, frame_point_jacobian, gravity_torques, kinetic_energy,
     nonlinear_effects, potential_energy, rnea, rnea_ext, ExternalForce,
 };
 use crate::error::{Error, Result};
+use crate::model::{check_vector, Data, FrameId, Model};
 use nalgebra::{DMatrix, DVector, Matrix3xX};
 use std::path::Path;
 

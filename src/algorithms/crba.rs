@@ -2,9 +2,10 @@
 //! in world coordinates: composite inertias add without transforms and every entry
 //! `M_ij = S_iᵀ I^c_j S_j` is a 6-term dot product (no force carried up the tree).
 
-use super::kinematics::{update_segment_transforms, x_inertia_to_parent, Rot};
+use super::kinematics::{update_segment_transforms, x_inertia_to_parent};
 use crate::error::{Error, Result};
 use crate::model::{Data, JointKind, Model};
+use crate::spatial::rotation::Rot;
 use crate::spatial::Motion;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 

@@ -27,8 +27,10 @@ pub use data::Data;
 pub(crate) use urdf::MimicDesc;
 
 use crate::error::{Error, Result};
+use crate::spatial::rotation::rot_t_matrix;
+pub use crate::spatial::AxisKind;
 use crate::spatial::{Inertia, Motion, Transform};
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// Standard gravity used by default (m/s²), along −Z.
 pub const STANDARD_GRAVITY: f64 = 9.81;
@@ -40,19 +42,6 @@ pub enum JointKind {
     Revolute,
     /// Translation along the axis (URDF `prismatic`).
     Prismatic,
-}
-
-/// Which coordinate axis a joint's axis is, for the specialised kernels.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum AxisKind {
-    /// +X.
-    X,
-    /// +Y.
-    Y,
-    /// +Z.
-    Z,
-    /// Any other unit vector.
-    General,
 }
 
 /// A moving joint of the model.
@@ -87,18 +76,8 @@ impl Joint {
     pub fn transform(&self, q: f64) -> Transform {
         match self.kind {
             JointKind::Revolute => {
-                let (s, c) = q.sin_cos();
                 // E = Rot(a, q)ᵀ: coordinates in the rotated child frame.
-                let rot = match self.axis_kind {
-                    AxisKind::X => Matrix3::new(1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c),
-                    AxisKind::Y => Matrix3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c),
-                    AxisKind::Z => Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0),
-                    AxisKind::General => {
-                        Rotation3::from_axis_angle(&Unit::new_unchecked(self.axis), q)
-                            .matrix()
-                            .transpose()
-                    }
-                };
+                let rot = rot_t_matrix(self.axis_kind, &self.axis, q.sin_cos());
                 Transform::new(rot, Vector3::zeros())
             }
             JointKind::Prismatic => Transform::new(Matrix3::identity(), self.axis * q),
