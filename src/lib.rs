@@ -35,6 +35,11 @@ pub mod io;
 pub mod model;
 pub mod spatial;
 
+/// The nalgebra this crate is built on (0.34): its vectors and matrices are in every signature,
+/// so use this re-export (`use gait_dyn::nalgebra::Vector3;`) instead of a separate
+/// dependency on another nalgebra version.
+pub use nalgebra;
+
 /// The README's code, compiled and run as a doctest.
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]

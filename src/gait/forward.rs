@@ -57,7 +57,8 @@
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use nalgebra::{DMatrix, DVector, Isometry3, Point3, Vector3};
+use nalgebra::{DMatrix, DVector, Point3, Vector3};
+#[cfg(feature = "parallel")]
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -71,6 +72,7 @@ use crate::gait::trajectory::{FourierSeries, TrajectoryError, THESIS_HARMONICS};
 use crate::integrate::{self, Direction, Event, IntegrateError, Status};
 use crate::model::linear::LinearData;
 use crate::model::{Data, FrameId, Model};
+use crate::spatial::distance::segment_distance;
 
 /// Names of the six coordinates `z`, in order (the thesis's `{phi1, phi2, theta3, psi3, phi4,
 /// phi5}` of `NDSolve`).
@@ -132,12 +134,6 @@ pub enum ForwardError {
     /// The integrator rejected its input (nothing was integrated).
     #[error("integrator input: {0}")]
     Integrator(String),
-    /// A distance query failed.
-    #[error("distance query between {what}: unsupported shapes")]
-    Distance {
-        /// The pair of shapes.
-        what: &'static str,
-    },
 }
 
 /// Where the baseline joint torques come from.
@@ -914,7 +910,7 @@ impl Case<'_> {
             [sw_hip, sw_knee, toe],
             radii.thigh,
             radii.shank,
-        )?;
+        );
         let (z_ref, _, _) = self.reference.state(t);
         let arr = |s: &[f64]| {
             let mut a = [0.0; 6];
@@ -944,38 +940,25 @@ impl Case<'_> {
 
 /// Smallest distance between the swing leg (thigh `sw[0]→sw[1]`, shank `sw[1]→sw[2]`) and the
 /// stance leg (shank `st[0]→st[1]`, thigh `st[1]→st[2]`) as capsules, and between their centre
-/// lines, with parry3d's distance query.
+/// lines, in closed form ([`crate::spatial::distance`]).
 pub fn leg_distance(
     st: [Vector3<f64>; 3],
     sw: [Vector3<f64>; 3],
     thigh_radius: f64,
     shank_radius: f64,
-) -> Result<(f64, f64), ForwardError> {
-    use parry3d_f64::query::distance;
-    use parry3d_f64::shape::Capsule;
-    let id = Isometry3::identity();
-    let cap = |a: Vector3<f64>, b: Vector3<f64>, r: f64| Capsule::new(a.into(), b.into(), r);
+) -> (f64, f64) {
     let stance = [(st[0], st[1], shank_radius), (st[1], st[2], thigh_radius)];
     let swing = [(sw[0], sw[1], thigh_radius), (sw[1], sw[2], shank_radius)];
     let mut best = f64::INFINITY;
     let mut best_axis = f64::INFINITY;
-    for &(a, b, r) in &stance {
-        for &(c, d, s) in &swing {
-            let x = distance(&id, &cap(a, b, r), &id, &cap(c, d, s)).map_err(|_| {
-                ForwardError::Distance {
-                    what: "leg capsules",
-                }
-            })?;
-            let y = distance(&id, &cap(a, b, 0.0), &id, &cap(c, d, 0.0)).map_err(|_| {
-                ForwardError::Distance {
-                    what: "leg centre lines",
-                }
-            })?;
-            best = best.min(x);
-            best_axis = best_axis.min(y);
+    for (a, b, r) in &stance {
+        for (c, d, s) in &swing {
+            let axis = segment_distance(a, b, c, d);
+            best = best.min((axis - r - s).max(0.0));
+            best_axis = best_axis.min(axis);
         }
     }
-    Ok((best, best_axis))
+    (best, best_axis)
 }
 
 fn check(name: &str, value: f64, ok: bool, reason: &str) -> Result<(), ForwardError> {
@@ -1295,8 +1278,9 @@ fn map_indices(map: &ThesisMap) -> MetricJoints {
     }
 }
 
-/// Runs many studies in parallel (rayon), calling `progress(done, total)` after each; the
-/// reference fits are made once per timing. Results are in the order of `studies`.
+/// Runs many studies, in parallel with the `parallel` feature (rayon, on by default) and one
+/// after another without it, calling `progress(done, total)` after each; the reference fits
+/// are made once per timing. Results are in the order of `studies`.
 pub fn run_all(
     studies: &[ForwardStudy],
     progress: &(dyn Fn(usize, usize) + Sync),
@@ -1309,8 +1293,11 @@ pub fn run_all(
     });
     let done = AtomicUsize::new(0);
     let total = studies.len();
+    #[cfg(feature = "parallel")]
+    let studies = studies.par_iter();
+    #[cfg(not(feature = "parallel"))]
+    let studies = studies.iter();
     studies
-        .par_iter()
         .map(|s| {
             let r = match &refs {
                 Err(e) => Err(ForwardError::Integrator(format!(

@@ -12,6 +12,8 @@
 //!   inertia `Ī` about the frame origin (RBDA eq. 2.63); articulated inertias are full
 //!   symmetric 6×6 matrices ([`Matrix6`]).
 
+pub mod distance;
+
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// Skew-symmetric cross-product matrix: `skew(a) * b == a × b`.
