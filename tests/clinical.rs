@@ -168,7 +168,7 @@ fn segment_orientations_agree_both_ways() {
     }
 }
 
-/// The engine's forward kinematics on the gait-model.md tree gives the same segment
+/// The engine's forward kinematics on the docs/model.md tree gives the same segment
 /// orientations as the composition in `segments_from_joints`, and its frame Jacobian gives the
 /// same angular velocities as the jets (an independent path).
 #[test]
@@ -201,7 +201,7 @@ fn engine_forward_kinematics_agrees_on(xml: &str) {
             let d = data.frame_rotation(f) - r.value();
             assert!(max_abs(&d) < 1e-12, "t={t} {name}: {}", max_abs(&d));
         }
-        // Landmarks (gait-model.md lengths) by composing the same rotations.
+        // Landmarks (docs/model.md lengths) by composing the same rotations.
         let (l1, l2, l3, l4, l5, l6) = (0.4344, 0.4222, 0.171, 0.4222, 0.4344, 0.5319);
         let knee = skel.stance_shank.value() * Vector3::new(0.0, 0.0, l1);
         let hip = knee + skel.stance_thigh.value() * Vector3::new(0.0, 0.0, l2);

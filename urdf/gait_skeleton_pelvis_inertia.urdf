@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- Gait skeleton per shared/design/gait-model.md.
+<!-- Gait skeleton per docs/model.md.
      World: X forward, Y lateral (stance hip -> swing hip), Z up, stance ankle at the origin.
      SI units.  12 revolute joints .
      Massless intermediate links carry no <inertial> element (zero inertia in Pinocchio).

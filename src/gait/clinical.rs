@@ -3,7 +3,7 @@
 //!
 //! # Frames and sign conventions (the skeleton's, `docs/conventions.md` has the full table)
 //!
-//! World: X forward, Y lateral from the stance hip toward the swing hip, Z up (gait-model.md).
+//! World: X forward, Y lateral from the stance hip toward the swing hip, Z up (docs/model.md, "Units and world frame").
 //! Every segment frame coincides with the world frame in the zero pose (all segments vertical).
 //! `R_x, R_y, R_z` are right-hand rotations about the named axis; a segment's orientation `R`
 //! maps segment coordinates to world coordinates.
@@ -541,7 +541,7 @@ named_struct! {
 
 named_struct! {
     /// One value per skeleton joint (a coordinate, rate, acceleration or torque), named as the
-    /// URDF joints of gait-model.md. `SkeletonJoints<Jet>` holds coordinates with rates and
+    /// URDF joints of docs/model.md. `SkeletonJoints<Jet>` holds coordinates with rates and
     /// accelerations.
     SkeletonJoints, 12,
     {
@@ -665,7 +665,7 @@ pub fn segments_from_clinical(c: &ClinicalAngles<Jet>) -> SegmentOrientations {
 }
 
 /// The world orientation of every segment from the 12 joint coordinates (the tree of
-/// gait-model.md, by rotation composition; the engine's forward kinematics must agree).
+/// docs/model.md, "Joint tree", by rotation composition; the engine's forward kinematics must agree).
 pub fn segments_from_joints(q: &SkeletonJoints<Jet>) -> SegmentOrientations {
     let ry = |a| JetRot::about(Axis::Y, a);
     let rx = |a| JetRot::about(Axis::X, a);

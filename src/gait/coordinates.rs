@@ -61,7 +61,7 @@ pub const PHI4: usize = 4;
 /// Index of φ5 (swing shank angle) in `z`.
 pub const PHI5: usize = 5;
 
-/// The 12 joints of the skeleton, as gait-model.md names them.
+/// The 12 joints of the skeleton, as docs/model.md ("Joints, axes and signs") names them.
 pub const SKELETON_JOINTS: [&str; 12] = [
     "st_ankle_flex",
     "st_ankle_add",
@@ -176,7 +176,7 @@ pub struct ThesisCoordinates {
 }
 
 impl ThesisCoordinates {
-    /// The thesis's coordinates on `model` (the 12-joint skeleton of gait-model.md; joints and
+    /// The thesis's coordinates on `model` (the 12-joint skeleton of docs/model.md; joints and
     /// frames are found by name) with the given swing-leg reading and torso tilt ψ6 (rad;
     /// positive tilts the torso toward −Y, over the stance leg).
     pub fn new(model: &Model, reading: SwingLegReading, torso_tilt: f64) -> Result<Self> {

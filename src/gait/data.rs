@@ -927,7 +927,7 @@ impl OpenSimToSkeleton {
 #[cfg(test)]
 mod tests {
     //! Sign mapping, one test per skeleton joint, checked physically on the skeleton's geometry
-    //! (segment lengths of gait-model.md), plus loader errors.
+    //! (segment lengths of docs/model.md, "Links"), plus loader errors.
     use super::*;
     use crate::gait::clinical::{joints_to_clinical, segments_from_joints, Jet};
 
@@ -1133,7 +1133,7 @@ mod tests {
         q2.st_hip_add += 1e-3;
         assert!(points(&q2).hip_sw.z > points(&q).hip_sw.z);
         // ...against gravity's moment about that axis, of the mass above the hip (pelvis and
-        // torso at the pelvis COM side, swing leg under the swing hip; gait-model.md masses).
+        // torso at the pelvis COM side, swing leg under the swing hip; masses of docs/model.md, "Links").
         let pts = points(&q);
         let axis = joint_axes_world(&q).st_hip_add;
         let g_moment =

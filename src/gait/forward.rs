@@ -5,8 +5,8 @@
 //!
 //! Coordinates `z = (φ1, φ2, θ3, ψ3, φ4, φ5)` (stance shank and thigh angles, pelvic rotation and
 //! obliquity, swing thigh and shank angles; [`COORDINATE_NAMES`]) drive the 12-joint gait
-//! skeleton through the constant map `q = G·z + q0` (gait-model.md, "The thesis's two dynamic
-//! models"): `st_ankle_flex = φ1`, `st_knee = φ2 − φ1`, `st_hip_flex = −φ2` (pelvic tilt held at
+//! skeleton through the constant map `q = G·z + q0` (docs/model.md, "The thesis's two dynamic
+//! models, in joint terms"): `st_ankle_flex = φ1`, `st_knee = φ2 − φ1`, `st_hip_flex = −φ2` (pelvic tilt held at
 //! 0), `st_hip_add = ψ3`, `st_hip_rot = θ3`, `sw_hip_rot = −θ3`, `sw_hip_add = −ψ3`,
 //! `sw_hip_flex = φ4`, `sw_knee = φ5 − φ4`, `lumbar_bend = ψ6` (the torso tilt, constant, in
 //! `q0`), `st_ankle_add = lumbar_flex = 0`. The pelvis is then exactly `R_x(ψ3)·R_z(θ3)` (the

@@ -3,7 +3,7 @@
 //!
 //! # Model
 //!
-//! The skeleton (`urdf/gait_skeleton.urdf`, gait-model.md) is driven by measured normal-gait
+//! The skeleton (`urdf/gait_skeleton.urdf`, docs/model.md) is driven by measured normal-gait
 //! kinematics: every OpenSim joint-angle column of `data/normal_gait_angles.csv` is fitted with
 //! a Fourier series of 5 harmonics over one gait cycle (the thesis's `Fit[…, CurveParams, t]`,
 //! [`FourierSeries::fit`]), differentiated exactly, converted to the skeleton's clinical angles

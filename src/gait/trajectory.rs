@@ -876,7 +876,7 @@ mod tests {
             Err(TrajectoryError::RankDeficient { rank: 1, needed: 5 })
         ));
     }
-    /// `cycle` of /work/shared/data/normal_gait_angles.csv (OpenSim subject01_walk1, 76 rows).
+    /// `cycle` of data/normal_gait_angles.csv (OpenSim subject01_walk1, 76 rows).
     const CYCLE: [f64; 76] = [
         -0.012151, 0.001380, 0.014912, 0.028443, 0.041975, 0.055506, 0.069037, 0.082569, 0.096100,
         0.109632, 0.123163, 0.136695, 0.150226, 0.163757, 0.177289, 0.190820, 0.204352, 0.217883,
@@ -888,7 +888,7 @@ mod tests {
         0.840329, 0.853861, 0.867392, 0.880923, 0.894455, 0.907986, 0.921518, 0.935049, 0.948581,
         0.962112, 0.975643, 0.989175, 1.002706,
     ];
-    /// `hip_flexion_r_deg` of /work/shared/data/normal_gait_angles.csv (OpenSim subject01_walk1, 76 rows).
+    /// `hip_flexion_r_deg` of data/normal_gait_angles.csv (OpenSim subject01_walk1, 76 rows).
     const HIP_FLEXION_R_DEG: [f64; 76] = [
         17.74747004,
         17.96969242,
@@ -967,7 +967,7 @@ mod tests {
         18.02201463,
         18.02042164,
     ];
-    /// `knee_angle_r_deg` of /work/shared/data/normal_gait_angles.csv (OpenSim subject01_walk1, 76 rows).
+    /// `knee_angle_r_deg` of data/normal_gait_angles.csv (OpenSim subject01_walk1, 76 rows).
     const KNEE_ANGLE_R_DEG: [f64; 76] = [
         1.89459011,
         1.81668827,
