@@ -583,7 +583,7 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
         .collect();
     let total = all.len();
     let progress = |done: usize, n: usize| {
-        if done == n || done % 10 == 0 {
+        if done == n || done.is_multiple_of(10) {
             eprint!("\r  forward dynamics: {done}/{n} runs");
             if done == n {
                 eprintln!();

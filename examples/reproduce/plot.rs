@@ -500,7 +500,7 @@ fn dash_pieces(points: &[(f64, f64)], pattern: &[f64], sx: f64, sy: f64) -> Vec<
             pos += left;
             let f = pos / len;
             let p = (a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1));
-            if k % 2 == 0 {
+            if k.is_multiple_of(2) {
                 cur.push(p);
                 out.push(std::mem::take(&mut cur));
             } else {
@@ -510,11 +510,11 @@ fn dash_pieces(points: &[(f64, f64)], pattern: &[f64], sx: f64, sy: f64) -> Vec<
             left = pattern[k];
         }
         left -= len - pos;
-        if k % 2 == 0 {
+        if k.is_multiple_of(2) {
             cur.push(b);
         }
     }
-    if k % 2 == 0 && cur.len() > 1 {
+    if k.is_multiple_of(2) && cur.len() > 1 {
         out.push(cur);
     }
     out
