@@ -2,7 +2,9 @@
 
 use std::cell::RefCell;
 
-use nalgebra::{DVector, Isometry3, Point3, Vector3};
+use nalgebra::{DVector, Point3, Vector3};
+
+use crate::spatial::distance::segment_distance;
 
 use super::config::*;
 use super::map::*;
@@ -120,7 +122,7 @@ impl Case<'_> {
             [sw_hip, sw_knee, toe],
             radii.thigh,
             radii.shank,
-        )?;
+        );
         let (z_ref, _, _) = self.reference.state(t);
         let arr = |s: &[f64]| {
             let mut a = [0.0; 6];
@@ -150,38 +152,25 @@ impl Case<'_> {
 
 /// Smallest distance between the swing leg (thigh `sw[0]→sw[1]`, shank `sw[1]→sw[2]`) and the
 /// stance leg (shank `st[0]→st[1]`, thigh `st[1]→st[2]`) as capsules, and between their centre
-/// lines, with parry3d's distance query.
+/// lines, in closed form ([`crate::spatial::distance`]).
 pub fn leg_distance(
     st: [Vector3<f64>; 3],
     sw: [Vector3<f64>; 3],
     thigh_radius: f64,
     shank_radius: f64,
-) -> Result<(f64, f64), ForwardError> {
-    use parry3d_f64::query::distance;
-    use parry3d_f64::shape::Capsule;
-    let id = Isometry3::identity();
-    let cap = |a: Vector3<f64>, b: Vector3<f64>, r: f64| Capsule::new(a.into(), b.into(), r);
+) -> (f64, f64) {
     let stance = [(st[0], st[1], shank_radius), (st[1], st[2], thigh_radius)];
     let swing = [(sw[0], sw[1], thigh_radius), (sw[1], sw[2], shank_radius)];
     let mut best = f64::INFINITY;
     let mut best_axis = f64::INFINITY;
-    for &(a, b, r) in &stance {
-        for &(c, d, s) in &swing {
-            let x = distance(&id, &cap(a, b, r), &id, &cap(c, d, s)).map_err(|_| {
-                ForwardError::Distance {
-                    what: "leg capsules",
-                }
-            })?;
-            let y = distance(&id, &cap(a, b, 0.0), &id, &cap(c, d, 0.0)).map_err(|_| {
-                ForwardError::Distance {
-                    what: "leg centre lines",
-                }
-            })?;
-            best = best.min(x);
-            best_axis = best_axis.min(y);
+    for (a, b, r) in &stance {
+        for (c, d, s) in &swing {
+            let axis = segment_distance(a, b, c, d);
+            best = best.min((axis - r - s).max(0.0));
+            best_axis = best_axis.min(axis);
         }
     }
-    Ok((best, best_axis))
+    (best, best_axis)
 }
 
 pub(super) fn check(name: &str, value: f64, ok: bool, reason: &str) -> Result<(), ForwardError> {

@@ -55,7 +55,7 @@ pub struct Sample {
     /// Swing shank capsule's distance to the floor, m (negative: through the floor).
     pub swing_ground_clearance: f64,
     /// Smallest distance between the swing-leg capsules (thigh, shank) and the stance-leg
-    /// capsules, m (0 when they touch), from parry3d.
+    /// capsules, m (0 when they touch), in closed form.
     pub leg_distance: f64,
     /// The same between the segments' centre lines (radius 0), m.
     pub leg_axis_distance: f64,

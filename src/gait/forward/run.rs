@@ -5,6 +5,7 @@ use std::cell::RefCell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::{DVector, Point3, Vector3};
+#[cfg(feature = "parallel")]
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -323,8 +324,9 @@ pub(super) fn map_indices(map: &ThesisMap) -> MetricJoints {
     }
 }
 
-/// Runs many studies in parallel (rayon), calling `progress(done, total)` after each; the
-/// reference fits are made once per timing. Results are in the order of `studies`.
+/// Runs many studies, in parallel with the `parallel` feature (rayon, on by default) and one
+/// after another without it, calling `progress(done, total)` after each; the reference fits
+/// are made once per timing. Results are in the order of `studies`.
 pub fn run_all(
     studies: &[ForwardStudy],
     progress: &(dyn Fn(usize, usize) + Sync),
@@ -337,8 +339,11 @@ pub fn run_all(
     });
     let done = AtomicUsize::new(0);
     let total = studies.len();
+    #[cfg(feature = "parallel")]
+    let studies = studies.par_iter();
+    #[cfg(not(feature = "parallel"))]
+    let studies = studies.iter();
     studies
-        .par_iter()
         .map(|s| {
             let r = match &refs {
                 Err(e) => Err(ForwardError::Integrator(format!(
