@@ -24,7 +24,11 @@ impl Butterworth3 {
     /// (OpenSim instead lowers such a cutoff to 0.49/dt with a warning).
     pub fn new(dt: f64, cutoff: f64) -> Result<Self, SignalError> {
         if !(dt > 0.0 && dt.is_finite()) {
-            return Err(SignalError::InvalidArgument { argument: "dt", value: dt, reason: "must be finite and > 0" });
+            return Err(SignalError::InvalidArgument {
+                argument: "dt",
+                value: dt,
+                reason: "must be finite and > 0",
+            });
         }
         if !(cutoff > 0.0 && cutoff.is_finite()) {
             return Err(SignalError::InvalidArgument {
@@ -35,7 +39,11 @@ impl Butterworth3 {
         }
         let fs = 1.0 / dt;
         if cutoff >= 0.5 * fs {
-            return Err(SignalError::CutoffAboveNyquist { cutoff, nyquist: 0.5 * fs, dt });
+            return Err(SignalError::CutoffAboveNyquist {
+                cutoff,
+                nyquist: 0.5 * fs,
+                dt,
+            });
         }
         let wc = 2.0 * std::f64::consts::PI * cutoff;
         let wa = (wc * dt / 2.0).tan();
@@ -43,7 +51,12 @@ impl Butterworth3 {
         let wa3 = wa * wa * wa;
         let denom = (wa + 1.0) * (wa * wa + wa + 1.0);
         Ok(Self {
-            a: [wa3 / denom, 3.0 * wa3 / denom, 3.0 * wa3 / denom, wa3 / denom],
+            a: [
+                wa3 / denom,
+                3.0 * wa3 / denom,
+                3.0 * wa3 / denom,
+                wa3 / denom,
+            ],
             b: [
                 1.0,
                 (3.0 * wa3 + 2.0 * wa2 - 2.0 * wa - 3.0) / denom,
@@ -73,10 +86,11 @@ impl Butterworth3 {
         let (a, b) = (&self.a, &self.b);
         out[..3].copy_from_slice(&input[..3]);
         for i in 3..input.len() {
-            out[i] = a[0] * input[i] + a[1] * input[i - 1] + a[2] * input[i - 2] + a[3] * input[i - 3]
-                - b[1] * out[i - 1]
-                - b[2] * out[i - 2]
-                - b[3] * out[i - 3];
+            out[i] =
+                a[0] * input[i] + a[1] * input[i - 1] + a[2] * input[i - 2] + a[3] * input[i - 3]
+                    - b[1] * out[i - 1]
+                    - b[2] * out[i - 2]
+                    - b[3] * out[i - 3];
         }
     }
 }
@@ -102,7 +116,11 @@ pub fn lowpass_iir_into(
     let filter = Butterworth3::new(dt, cutoff)?;
     let n = signal.len();
     if n < 4 {
-        return Err(SignalError::TooFewRows { what: "low-pass filter", rows: n, needed: 4 });
+        return Err(SignalError::TooFewRows {
+            what: "low-pass filter",
+            rows: n,
+            needed: 4,
+        });
     }
     for (what, len) in [("out", out.len()), ("scratch", scratch.len())] {
         if len != n {
@@ -120,7 +138,9 @@ pub fn lowpass_iir_into(
     scratch.reverse();
     out.copy_from_slice(scratch);
     if out.iter().any(|v| !v.is_finite()) {
-        return Err(SignalError::NumericalFailure { what: "low-pass filter" });
+        return Err(SignalError::NumericalFailure {
+            what: "low-pass filter",
+        });
     }
     Ok(())
 }

@@ -108,26 +108,47 @@ pub(crate) fn check_increasing(what: &'static str, x: &[f64]) -> Result<(), Sign
     check_finite(what, None, x)?;
     for (row, w) in x.windows(2).enumerate() {
         if w[1] <= w[0] {
-            return Err(SignalError::NotIncreasing { what, row: row + 1, previous: w[0], value: w[1] });
+            return Err(SignalError::NotIncreasing {
+                what,
+                row: row + 1,
+                previous: w[0],
+                value: w[1],
+            });
         }
     }
     Ok(())
 }
 
 /// Checks that every value is finite.
-pub(crate) fn check_finite(what: &'static str, column: Option<usize>, v: &[f64]) -> Result<(), SignalError> {
+pub(crate) fn check_finite(
+    what: &'static str,
+    column: Option<usize>,
+    v: &[f64],
+) -> Result<(), SignalError> {
     match v.iter().position(|x| !x.is_finite()) {
-        Some(row) => Err(SignalError::NonFinite { what, column, row, value: v[row] }),
+        Some(row) => Err(SignalError::NonFinite {
+            what,
+            column,
+            row,
+            value: v[row],
+        }),
         None => Ok(()),
     }
 }
 
 /// Checks that each column is as long as `time` and finite.
-pub(crate) fn check_columns<C: AsRef<[f64]>>(time: &[f64], columns: &[C]) -> Result<(), SignalError> {
+pub(crate) fn check_columns<C: AsRef<[f64]>>(
+    time: &[f64],
+    columns: &[C],
+) -> Result<(), SignalError> {
     for (column, c) in columns.iter().enumerate() {
         let c = c.as_ref();
         if c.len() != time.len() {
-            return Err(SignalError::LengthMismatch { column, len: c.len(), expected: time.len() });
+            return Err(SignalError::LengthMismatch {
+                column,
+                len: c.len(),
+                expected: time.len(),
+            });
         }
         check_finite("columns", Some(column), c)?;
     }

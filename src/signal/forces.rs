@@ -33,19 +33,32 @@ impl ColumnFunction {
     /// The function for `values` sampled at `time` (finite; time strictly increasing).
     pub fn new(time: &[f64], values: &[f64]) -> Result<Self, SignalError> {
         if values.len() != time.len() {
-            return Err(SignalError::LengthMismatch { column: 0, len: values.len(), expected: time.len() });
+            return Err(SignalError::LengthMismatch {
+                column: 0,
+                len: values.len(),
+                expected: time.len(),
+            });
         }
         check_increasing("time", time)?;
         check_finite("values", None, values)?;
         match time.len() {
-            0 => Err(SignalError::TooFewRows { what: "external force column", rows: 0, needed: 1 }),
+            0 => Err(SignalError::TooFewRows {
+                what: "external force column",
+                rows: 0,
+                needed: 1,
+            }),
             1 => Ok(Self::Constant(values[0])),
             2 | 3 => {
                 let n = time.len();
-                let mut slope: Vec<f64> =
-                    (0..n - 1).map(|i| (values[i + 1] - values[i]) / TINY.max(time[i + 1] - time[i])).collect();
+                let mut slope: Vec<f64> = (0..n - 1)
+                    .map(|i| (values[i + 1] - values[i]) / TINY.max(time[i + 1] - time[i]))
+                    .collect();
                 slope.push(slope[n - 2]);
-                Ok(Self::PiecewiseLinear { x: time.to_vec(), y: values.to_vec(), slope })
+                Ok(Self::PiecewiseLinear {
+                    x: time.to_vec(),
+                    y: values.to_vec(),
+                    slope,
+                })
             }
             _ => Ok(Self::Spline(GcvSpline::interpolating(3, time, values)?)),
         }
@@ -55,7 +68,11 @@ impl ColumnFunction {
     /// end polynomial); the constant and piecewise-linear functions extrapolate as OpenSim's.
     pub fn value(&self, t: f64) -> Result<f64, SignalError> {
         if !t.is_finite() {
-            return Err(SignalError::InvalidArgument { argument: "t", value: t, reason: "must be finite" });
+            return Err(SignalError::InvalidArgument {
+                argument: "t",
+                value: t,
+                reason: "must be finite",
+            });
         }
         match self {
             Self::Constant(v) => Ok(*v),
@@ -102,6 +119,11 @@ pub fn evaluate_columns<C: AsRef<[f64]>>(
         .map(|c| ColumnFunction::new(time, c.as_ref()))
         .collect::<Result<Vec<_>, _>>()?;
     at.iter()
-        .map(|&t| functions.iter().map(|f| f.value(t)).collect::<Result<Vec<_>, _>>())
+        .map(|&t| {
+            functions
+                .iter()
+                .map(|f| f.value(t))
+                .collect::<Result<Vec<_>, _>>()
+        })
         .collect()
 }

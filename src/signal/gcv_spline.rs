@@ -49,7 +49,12 @@ impl GcvSpline {
     ///
     /// Needs `x` finite and strictly increasing, `y` finite and as long, and at least
     /// `degree + 1` points (GCVSPL's N ≥ 2M).
-    pub fn fit(degree: usize, x: &[f64], y: &[f64], criterion: GcvCriterion) -> Result<Self, SignalError> {
+    pub fn fit(
+        degree: usize,
+        x: &[f64],
+        y: &[f64],
+        criterion: GcvCriterion,
+    ) -> Result<Self, SignalError> {
         if degree % 2 == 0 || degree == 0 || degree > 2 * MAX_HALF_ORDER - 1 {
             return Err(SignalError::InvalidArgument {
                 argument: "degree",
@@ -60,10 +65,18 @@ impl GcvSpline {
         let m = degree.div_ceil(2);
         let n = x.len();
         if n < 2 * m {
-            return Err(SignalError::TooFewRows { what: "GCVSpline", rows: n, needed: 2 * m });
+            return Err(SignalError::TooFewRows {
+                what: "GCVSpline",
+                rows: n,
+                needed: 2 * m,
+            });
         }
         if y.len() != n {
-            return Err(SignalError::LengthMismatch { column: 0, len: y.len(), expected: n });
+            return Err(SignalError::LengthMismatch {
+                column: 0,
+                len: y.len(),
+                expected: n,
+            });
         }
         check_increasing("x", x)?;
         check_finite("y", None, y)?;
@@ -88,9 +101,16 @@ impl GcvSpline {
         let mut w = Work::new(m, n);
         let (c, smoothing) = w.gcvspl(x, y, md, val);
         if c.iter().any(|v| !v.is_finite()) {
-            return Err(SignalError::NumericalFailure { what: "GCVSpline fit" });
+            return Err(SignalError::NumericalFailure {
+                what: "GCVSpline fit",
+            });
         }
-        Ok(Self { m, x: x.to_vec(), c, smoothing })
+        Ok(Self {
+            m,
+            x: x.to_vec(),
+            c,
+            smoothing,
+        })
     }
 
     /// The spline's degree 2m − 1.
@@ -129,17 +149,33 @@ impl GcvSpline {
     pub fn derivative(&self, order: usize, t: f64) -> Result<f64, SignalError> {
         let (min, max) = self.range();
         if !(t >= min && t <= max) {
-            return Err(SignalError::OutOfRange { what: "GCVSpline", t, min, max });
+            return Err(SignalError::OutOfRange {
+                what: "GCVSpline",
+                t,
+                min,
+                max,
+            });
         }
         let n = self.x.len();
         // Simbody's first guess for the interval; `search` corrects it.
         let mut l = (n as f64 * (t - min) / (max - min)).ceil() as isize;
         let mut q = [0.0; 2 * MAX_HALF_ORDER + 1];
-        let v = splder(order as isize, self.m as isize, n as isize, t, &self.x, &self.c, &mut l, &mut q);
+        let v = splder(
+            order as isize,
+            self.m as isize,
+            n as isize,
+            t,
+            &self.x,
+            &self.c,
+            &mut l,
+            &mut q,
+        );
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(SignalError::NumericalFailure { what: "GCVSpline evaluation" })
+            Err(SignalError::NumericalFailure {
+                what: "GCVSpline evaluation",
+            })
         }
     }
 }
@@ -447,7 +483,16 @@ impl Work {
     /// SPLC: the fit for smoothing parameter `p` (coefficients into `c`), its statistics into
     /// `stat`; returns the criterion the search minimises.
     #[allow(clippy::too_many_arguments)]
-    fn splc(&mut self, y: &[f64], mode: i32, val: f64, p: f64, eps: f64, c: &mut [f64], el: f64) -> f64 {
+    fn splc(
+        &mut self,
+        y: &[f64],
+        mode: i32,
+        val: f64,
+        p: f64,
+        eps: f64,
+        c: &mut [f64],
+        el: f64,
+    ) -> f64 {
         let (m, n) = (self.m, self.n);
         let mut dp = p;
         self.stat[4] = p;
@@ -633,7 +678,16 @@ impl Work {
 /// SPLDER: the `ider`-th derivative at `t` of the spline (knots `x`, coefficients `c`);
 /// `l` is the interval guess, updated by `search`; `q` is scratch Q(1..2M) (index 0 unused).
 #[allow(clippy::too_many_arguments)]
-fn splder(ider: isize, m: isize, n: isize, t: f64, x: &[f64], c: &[f64], l: &mut isize, q: &mut [f64]) -> f64 {
+fn splder(
+    ider: isize,
+    m: isize,
+    n: isize,
+    t: f64,
+    x: &[f64],
+    c: &[f64],
+    l: &mut isize,
+    q: &mut [f64],
+) -> f64 {
     let m2 = 2 * m;
     let k = m2 - ider;
     if k < 1 {
@@ -651,7 +705,11 @@ fn splder(ider: isize, m: isize, n: isize, t: f64, x: &[f64], c: &[f64], l: &mut
     let mut ii = n - m2;
     let mut ml = -l;
     for j in jl..=ju {
-        q[qi(j + ml)] = if j >= mp1 && j <= npm { c[(j - m - 1) as usize] } else { 0.0 };
+        q[qi(j + ml)] = if j >= mp1 && j <= npm {
+            c[(j - m - 1) as usize]
+        } else {
+            0.0
+        };
     }
     if ider > 0 {
         jl -= m2;

@@ -36,19 +36,12 @@ pub struct IdCoordinates {
     pub splines: Vec<GcvSpline>,
 }
 
-/// `SimTK_DEGREE_TO_RADIAN` split in two doubles: `HI + LO` carries the long-double constant
-/// OpenSim multiplies by.
-const DEG_HI: f64 = std::f64::consts::PI / 180.0;
-const DEG_LO: f64 = 2.948_652_270_870_168_7e-19;
-
-/// `v · SimTK_DEGREE_TO_RADIAN` as OpenSim on x86-64 Linux forms it: `Storage::multiplyColumn`
-/// multiplies the double by a long-double constant in 80-bit precision and rounds once. The
-/// error-free product `v·HI` plus `v·LO` reproduces that rounding (a plain `v·(π/180)` differs
-/// by one unit in the last place for some values).
+/// `v` degrees in radians as OpenSim 4.6's `SimbodyEngine::convertDegreesToRadians` gives
+/// them: `v · (π/180)` in double precision. (The constant is declared `long double` in Simbody,
+/// but the released OpenSim 4.6 build multiplies in double: on the gait2354 trial this
+/// reproduces its q, q̇, q̈ bit for bit, where a correctly rounded long-double product does not.)
 pub fn degrees_to_radians(v: f64) -> f64 {
-    let p = v * DEG_HI;
-    let e = v.mul_add(DEG_HI, -p);
-    p + (e + v * DEG_LO)
+    v * (std::f64::consts::PI / 180.0)
 }
 
 /// Runs the ID tool's coordinate pipeline on `time` and `columns` (one per coordinate, each as
@@ -104,7 +97,12 @@ pub fn id_coordinates(
 
     let (first, last) = (grid[0], grid[grid.len() - 1]);
     if end < first || start > last {
-        return Err(SignalError::EmptyTimeRange { start, end, first, last });
+        return Err(SignalError::EmptyTimeRange {
+            start,
+            end,
+            first,
+            last,
+        });
     }
     let start_index = find_index(&grid, first.max(start));
     let final_index = find_index(&grid, last.min(end));
@@ -115,10 +113,20 @@ pub fn id_coordinates(
             .map(|&t| splines.iter().map(|s| s.derivative(order, t)).collect())
             .collect()
     };
-    Ok(IdCoordinates { q: eval(0)?, qdot: eval(1)?, qddot: eval(2)?, times, grid, splines })
+    Ok(IdCoordinates {
+        q: eval(0)?,
+        qdot: eval(1)?,
+        qddot: eval(2)?,
+        times,
+        grid,
+        splines,
+    })
 }
 
 /// `Storage::findIndex(t)`: the last row with time ≤ `t` (0 when `t` precedes every row).
 pub fn find_index(time: &[f64], t: f64) -> usize {
-    time.iter().position(|&x| t < x).unwrap_or(time.len()).saturating_sub(1)
+    time.iter()
+        .position(|&x| t < x)
+        .unwrap_or(time.len())
+        .saturating_sub(1)
 }

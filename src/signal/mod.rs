@@ -34,7 +34,9 @@ pub use butterworth::{lowpass_iir, lowpass_iir_into, Butterworth3};
 pub use error::SignalError;
 pub use forces::{evaluate_columns, ColumnFunction};
 pub use gcv_spline::{GcvCriterion, GcvSpline};
-pub use inverse_dynamics::{degrees_to_radians, find_index, id_coordinates, IdCoordinates, IdSignalOptions};
+pub use inverse_dynamics::{
+    degrees_to_radians, find_index, id_coordinates, IdCoordinates, IdSignalOptions,
+};
 pub use pad::{pad_odd, pad_table};
 pub use resample::{lowpass_table, min_time_step, resample, Resampled};
 pub use simm_spline::SimmSpline;

@@ -41,5 +41,8 @@ fn pad_once(s: &[f64], pad: usize) -> Vec<f64> {
 
 /// Pads the time column and every data column by `pad` rows at each end (`Storage::pad`).
 pub fn pad_table(time: &[f64], columns: &[Vec<f64>], pad: usize) -> (Vec<f64>, Vec<Vec<f64>>) {
-    (pad_odd(time, pad), columns.iter().map(|c| pad_odd(c, pad)).collect())
+    (
+        pad_odd(time, pad),
+        columns.iter().map(|c| pad_odd(c, pad)).collect(),
+    )
 }

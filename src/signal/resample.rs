@@ -12,9 +12,16 @@ const MAX_RESAMPLE_SIZE: f64 = 100_000.0;
 /// The smallest step between consecutive times (`Storage::getMinTimeStep`).
 pub fn min_time_step(time: &[f64]) -> Result<f64, SignalError> {
     if time.len() < 2 {
-        return Err(SignalError::TooFewRows { what: "time step", rows: time.len(), needed: 2 });
+        return Err(SignalError::TooFewRows {
+            what: "time step",
+            rows: time.len(),
+            needed: 2,
+        });
     }
-    Ok(time.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min))
+    Ok(time
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min))
 }
 
 /// A resampled table: the new times, the columns on them, and the step actually used.
@@ -32,15 +39,30 @@ pub struct Resampled {
 /// `degree` and evaluates it from the first time in steps of `dt`, accumulated by repeated
 /// addition, while the time is ≤ the last time (so the grid may stop short of the last time by
 /// up to one step, and its points differ from `t₀ + i·dt` by rounding).
-pub fn resample(time: &[f64], columns: &[Vec<f64>], dt: f64, degree: usize) -> Result<Resampled, SignalError> {
+pub fn resample(
+    time: &[f64],
+    columns: &[Vec<f64>],
+    dt: f64,
+    degree: usize,
+) -> Result<Resampled, SignalError> {
     check_increasing("time", time)?;
     check_columns(time, columns)?;
     if !(dt > 0.0 && dt.is_finite()) {
-        return Err(SignalError::InvalidArgument { argument: "dt", value: dt, reason: "must be finite and > 0" });
+        return Err(SignalError::InvalidArgument {
+            argument: "dt",
+            value: dt,
+            reason: "must be finite and > 0",
+        });
     }
     let (first, last) = match (time.first(), time.last()) {
         (Some(&f), Some(&l)) if time.len() > 1 => (f, l),
-        _ => return Err(SignalError::TooFewRows { what: "resample", rows: time.len(), needed: 2 }),
+        _ => {
+            return Err(SignalError::TooFewRows {
+                what: "resample",
+                rows: time.len(),
+                needed: 2,
+            })
+        }
     };
     let mut dt = dt;
     if (last - first) / dt > MAX_RESAMPLE_SIZE {
@@ -58,9 +80,17 @@ pub fn resample(time: &[f64], columns: &[Vec<f64>], dt: f64, degree: usize) -> R
     }
     let columns = splines
         .iter()
-        .map(|s| grid.iter().map(|&t| s.value(t)).collect::<Result<Vec<_>, _>>())
+        .map(|s| {
+            grid.iter()
+                .map(|&t| s.value(t))
+                .collect::<Result<Vec<_>, _>>()
+        })
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(Resampled { time: grid, columns, dt })
+    Ok(Resampled {
+        time: grid,
+        columns,
+        dt,
+    })
 }
 
 /// `Storage::lowpassIIR(cutoff)`: resamples with quintic splines at the smallest step when the
@@ -69,7 +99,11 @@ pub fn resample(time: &[f64], columns: &[Vec<f64>], dt: f64, degree: usize) -> R
 ///
 /// Where OpenSim logs an error and returns the data unfiltered (smallest step < `SimTK::Eps`,
 /// fewer than 4 rows), this returns the error.
-pub fn lowpass_table(time: &[f64], columns: &[Vec<f64>], cutoff: f64) -> Result<Resampled, SignalError> {
+pub fn lowpass_table(
+    time: &[f64],
+    columns: &[Vec<f64>],
+    cutoff: f64,
+) -> Result<Resampled, SignalError> {
     check_increasing("time", time)?;
     check_columns(time, columns)?;
     let n = time.len();
@@ -85,7 +119,11 @@ pub fn lowpass_table(time: &[f64], columns: &[Vec<f64>], cutoff: f64) -> Result<
     let mut table = if avg - dtmin > SIMTK_EPS {
         resample(time, columns, dtmin, 5)?
     } else {
-        Resampled { time: time.to_vec(), columns: columns.to_vec(), dt: dtmin }
+        Resampled {
+            time: time.to_vec(),
+            columns: columns.to_vec(),
+            dt: dtmin,
+        }
     };
     let rows = table.time.len();
     let mut scratch = vec![0.0; rows];

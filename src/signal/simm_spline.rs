@@ -29,10 +29,18 @@ impl SimmSpline {
     pub fn new(x: &[f64], y: &[f64]) -> Result<Self, SignalError> {
         let n = x.len();
         if n < 2 {
-            return Err(SignalError::TooFewRows { what: "SimmSpline", rows: n, needed: 2 });
+            return Err(SignalError::TooFewRows {
+                what: "SimmSpline",
+                rows: n,
+                needed: 2,
+            });
         }
         if y.len() != n {
-            return Err(SignalError::LengthMismatch { column: 0, len: y.len(), expected: n });
+            return Err(SignalError::LengthMismatch {
+                column: 0,
+                len: y.len(),
+                expected: n,
+            });
         }
         super::error::check_increasing("x", x)?;
         check_finite("y", None, y)?;
@@ -41,7 +49,13 @@ impl SimmSpline {
             let t = TINY.max(x[1] - x[0]);
             b[0] = (y[1] - y[0]) / t;
             b[1] = b[0];
-            return Ok(Self { x: x.to_vec(), y: y.to_vec(), b, c, d });
+            return Ok(Self {
+                x: x.to_vec(),
+                y: y.to_vec(),
+                b,
+                c,
+                d,
+            });
         }
         let (nm1, nm2) = (n - 1, n - 2);
         d[0] = TINY.max(x[1] - x[0]);
@@ -87,9 +101,17 @@ impl SimmSpline {
         c[nm1] *= 3.0;
         d[nm1] = d[nm2];
         if b.iter().chain(&c).chain(&d).any(|v| !v.is_finite()) {
-            return Err(SignalError::NumericalFailure { what: "SimmSpline coefficients" });
+            return Err(SignalError::NumericalFailure {
+                what: "SimmSpline coefficients",
+            });
         }
-        Ok(Self { x: x.to_vec(), y: y.to_vec(), b, c, d })
+        Ok(Self {
+            x: x.to_vec(),
+            y: y.to_vec(),
+            b,
+            c,
+            d,
+        })
     }
 
     /// The knots.
@@ -130,7 +152,11 @@ impl SimmSpline {
             });
         }
         if !t.is_finite() {
-            return Err(SignalError::InvalidArgument { argument: "t", value: t, reason: "must be finite" });
+            return Err(SignalError::InvalidArgument {
+                argument: "t",
+                value: t,
+                reason: "must be finite",
+            });
         }
         let n = self.x.len();
         let (x, y, b, c, d) = (&self.x, &self.y, &self.b, &self.c, &self.d);
