@@ -3,7 +3,7 @@
 //!
 //! # Model
 //!
-//! The skeleton (`urdf/gait_skeleton.urdf`, gait-model.md) is driven by measured normal-gait
+//! The skeleton (`urdf/gait_skeleton.urdf`, docs/model.md) is driven by measured normal-gait
 //! kinematics: every OpenSim joint-angle column of `data/normal_gait_angles.csv` is fitted with
 //! a Fourier series of 5 harmonics over one gait cycle (the thesis's `Fit[…, CurveParams, t]`,
 //! [`FourierSeries::fit`]), differentiated exactly, converted to the skeleton's clinical angles
@@ -67,11 +67,10 @@ use crate::gait::clinical::{clinical_to_joints_jet, ClinicalAngles, ClinicalErro
 use crate::gait::data::{
     DataError, GaitEvents, NormalGait, OpenSimAngles, OpenSimMoments, OpenSimToSkeleton,
 };
+use crate::gait::data::{STANCE_SHIFT, SWING_SHIFT, THESIS_HARMONICS};
 use crate::gait::skeleton::{SkeletonError, SkeletonParameters};
-use crate::gait::trajectory::{
-    FourierSeries, TrajectoryError, STANCE_SHIFT, SWING_SHIFT, THESIS_HARMONICS,
-};
 use crate::model::{FrameId, Model};
+use crate::signal::{FourierSeries, TrajectoryError};
 
 /// The frame the crutch force acts on (eq. 3.28, the code's `rcrutch`).
 pub const CRUTCH_FRAME: &str = "shoulder";
