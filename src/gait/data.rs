@@ -81,6 +81,14 @@ use crate::gait::clinical::{
     SkeletonJoints,
 };
 
+/// The thesis's time shift of the stance-side curves on the 1 s normalised cycle (Appendix C:
+/// `HAST = HA /. t -> t + 0.1`), for [`FourierSeries::shifted`](crate::signal::FourierSeries::shifted).
+pub const STANCE_SHIFT: f64 = 0.1;
+/// The thesis's time shift of the swing-side curves (Appendix C: `HASW = HA /. t -> t + 0.6`).
+pub const SWING_SHIFT: f64 = 0.6;
+/// The thesis's number of harmonics (`CurveParams` has `sin`/`cos` of `2πkt`, `k = 1..5`).
+pub const THESIS_HARMONICS: usize = 5;
+
 /// Errors of loading and converting the normal-gait data.
 #[derive(Debug, thiserror::Error)]
 pub enum DataError {
@@ -927,7 +935,7 @@ impl OpenSimToSkeleton {
 #[cfg(test)]
 mod tests {
     //! Sign mapping, one test per skeleton joint, checked physically on the skeleton's geometry
-    //! (segment lengths of gait-model.md), plus loader errors.
+    //! (segment lengths of docs/model.md, "Links"), plus loader errors.
     use super::*;
     use crate::gait::clinical::{joints_to_clinical, segments_from_joints, Jet};
 
@@ -1133,7 +1141,7 @@ mod tests {
         q2.st_hip_add += 1e-3;
         assert!(points(&q2).hip_sw.z > points(&q).hip_sw.z);
         // ...against gravity's moment about that axis, of the mass above the hip (pelvis and
-        // torso at the pelvis COM side, swing leg under the swing hip; gait-model.md masses).
+        // torso at the pelvis COM side, swing leg under the swing hip; masses of docs/model.md, "Links").
         let pts = points(&q);
         let axis = joint_axes_world(&q).st_hip_add;
         let g_moment =

@@ -9,5 +9,6 @@
 mod motion;
 pub mod osim;
 pub(crate) mod urdf;
+mod urdf_scan;
 
 pub use motion::*;

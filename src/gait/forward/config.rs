@@ -70,12 +70,6 @@ pub enum ForwardError {
     /// The integrator rejected its input (nothing was integrated).
     #[error("integrator input: {0}")]
     Integrator(String),
-    /// A distance query failed.
-    #[error("distance query between {what}: unsupported shapes")]
-    Distance {
-        /// The pair of shapes.
-        what: &'static str,
-    },
 }
 
 /// Where the baseline joint torques come from.
