@@ -10,6 +10,27 @@
 //! - [`gait`] is the source thesis's world (the gait skeleton, its coordinates, normal-gait data
 //!   and the static, forward and inverse studies), built on the engine's public API only.
 //!
+//! **Reach.** Models come from URDF. The gait skeleton has a fixed base at the stance ankle:
+//! single support only, no foot, no ground contact or ground reaction forces yet.
+//!
+//! **Guides** (the repository's `docs/`, rendered in [`guide`]): the skeleton's frames, joints,
+//! signs and parameters ([`guide::model`]), data conventions ([`guide::conventions`]), reduced
+//! and thesis coordinates ([`guide::coordinates`]), the engine ([`guide::engine`]), the inverse
+//! and forward studies ([`guide::inverse_dynamics`], [`guide::forward_dynamics`]), supported
+//! versions and features ([`guide::dependencies`]).
+//!
+//! **Where to start.** A patient's segment: [`model::Model::with_link_inertial`] or
+//! [`gait::skeleton::SkeletonParameters::de_leva`]. The thesis's studies:
+//! [`gait::statics::StaticPlanarModel`] (static), [`gait::inverse::InverseStudy`] (inverse),
+//! [`gait::forward::ForwardStudy`] and [`gait::forward::run_all`] (forward).
+//!
+//! **Command-line tool.** `cargo install --path .` in the repository installs `gait-dyn`
+//! (`inspect`, `id`, `fd` on URDF models and CSV or OpenSim motion files); see [`guide::cli`].
+//!
+//! **Versions.** The API's vectors and matrices are nalgebra 0.34, re-exported as
+//! [`nalgebra`] (use it rather than a separate `nalgebra` dependency). The
+//! default feature `parallel` runs [`gait::forward::run_all`] on all cores (rayon).
+//!
 //! ```
 //! use gait_dyn::algorithms::{crba, rnea};
 //! use gait_dyn::model::Model;
@@ -30,6 +51,7 @@
 pub mod algorithms;
 pub mod error;
 pub mod gait;
+pub mod guide;
 pub mod integrate;
 pub mod io;
 pub mod model;
