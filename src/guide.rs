@@ -10,6 +10,7 @@
 //! | [`engine`] | spatial algebra, `Model`/`Data`, the algorithms and their conventions |
 //! | [`inverse_dynamics`] | the thesis's 10-DOF inverse dynamics and crutch studies |
 //! | [`forward_dynamics`] | the thesis's 6-DOF forward dynamics of single support |
+//! | [`opensim`] | reading `.osim` files; OpenSim's inverse-dynamics signal pipeline |
 //! | [`cli`] | the `gait-dyn` command-line tool |
 //! | [`dependencies`] | supported Rust and dependency versions, features, how they were found |
 //!
@@ -37,6 +38,9 @@ pub mod inverse_dynamics {}
 
 #[doc = include_str!("../docs/forward-dynamics.md")]
 pub mod forward_dynamics {}
+
+#[doc = include_str!("../docs/opensim.md")]
+pub mod opensim {}
 
 #[doc = include_str!("../docs/cli.md")]
 pub mod cli {}

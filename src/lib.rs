@@ -5,19 +5,23 @@
 //! - [`model::Model`] is an immutable tree loaded from URDF ([`model::Model::from_urdf`]);
 //!   [`model::Data`] is its workspace. The algorithms in [`algorithms`] take
 //!   `(&Model, &mut Data, …)` and allocate nothing per call.
-//! - [`spatial`] is Featherstone's 6D algebra; [`integrate`] an adaptive Dormand–Prince 5(4)
-//!   integrator with event location; [`io`] reads motion files (CSV, OpenSim `.mot`/`.sto`).
+//! - [`spatial`] is Featherstone's 6D algebra; [`linear`] reduced coordinates `q = G·z + q0`;
+//!   [`integrate`] an adaptive Dormand–Prince 5(4) integrator with event location; [`io`]
+//!   reads model files (URDF, OpenSim `.osim`) and motion files (CSV, OpenSim `.mot`/`.sto`);
+//!   [`signal`] fits and filters signals (Fourier series, splines, OpenSim's pipeline).
 //! - [`gait`] is the source thesis's world (the gait skeleton, its coordinates, normal-gait data
 //!   and the static, forward and inverse studies), built on the engine's public API only.
 //!
-//! **Reach.** Models come from URDF. The gait skeleton has a fixed base at the stance ankle:
-//! single support only, no foot, no ground contact or ground reaction forces yet.
+//! **Reach.** Engine models come from URDF (`.osim` files are read into a description by
+//! [`io::osim`], not yet into a [`model::Model`]). The gait skeleton has a fixed base at the
+//! stance ankle: single support only, no foot, no ground contact or ground reaction forces yet.
 //!
 //! **Guides** (the repository's `docs/`, rendered in [`guide`]): the skeleton's frames, joints,
 //! signs and parameters ([`guide::model`]), data conventions ([`guide::conventions`]), reduced
 //! and thesis coordinates ([`guide::coordinates`]), the engine ([`guide::engine`]), the inverse
 //! and forward studies ([`guide::inverse_dynamics`], [`guide::forward_dynamics`]), supported
-//! versions and features ([`guide::dependencies`]).
+//! versions and features ([`guide::dependencies`]), OpenSim files and OpenSim's signal
+//! pipeline ([`guide::opensim`]).
 //!
 //! **Where to start.** A patient's segment: [`model::Model::with_link_inertial`] or
 //! [`gait::skeleton::SkeletonParameters::de_leva`]. The thesis's studies:
@@ -51,6 +55,8 @@
 pub mod algorithms;
 pub mod error;
 pub mod gait;
+// Rendered by rustdoc only: the guides' snippets are call summaries, not doctests.
+#[cfg(not(doctest))]
 pub mod guide;
 pub mod integrate;
 pub mod io;

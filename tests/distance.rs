@@ -59,13 +59,15 @@ proptest! {
         prop_assert!((d - reference).abs() < 1e-12, "{d} vs parry {reference}");
     }
 
-    /// Same capsule distance as parry's capsule query, which the leg-clearance metric used
-    /// (parry's iterative support-map query converges to about 1e-9 m here).
+    /// Same capsule distance as parry's capsule query, which the leg-clearance metric used.
+    /// Parry's capsule query is iterative (GJK) and is the less accurate of the two: from the
+    /// origin to a 0.2617 m ball at (0, 0, −0.9253) it gives 0.663573606 m, 4.4e-9 m off the
+    /// exact 0.9252966616 − 0.2617230596 = 0.6635736020 m, which the closed form returns.
     #[test]
     fn capsules_agree_with_parry(s in segment_pair(), r in 0.0..0.3f64, q in 0.0..0.3f64) {
         let reference = parry_capsules(&s, r, q);
         let d = capsule_distance(&s[0], &s[1], r, &s[2], &s[3], q);
-        prop_assert!((d - reference).abs() < 1e-9, "{d} vs parry {reference}");
+        prop_assert!((d - reference).abs() < 1e-7, "{d} vs parry {reference}");
     }
 
     /// The closest points lie on the segments at the parameters returned, their distance is the

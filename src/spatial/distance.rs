@@ -108,7 +108,7 @@ mod tests {
         // Parallel and overlapping in x: the line distance; disjoint in x: endpoint to endpoint.
         let d = segment_distance(&a0, &a1, &v(0.5, 3.0, 0.0), &v(2.5, 3.0, 0.0));
         assert!((d - 3.0).abs() < 1e-15);
-        let d = segment_distance(&a0, &a1, &v(4.0, 3.0, 0.0), &v(6.0, 3.0, 0.0));
+        let d = segment_distance(&a0, &a1, &v(4.0, 4.0, 0.0), &v(6.0, 4.0, 0.0));
         assert!((d - 5.0).abs() < 1e-15);
         // Anti-parallel, disjoint: the nearest endpoints are a1 and the second segment's end.
         let d = segment_distance(&a0, &a1, &v(6.0, 4.0, 0.0), &v(4.0, 4.0, 0.0));
