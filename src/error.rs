@@ -181,7 +181,7 @@ pub enum Error {
         value: f64,
     },
     /// The articulated inertia seen by a joint is singular: a motion moves no mass.
-    #[error("singular articulated inertia at joint '{joint}' (body '{body}'): its motion moves no mass (pivot {pivot:e}); lock a joint, reduce coordinates, or give the body inertia")]
+    #[error("singular articulated inertia at joint '{joint}' (body '{body}'): its motion moves no mass (pivot {pivot:e}, not above {tolerance:e}, the relative pivot tolerance times a bound of the inertia the joint moves; see Data::set_pivot_tolerance); lock a joint, reduce coordinates, or give the body inertia")]
     SingularInertia {
         /// The joint.
         joint: String,
@@ -189,6 +189,33 @@ pub enum Error {
         body: String,
         /// The pivot value found.
         pivot: f64,
+        /// The absolute bound it was compared with: the relative pivot tolerance times a bound of
+        /// the rotational (revolute) or translational (prismatic) inertia of the subtree the
+        /// joint moves, about the joint.
+        tolerance: f64,
+    },
+    /// A workspace ([`crate::model::Data`] or [`crate::linear::LinearData`]) used with a model
+    /// or coordinates other than those it was made for (another tree shape).
+    #[error("this {workspace} was made for {made_for}, not for {used_with}: a workspace serves only the model that made it (or copies of it with other inertias or gravity); make one with `{fix}`")]
+    DataMismatch {
+        /// "Data" or "LinearData".
+        workspace: &'static str,
+        /// What the workspace was made for.
+        made_for: String,
+        /// What it was used with.
+        used_with: String,
+        /// How to make the right workspace, e.g. `model.data()`.
+        fix: &'static str,
+    },
+    /// An output matrix passed to an `_into` function has the wrong shape.
+    #[error("{what} is {} × {}, expected {} × {}", .got.0, .got.1, .expected.0, .expected.1)]
+    Shape {
+        /// Which argument.
+        what: &'static str,
+        /// Expected (rows, columns).
+        expected: (usize, usize),
+        /// Actual (rows, columns).
+        got: (usize, usize),
     },
     /// The reduced mass matrix of linear coordinates is singular.
     #[error("singular reduced mass matrix GᵀMG in coordinate '{coordinate}' (pivot {pivot:e})")]

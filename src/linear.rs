@@ -18,16 +18,20 @@
 //! Every evaluation works in a [`LinearData`] workspace and allocates nothing.
 
 use crate::algorithms::{
-    crba, forward_kinematics, frame_point_jacobian, gravity_torques, kinetic_energy,
-    nonlinear_effects, potential_energy, rnea, rnea_ext, ExternalForce,
+    crba, forward_kinematics, frame_point_jacobian, gravity_torques_into, kinetic_energy,
+    nonlinear_effects_into, potential_energy, rnea_into, ExternalForce,
 };
 use crate::error::{Error, Result};
-use crate::model::{check_vector, Data, FrameId, Model};
-use nalgebra::{DMatrix, DVector, Matrix3xX};
+use crate::model::{check_out, check_shape, check_vector, Data, FrameId, Model};
+use nalgebra::{
+    DMatrix, DMatrixView, DMatrixViewMut, DVector, Dim, Dyn, Matrix3xX, MatrixView, MatrixViewMut,
+    U3,
+};
 use std::path::Path;
 
-/// Relative size, against the largest diagonal entry of `GᵀMG`, below which a Cholesky pivot
-/// counts as singular (the same bound the articulated-body algorithm uses).
+/// Default relative size, against the largest diagonal entry of `GᵀMG`, below which a
+/// Cholesky pivot counts as singular (the same bound the articulated-body algorithm uses);
+/// settable per workspace with [`LinearData::set_pivot_tolerance`].
 pub const SINGULAR_REDUCED_TOLERANCE: f64 = 1e-11;
 
 /// A model whose joints move as `q = G·z + q0` with constant `G` and `q0`.
@@ -46,6 +50,12 @@ pub struct LinearCoordinates {
 /// and the reduced results, allocated once so that evaluations allocate nothing.
 #[derive(Clone, Debug)]
 pub struct LinearData {
+    /// Fingerprint of the coordinates that made it: the model's layout and `G`'s shape.
+    layout: u64,
+    /// Their description, for the error message of a mismatch.
+    made_for: String,
+    /// Relative pivot tolerance of the Cholesky factorisation.
+    pivot_tolerance: f64,
     data: Data,
     q: Vec<f64>,
     v: Vec<f64>,
@@ -80,24 +90,50 @@ impl LinearData {
         &self.tau
     }
     /// Reduced generalised forces `τ_z` of the last inverse dynamics.
-    pub fn tau_z(&self) -> &DVector<f64> {
-        &self.tau_z
+    pub fn tau_z(&self) -> &[f64] {
+        self.tau_z.as_slice()
     }
     /// Reduced mass matrix `GᵀMG` of the last evaluation that formed it.
-    pub fn mass_z(&self) -> &DMatrix<f64> {
-        &self.mass_z
+    pub fn mass_z(&self) -> DMatrixView<'_, f64> {
+        self.mass_z.as_view()
     }
     /// Reduced bias `Gᵀ·(C·v + g)` (minus projected external forces) of the last evaluation.
-    pub fn bias_z(&self) -> &DVector<f64> {
-        &self.bias_z
+    pub fn bias_z(&self) -> &[f64] {
+        self.bias_z.as_slice()
     }
     /// Reduced accelerations `z̈` of the last forward dynamics.
-    pub fn ddz(&self) -> &DVector<f64> {
-        &self.ddz
+    pub fn ddz(&self) -> &[f64] {
+        self.ddz.as_slice()
     }
     /// The Cholesky factor `L` (lower triangle; `GᵀMG = L·Lᵀ`) of the last forward dynamics.
-    pub fn cholesky_factor(&self) -> &DMatrix<f64> {
-        &self.chol
+    pub fn cholesky_factor(&self) -> DMatrixView<'_, f64> {
+        self.chol.as_view()
+    }
+    /// The 3 × nz point Jacobian of the last [`LinearCoordinates::point_jacobian`].
+    pub fn point_jacobian(&self) -> MatrixView<'_, f64, U3, Dyn> {
+        self.jac_z.as_view()
+    }
+    /// The relative pivot tolerance of [`LinearCoordinates::forward_dynamics`] on this
+    /// workspace ([`SINGULAR_REDUCED_TOLERANCE`] unless set).
+    pub fn pivot_tolerance(&self) -> f64 {
+        self.pivot_tolerance
+    }
+    /// Sets the relative pivot tolerance of the Cholesky factorisation of `GᵀMG`: a pivot
+    /// counts as singular when it is not above `tolerance` times the largest diagonal entry.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for a negative or non-finite tolerance or one of 1 or more.
+    pub fn set_pivot_tolerance(&mut self, tolerance: f64) -> Result<()> {
+        if !(0.0..1.0).contains(&tolerance) {
+            return Err(Error::Invalid {
+                what: format!("pivot tolerance {tolerance:e}"),
+                reason: "it must be finite, at least 0 and below 1 (relative to the largest \
+                         diagonal entry of GᵀMG)"
+                    .into(),
+            });
+        }
+        self.pivot_tolerance = tolerance;
+        Ok(())
     }
 }
 
@@ -352,6 +388,9 @@ impl LinearCoordinates {
     pub fn data(&self) -> LinearData {
         let (nq, nz) = (self.model.nq(), self.nz());
         LinearData {
+            layout: self.layout(),
+            made_for: self.layout_summary(),
+            pivot_tolerance: SINGULAR_REDUCED_TOLERANCE,
             data: self.model.data(),
             q: vec![0.0; nq],
             v: vec![0.0; nq],
@@ -364,6 +403,50 @@ impl LinearCoordinates {
             ddz: DVector::zeros(nz),
             chol: DMatrix::zeros(nz, nz),
             jac_z: Matrix3xX::zeros(nz),
+        }
+    }
+
+    /// The workspace fingerprint: the model's layout mixed with `G`'s shape.
+    fn layout(&self) -> u64 {
+        let mut h = self.model.layout_fingerprint();
+        for x in [self.model.nq() as u64, self.nz() as u64] {
+            h = (h ^ x).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        h
+    }
+
+    fn layout_summary(&self) -> String {
+        format!(
+            "linear coordinates of {} coordinates on model '{}' ({} joint coordinates, layout {:016x})",
+            self.nz(),
+            self.model.name(),
+            self.model.nq(),
+            self.layout()
+        )
+    }
+
+    /// Checks that `ld` was made for coordinates of this shape (O(1)).
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] when it was made by other coordinates (another model's tree or
+    /// another number of coordinates).
+    #[inline]
+    pub fn check(&self, ld: &LinearData) -> Result<()> {
+        if ld.layout == self.layout() {
+            Ok(())
+        } else {
+            Err(self.mismatch(ld))
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn mismatch(&self, ld: &LinearData) -> Error {
+        Error::DataMismatch {
+            workspace: "LinearData",
+            made_for: ld.made_for.clone(),
+            used_with: self.layout_summary(),
+            fix: "coordinates.data()",
         }
     }
 
@@ -388,7 +471,12 @@ impl LinearCoordinates {
     }
 
     /// Joint positions `q = G·z + q0` (left in the workspace).
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `z`.
     pub fn configuration<'a>(&self, ld: &'a mut LinearData, z: &[f64]) -> Result<&'a [f64]> {
+        self.check(ld)?;
         check_vector("z", z, self.nz())?;
         self.map(z, &mut ld.q, true);
         Ok(&ld.q)
@@ -423,46 +511,64 @@ impl LinearCoordinates {
     }
 
     /// Joint velocities `v = G·ż` (left in the workspace).
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `zd`.
     pub fn velocity<'a>(&self, ld: &'a mut LinearData, zd: &[f64]) -> Result<&'a [f64]> {
+        self.check(ld)?;
         check_vector("zd", zd, self.nz())?;
         self.map(zd, &mut ld.v, false);
         Ok(&ld.v)
     }
 
     /// Generalised forces of `z` from joint torques/forces: `Gᵀ·τ` (virtual work), into `out`.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] or [`Error::NonFiniteInput`] for a bad `tau`, [`Error::Dimension`]
+    /// for an `out` not of length nz.
     pub fn project_joint_forces(&self, tau: &[f64], out: &mut [f64]) -> Result<()> {
         check_vector("tau", tau, self.model.nv())?;
-        if out.len() != self.nz() {
-            return Err(Error::Dimension {
-                what: "output of Gᵀ·τ",
-                expected: self.nz(),
-                got: out.len(),
-            });
-        }
+        check_out("output of Gᵀ·τ", out, self.nz())?;
         self.map_t(tau, out);
         Ok(())
     }
 
     /// Forward kinematics at `q = G·z + q0`; read placements from [`LinearData::data`].
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `z`.
     pub fn forward_kinematics(&self, ld: &mut LinearData, z: &[f64]) -> Result<()> {
+        self.check(ld)?;
         check_vector("z", z, self.nz())?;
         self.map(z, &mut ld.q, true);
         forward_kinematics(&self.model, &mut ld.data, &ld.q)
     }
 
-    /// Reduced inverse dynamics `τ_z = Gᵀ·RNEA(q, G·ż, G·z̈)` (RBDA eq. 8.10).
+    /// Reduced inverse dynamics `τ_z = Gᵀ·RNEA(q, G·ż, G·z̈)` (RBDA eq. 8.10), borrowed from the
+    /// workspace.
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `z`, `zd` or `zdd`.
     pub fn inverse_dynamics<'a>(
         &self,
         ld: &'a mut LinearData,
         z: &[f64],
         zd: &[f64],
         zdd: &[f64],
-    ) -> Result<&'a DVector<f64>> {
+    ) -> Result<&'a [f64]> {
         self.inverse_dynamics_ext(ld, z, zd, zdd, &[])
     }
 
     /// Reduced inverse dynamics with external forces: the generalised forces of `z` that the
-    /// joints must supply while `fext` pushes (`τ_z = Gᵀ·(M·a + C·v + g − Σ Jᵀ·f)`).
+    /// joints must supply while `fext` pushes (`τ_z = Gᵀ·(M·a + C·v + g − Σ Jᵀ·f)`), borrowed
+    /// from the workspace.
+    ///
+    /// # Errors
+    /// As [`LinearCoordinates::inverse_dynamics`], plus the external-force errors of
+    /// [`crate::algorithms::rnea_ext`].
     pub fn inverse_dynamics_ext<'a>(
         &self,
         ld: &'a mut LinearData,
@@ -470,7 +576,8 @@ impl LinearCoordinates {
         zd: &[f64],
         zdd: &[f64],
         fext: &[ExternalForce],
-    ) -> Result<&'a DVector<f64>> {
+    ) -> Result<&'a [f64]> {
+        self.check(ld)?;
         let nz = self.nz();
         check_vector("z", z, nz)?;
         check_vector("zd", zd, nz)?;
@@ -478,19 +585,70 @@ impl LinearCoordinates {
         self.map(z, &mut ld.q, true);
         self.map(zd, &mut ld.v, false);
         self.map(zdd, &mut ld.a, false);
-        let tau = rnea_ext(&self.model, &mut ld.data, &ld.q, &ld.v, &ld.a, fext)?;
-        ld.tau.copy_from_slice(tau.as_slice());
+        rnea_into(
+            &self.model,
+            &mut ld.data,
+            &ld.q,
+            &ld.v,
+            &ld.a,
+            fext,
+            &mut ld.tau,
+        )?;
         self.map_t(&ld.tau, ld.tau_z.as_mut_slice());
-        Ok(&ld.tau_z)
+        Ok(ld.tau_z.as_slice())
+    }
+
+    /// [`LinearCoordinates::inverse_dynamics_ext`] writing `τ_z` into `out` (length nz).
+    ///
+    /// # Errors
+    /// As [`LinearCoordinates::inverse_dynamics_ext`], plus [`Error::Dimension`] naming `out`.
+    pub fn inverse_dynamics_into(
+        &self,
+        ld: &mut LinearData,
+        z: &[f64],
+        zd: &[f64],
+        zdd: &[f64],
+        fext: &[ExternalForce],
+        out: &mut [f64],
+    ) -> Result<()> {
+        self.check(ld)?;
+        check_out("out", out, self.nz())?;
+        out.copy_from_slice(self.inverse_dynamics_ext(ld, z, zd, zdd, fext)?);
+        Ok(())
     }
 
     /// Reduced mass matrix `M_z = Gᵀ·M(q)·G` (RBDA eq. 8.8), symmetric positive
-    /// semi-definite.
-    pub fn mass_matrix<'a>(&self, ld: &'a mut LinearData, z: &[f64]) -> Result<&'a DMatrix<f64>> {
+    /// semi-definite, borrowed from the workspace.
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `z`.
+    pub fn mass_matrix<'a>(
+        &self,
+        ld: &'a mut LinearData,
+        z: &[f64],
+    ) -> Result<DMatrixView<'a, f64>> {
+        self.check(ld)?;
         check_vector("z", z, self.nz())?;
         self.map(z, &mut ld.q, true);
         self.form_mass(ld)?;
-        Ok(&ld.mass_z)
+        Ok(ld.mass_z.as_view())
+    }
+
+    /// [`LinearCoordinates::mass_matrix`] writing into `out` (nz × nz).
+    ///
+    /// # Errors
+    /// As [`LinearCoordinates::mass_matrix`], plus [`Error::Shape`] naming `out`.
+    pub fn mass_matrix_into(
+        &self,
+        ld: &mut LinearData,
+        z: &[f64],
+        mut out: DMatrixViewMut<'_, f64>,
+    ) -> Result<()> {
+        self.check(ld)?;
+        check_shape("out", out.shape(), (self.nz(), self.nz()))?;
+        out.copy_from(&self.mass_matrix(ld, z)?);
+        Ok(())
     }
 
     /// Forms `GᵀMG` at `ld.q`, sparse in `G`.
@@ -523,53 +681,95 @@ impl LinearCoordinates {
         Ok(())
     }
 
-    /// Reduced bias `b_z = Gᵀ·(C(q, v)·v + g(q))` at `q = G·z + q0`, `v = G·ż`.
-    pub fn bias<'a>(
-        &self,
-        ld: &'a mut LinearData,
-        z: &[f64],
-        zd: &[f64],
-    ) -> Result<&'a DVector<f64>> {
+    /// Reduced bias `b_z = Gᵀ·(C(q, v)·v + g(q))` at `q = G·z + q0`, `v = G·ż`, borrowed from
+    /// the workspace.
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `z` or `zd`.
+    pub fn bias<'a>(&self, ld: &'a mut LinearData, z: &[f64], zd: &[f64]) -> Result<&'a [f64]> {
+        self.check(ld)?;
         check_vector("z", z, self.nz())?;
         check_vector("zd", zd, self.nz())?;
         self.map(z, &mut ld.q, true);
         self.map(zd, &mut ld.v, false);
-        let b = nonlinear_effects(&self.model, &mut ld.data, &ld.q, &ld.v)?;
-        ld.tau.copy_from_slice(b.as_slice());
+        nonlinear_effects_into(&self.model, &mut ld.data, &ld.q, &ld.v, &mut ld.tau)?;
         self.map_t(&ld.tau, ld.bias_z.as_mut_slice());
-        Ok(&ld.bias_z)
+        Ok(ld.bias_z.as_slice())
     }
 
-    /// Reduced gravity forces `Gᵀ·g(q)` (left in the workspace's bias).
-    pub fn gravity_forces<'a>(
+    /// [`LinearCoordinates::bias`] writing into `out` (length nz).
+    ///
+    /// # Errors
+    /// As [`LinearCoordinates::bias`], plus [`Error::Dimension`] naming `out`.
+    pub fn bias_into(
         &self,
-        ld: &'a mut LinearData,
+        ld: &mut LinearData,
         z: &[f64],
-    ) -> Result<&'a DVector<f64>> {
+        zd: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
+        self.check(ld)?;
+        check_out("out", out, self.nz())?;
+        out.copy_from_slice(self.bias(ld, z, zd)?);
+        Ok(())
+    }
+
+    /// Reduced gravity forces `Gᵀ·g(q)` (left in the workspace's bias), borrowed.
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `z`.
+    pub fn gravity_forces<'a>(&self, ld: &'a mut LinearData, z: &[f64]) -> Result<&'a [f64]> {
+        self.check(ld)?;
         check_vector("z", z, self.nz())?;
         self.map(z, &mut ld.q, true);
-        let g = gravity_torques(&self.model, &mut ld.data, &ld.q)?;
-        ld.tau.copy_from_slice(g.as_slice());
+        gravity_torques_into(&self.model, &mut ld.data, &ld.q, &mut ld.tau)?;
         self.map_t(&ld.tau, ld.bias_z.as_mut_slice());
-        Ok(&ld.bias_z)
+        Ok(ld.bias_z.as_slice())
     }
 
-    /// Reduced forward dynamics `z̈ = (GᵀMG)⁻¹·(τ_z − b_z)` by Cholesky (RBDA §8.3).
+    /// [`LinearCoordinates::gravity_forces`] writing into `out` (length nz).
     ///
-    /// A singular `GᵀMG` (a combination of coordinates that moves no mass, or dependent
-    /// columns of `G`) is [`Error::SingularReduced`] naming the coordinate whose pivot
-    /// vanished, never a noisy result.
+    /// # Errors
+    /// As [`LinearCoordinates::gravity_forces`], plus [`Error::Dimension`] naming `out`.
+    pub fn gravity_forces_into(
+        &self,
+        ld: &mut LinearData,
+        z: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
+        self.check(ld)?;
+        check_out("out", out, self.nz())?;
+        out.copy_from_slice(self.gravity_forces(ld, z)?);
+        Ok(())
+    }
+
+    /// Reduced forward dynamics `z̈ = (GᵀMG)⁻¹·(τ_z − b_z)` by Cholesky (RBDA §8.3), borrowed
+    /// from the workspace.
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `z`, `zd` or `tau_z`; a singular `GᵀMG` (a
+    /// combination of coordinates that moves no mass, or dependent columns of `G`) is
+    /// [`Error::SingularReduced`] naming the coordinate whose pivot vanished (relative
+    /// tolerance [`LinearData::set_pivot_tolerance`]), never a noisy result.
     pub fn forward_dynamics<'a>(
         &self,
         ld: &'a mut LinearData,
         z: &[f64],
         zd: &[f64],
         tau_z: &[f64],
-    ) -> Result<&'a DVector<f64>> {
+    ) -> Result<&'a [f64]> {
         self.forward_dynamics_ext(ld, z, zd, tau_z, &[])
     }
 
-    /// Reduced forward dynamics with external forces acting on the bodies.
+    /// Reduced forward dynamics with external forces acting on the bodies, borrowed from the
+    /// workspace.
+    ///
+    /// # Errors
+    /// As [`LinearCoordinates::forward_dynamics`], plus the external-force errors of
+    /// [`crate::algorithms::rnea_ext`].
     pub fn forward_dynamics_ext<'a>(
         &self,
         ld: &'a mut LinearData,
@@ -577,7 +777,8 @@ impl LinearCoordinates {
         zd: &[f64],
         tau_z: &[f64],
         fext: &[ExternalForce],
-    ) -> Result<&'a DVector<f64>> {
+    ) -> Result<&'a [f64]> {
+        self.check(ld)?;
         let nz = self.nz();
         check_vector("z", z, nz)?;
         check_vector("zd", zd, nz)?;
@@ -586,8 +787,15 @@ impl LinearCoordinates {
         self.map(zd, &mut ld.v, false);
         ld.a.fill(0.0);
         // Bias with external forces: RNEA at zero acceleration = C·v + g − Σ Jᵀ·f.
-        let b = rnea_ext(&self.model, &mut ld.data, &ld.q, &ld.v, &ld.a, fext)?;
-        ld.tau.copy_from_slice(b.as_slice());
+        rnea_into(
+            &self.model,
+            &mut ld.data,
+            &ld.q,
+            &ld.v,
+            &ld.a,
+            fext,
+            &mut ld.tau,
+        )?;
         self.map_t(&ld.tau, ld.bias_z.as_mut_slice());
         self.form_mass(ld)?;
         self.factor(ld)?;
@@ -609,7 +817,26 @@ impl LinearCoordinates {
             }
             ld.ddz[i] = s / ld.chol[(i, i)];
         }
-        Ok(&ld.ddz)
+        Ok(ld.ddz.as_slice())
+    }
+
+    /// [`LinearCoordinates::forward_dynamics_ext`] writing `z̈` into `out` (length nz).
+    ///
+    /// # Errors
+    /// As [`LinearCoordinates::forward_dynamics_ext`], plus [`Error::Dimension`] naming `out`.
+    pub fn forward_dynamics_into(
+        &self,
+        ld: &mut LinearData,
+        z: &[f64],
+        zd: &[f64],
+        tau_z: &[f64],
+        fext: &[ExternalForce],
+        out: &mut [f64],
+    ) -> Result<()> {
+        self.check(ld)?;
+        check_out("out", out, self.nz())?;
+        out.copy_from_slice(self.forward_dynamics_ext(ld, z, zd, tau_z, fext)?);
+        Ok(())
     }
 
     /// In-place Cholesky `GᵀMG = L·Lᵀ` into `ld.chol` (lower triangle), with a pivot test.
@@ -619,7 +846,7 @@ impl LinearCoordinates {
             .map(|i| ld.mass_z[(i, i)].abs())
             .fold(0.0f64, f64::max)
             .max(f64::MIN_POSITIVE);
-        let tol = SINGULAR_REDUCED_TOLERANCE * scale;
+        let tol = ld.pivot_tolerance * scale;
         ld.chol.fill(0.0);
         for j in 0..nz {
             let mut d = ld.mass_z[(j, j)];
@@ -646,15 +873,21 @@ impl LinearCoordinates {
     }
 
     /// The 3 × nz Jacobian of a point fixed on `frame` (point in the frame's coordinates):
-    /// `ṗ = J_z·ż` with `J_z = J(q)·G`. A force `F` (world) at the point gives the generalised
-    /// forces `J_zᵀ·F` (thesis eq. 3.29: `Q = F·∂r/∂z`).
+    /// `ṗ = J_z·ż` with `J_z = J(q)·G`, borrowed from the workspace. A force `F` (world) at the
+    /// point gives the generalised forces `J_zᵀ·F` (thesis eq. 3.29: `Q = F·∂r/∂z`).
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `z` or `point`; [`Error::UnknownName`] for a frame
+    /// id the model does not have.
     pub fn point_jacobian<'a>(
         &self,
         ld: &'a mut LinearData,
         z: &[f64],
         frame: FrameId,
         point: &nalgebra::Vector3<f64>,
-    ) -> Result<&'a Matrix3xX<f64>> {
+    ) -> Result<MatrixView<'a, f64, U3, Dyn>> {
+        self.check(ld)?;
         check_vector("z", z, self.nz())?;
         self.map(z, &mut ld.q, true);
         let j = frame_point_jacobian(&self.model, &mut ld.data, &ld.q, frame, point)?;
@@ -664,11 +897,34 @@ impl LinearCoordinates {
                 ld.jac_z[(r, c)] += j[(r, i)] * g;
             }
         }
-        Ok(&ld.jac_z)
+        Ok(ld.jac_z.as_view())
+    }
+
+    /// [`LinearCoordinates::point_jacobian`] writing into `out` (3 × nz, any strides).
+    ///
+    /// # Errors
+    /// As [`LinearCoordinates::point_jacobian`], plus [`Error::Shape`] naming `out`.
+    pub fn point_jacobian_into<RS: Dim, CS: Dim>(
+        &self,
+        ld: &mut LinearData,
+        z: &[f64],
+        frame: FrameId,
+        point: &nalgebra::Vector3<f64>,
+        mut out: MatrixViewMut<'_, f64, U3, Dyn, RS, CS>,
+    ) -> Result<()> {
+        self.check(ld)?;
+        check_shape("out", out.shape(), (3, self.nz()))?;
+        out.copy_from(&self.point_jacobian(ld, z, frame, point)?);
+        Ok(())
     }
 
     /// Kinetic energy at `(z, ż)` (J): that of the model at `(G·z + q0, G·ż)`.
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `z` or `zd`.
     pub fn kinetic_energy(&self, ld: &mut LinearData, z: &[f64], zd: &[f64]) -> Result<f64> {
+        self.check(ld)?;
         check_vector("z", z, self.nz())?;
         check_vector("zd", zd, self.nz())?;
         self.map(z, &mut ld.q, true);
@@ -677,15 +933,24 @@ impl LinearCoordinates {
     }
 
     /// Potential energy of gravity at `z` (J).
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `z`.
     pub fn potential_energy(&self, ld: &mut LinearData, z: &[f64]) -> Result<f64> {
+        self.check(ld)?;
         check_vector("z", z, self.nz())?;
         self.map(z, &mut ld.q, true);
         potential_energy(&self.model, &mut ld.data, &ld.q)
     }
 
     /// Joint torques `τ = RNEA(q, v, a)` of the full model at `q = G·z + q0`, `v = G·ż`,
-    /// `a = G·z̈` (the reaction torques of the constraint included), left in the workspace
-    /// ([`LinearData::joint_torques`]).
+    /// `a = G·z̈` (the reaction torques of the constraint included), borrowed from the
+    /// workspace ([`LinearData::joint_torques`]).
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] for a workspace of other coordinates; [`Error::Dimension`] or
+    /// [`Error::NonFiniteInput`] for a bad `z`, `zd` or `zdd`.
     pub fn joint_torques<'a>(
         &self,
         ld: &'a mut LinearData,
@@ -693,6 +958,7 @@ impl LinearCoordinates {
         zd: &[f64],
         zdd: &[f64],
     ) -> Result<&'a [f64]> {
+        self.check(ld)?;
         let nz = self.nz();
         check_vector("z", z, nz)?;
         check_vector("zd", zd, nz)?;
@@ -700,8 +966,33 @@ impl LinearCoordinates {
         self.map(z, &mut ld.q, true);
         self.map(zd, &mut ld.v, false);
         self.map(zdd, &mut ld.a, false);
-        let tau = rnea(&self.model, &mut ld.data, &ld.q, &ld.v, &ld.a)?;
-        ld.tau.copy_from_slice(tau.as_slice());
+        rnea_into(
+            &self.model,
+            &mut ld.data,
+            &ld.q,
+            &ld.v,
+            &ld.a,
+            &[],
+            &mut ld.tau,
+        )?;
         Ok(&ld.tau)
+    }
+
+    /// [`LinearCoordinates::joint_torques`] writing into `out` (length nq).
+    ///
+    /// # Errors
+    /// As [`LinearCoordinates::joint_torques`], plus [`Error::Dimension`] naming `out`.
+    pub fn joint_torques_into(
+        &self,
+        ld: &mut LinearData,
+        z: &[f64],
+        zd: &[f64],
+        zdd: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
+        self.check(ld)?;
+        check_out("out", out, self.model.nq())?;
+        out.copy_from_slice(self.joint_torques(ld, z, zd, zdd)?);
+        Ok(())
     }
 }

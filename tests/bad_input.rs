@@ -459,7 +459,7 @@ fn zero_inertia_pelvis_is_a_named_singularity() {
         .expect("a point-mass pelvis is a valid URDF");
     let mut d = m.data();
     let q = m.neutral();
-    let mm = crba(&m, &mut d, &q).unwrap().clone();
+    let mm = crba(&m, &mut d, &q).unwrap().into_owned();
     let mut null = vec![0.0; m.nv()];
     null[m.joint_index("st_hip_flex").unwrap()] = 1.0;
     null[m.joint_index("sw_hip_flex").unwrap()] = -1.0;
@@ -469,7 +469,12 @@ fn zero_inertia_pelvis_is_a_named_singularity() {
 
     let zeros = vec![0.0; m.nv()];
     match aba(&m, &mut d, &q, &zeros, &zeros) {
-        Err(Error::SingularInertia { joint, body, pivot }) => {
+        Err(Error::SingularInertia {
+            joint,
+            body,
+            pivot,
+            tolerance,
+        }) => {
             assert!(pivot.abs() < 1e-9, "pivot {pivot}");
             // The pivot that vanishes is the pelvis's, or a massless link on the stance hip
             // that carries it.
@@ -483,6 +488,7 @@ fn zero_inertia_pelvis_is_a_named_singularity() {
                 joint: joint.clone(),
                 body: body.clone(),
                 pivot,
+                tolerance,
             }
             .to_string();
             assert!(msg.contains(&body) && msg.contains(&joint));

@@ -64,7 +64,7 @@ proptest! {
         // Relative knee angle: θ2 = q1 + q2.
         let lhs = thesis_double_pendulum([q1, q1 + q2], [v1, v1 + v2], [a1, a1 + a2]);
         let expect = [lhs[0] + lhs[1], lhs[1]];
-        prop_assert!(rel_err(tau.as_slice(), &expect) < 1e-11, "{:?} vs {:?}", tau.as_slice(), expect);
+        prop_assert!(rel_err(tau, &expect) < 1e-11, "{:?} vs {:?}", tau, expect);
     }
 }
 
@@ -136,7 +136,7 @@ proptest! {
         let a = rng.vec(3, -20.0, 20.0);
         let model = ball_link();
         let mut data = model.data();
-        let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
+        let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().to_vec();
         // Eq. 2.24 (body components).
         let (phi, psi, th) = (q[0], q[1], q[2]);
         let (dphi, dpsi, dth) = (v[0], v[1], v[2]);

@@ -21,7 +21,7 @@ fn urdf(name: &str) -> String {
 /// 1e-12 scaled by the condition number of M (ABA's results carry the rounding of a solve).
 fn aba_tolerance(model: &Model, q: &[f64]) -> f64 {
     let mut data = model.data();
-    let m = crba(model, &mut data, q).unwrap().clone();
+    let m = crba(model, &mut data, q).unwrap().into_owned();
     let eig = m.symmetric_eigen().eigenvalues;
     1e-12 * (eig.max() / eig.min()).max(1.0)
 }
@@ -37,12 +37,9 @@ fn compare(a: &Model, b: &Model, rng: &mut Rng) -> Result<(), TestCaseError> {
     let q = rng.vec(n, -3.0, 3.0);
     let v = rng.vec(n, -3.0, 3.0);
     let acc = rng.vec(n, -5.0, 5.0);
-    let ta = rnea(a, &mut da, &q, &v, &acc).unwrap().clone();
-    let tb = rnea(b, &mut db, &q, &v, &acc).unwrap().clone();
-    prop_assert!(
-        rel_err(ta.as_slice(), tb.as_slice()) < 1e-12,
-        "rnea {ta} vs {tb}"
-    );
+    let ta = rnea(a, &mut da, &q, &v, &acc).unwrap();
+    let tb = rnea(b, &mut db, &q, &v, &acc).unwrap();
+    prop_assert!(rel_err(ta, tb) < 1e-12, "rnea {ta:?} vs {tb:?}");
     for (k, (x, y)) in da
         .body_velocities()
         .iter()
@@ -55,26 +52,23 @@ fn compare(a: &Model, b: &Model, rng: &mut Rng) -> Result<(), TestCaseError> {
             "body {k} velocity {x} vs {y}"
         );
     }
-    let ma = crba(a, &mut da, &q).unwrap().clone();
-    let mb = crba(b, &mut db, &q).unwrap().clone();
+    let ma = crba(a, &mut da, &q).unwrap();
+    let mb = crba(b, &mut db, &q).unwrap();
     prop_assert!(
-        rel_err(ma.as_slice(), mb.as_slice()) < 1e-12,
+        (ma - mb).amax() <= 1e-12 * ma.amax().max(mb.amax()).max(1.0),
         "crba {ma} vs {mb}"
     );
-    let na = nonlinear_effects(a, &mut da, &q, &v).unwrap().clone();
-    let nb = nonlinear_effects(b, &mut db, &q, &v).unwrap().clone();
-    prop_assert!(rel_err(na.as_slice(), nb.as_slice()) < 1e-12);
-    let ga = gravity_torques(a, &mut da, &q).unwrap().clone();
-    let gb = gravity_torques(b, &mut db, &q).unwrap().clone();
-    prop_assert!(rel_err(ga.as_slice(), gb.as_slice()) < 1e-12);
+    let na = nonlinear_effects(a, &mut da, &q, &v).unwrap();
+    let nb = nonlinear_effects(b, &mut db, &q, &v).unwrap();
+    prop_assert!(rel_err(na, nb) < 1e-12);
+    let ga = gravity_torques(a, &mut da, &q).unwrap();
+    let gb = gravity_torques(b, &mut db, &q).unwrap();
+    prop_assert!(rel_err(ga, gb) < 1e-12);
     let tol = aba_tolerance(b, &q);
     let tau = rng.vec(n, -20.0, 20.0);
-    let aa = aba(a, &mut da, &q, &v, &tau).unwrap().clone();
-    let ab = aba(b, &mut db, &q, &v, &tau).unwrap().clone();
-    prop_assert!(
-        rel_err(aa.as_slice(), ab.as_slice()) < tol,
-        "aba {aa} vs {ab} (tol {tol:e})"
-    );
+    let aa = aba(a, &mut da, &q, &v, &tau).unwrap();
+    let ab = aba(b, &mut db, &q, &v, &tau).unwrap();
+    prop_assert!(rel_err(aa, ab) < tol, "aba {aa:?} vs {ab:?} (tol {tol:e})");
     for (k, (x, y)) in da
         .body_velocities()
         .iter()
@@ -109,28 +103,18 @@ fn compare(a: &Model, b: &Model, rng: &mut Rng) -> Result<(), TestCaseError> {
             ExternalForce::new(frame, p, f).with_couple(c)
         })
         .collect();
-    let ea = rnea_ext(a, &mut da, &q, &v, &acc, &forces).unwrap().clone();
-    let eb = rnea_ext(b, &mut db, &q, &v, &acc, &forces).unwrap().clone();
-    prop_assert!(
-        rel_err(ea.as_slice(), eb.as_slice()) < 1e-12,
-        "rnea_ext {ea} vs {eb}"
-    );
-    let xa = aba_ext(a, &mut da, &q, &v, &tau, &forces).unwrap().clone();
-    let xb = aba_ext(b, &mut db, &q, &v, &tau, &forces).unwrap().clone();
-    prop_assert!(
-        rel_err(xa.as_slice(), xb.as_slice()) < tol,
-        "aba_ext {xa} vs {xb}"
-    );
+    let ea = rnea_ext(a, &mut da, &q, &v, &acc, &forces).unwrap();
+    let eb = rnea_ext(b, &mut db, &q, &v, &acc, &forces).unwrap();
+    prop_assert!(rel_err(ea, eb) < 1e-12, "rnea_ext {ea:?} vs {eb:?}");
+    let xa = aba_ext(a, &mut da, &q, &v, &tau, &forces).unwrap();
+    let xb = aba_ext(b, &mut db, &q, &v, &tau, &forces).unwrap();
+    prop_assert!(rel_err(xa, xb) < tol, "aba_ext {xa:?} vs {xb:?}");
     // Kinematics, Jacobians, energies stay per URDF link.
     let frame = FrameId(rng.below(a.frames().len()));
     let point = Vector3::new(0.1, -0.2, 0.3);
-    let ja = frame_jacobian(a, &mut da, &q, frame, &point)
-        .unwrap()
-        .clone();
-    let jb = frame_jacobian(b, &mut db, &q, frame, &point)
-        .unwrap()
-        .clone();
-    prop_assert!(rel_err(ja.as_slice(), jb.as_slice()) < 1e-12);
+    let ja = frame_jacobian(a, &mut da, &q, frame, &point).unwrap();
+    let jb = frame_jacobian(b, &mut db, &q, frame, &point).unwrap();
+    prop_assert!((ja - jb).amax() <= 1e-12 * ja.amax().max(jb.amax()).max(1.0));
     let (ka, kb) = (
         kinetic_energy(a, &mut da, &q, &v).unwrap(),
         kinetic_energy(b, &mut db, &q, &v).unwrap(),

@@ -203,19 +203,20 @@ fn crutch_force_is_jt_f_at_shoulder() {
     // Engine path: rnea(q, v, a) − rnea_ext(q, v, a, F) = Jᵀ F.
     let v = map.qd(&[0.3, -0.1, 0.2, 0.1, -0.5, 0.7]);
     let a = DVector::from_element(model.nv(), 0.1);
-    let tau = rnea(model, &mut data, q.as_slice(), v.as_slice(), a.as_slice())
-        .expect("rnea")
-        .clone();
-    let tau_ext = rnea_ext(
-        model,
-        &mut data,
-        q.as_slice(),
-        v.as_slice(),
-        a.as_slice(),
-        &[ExternalForce::new(map.shoulder(), Vector3::zeros(), f)],
-    )
-    .expect("rnea_ext")
-    .clone();
+    let tau = DVector::from_column_slice(
+        rnea(model, &mut data, q.as_slice(), v.as_slice(), a.as_slice()).expect("rnea"),
+    );
+    let tau_ext = DVector::from_column_slice(
+        rnea_ext(
+            model,
+            &mut data,
+            q.as_slice(),
+            v.as_slice(),
+            a.as_slice(),
+            &[ExternalForce::new(map.shoulder(), Vector3::zeros(), f)],
+        )
+        .expect("rnea_ext"),
+    );
     let via_engine = map.g().transpose() * (tau - tau_ext);
     assert!((via_engine - qf).norm() < 1e-9);
 }

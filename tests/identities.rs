@@ -32,9 +32,9 @@ proptest! {
         let q = rng.vec(n, -3.0, 3.0);
         let v = rng.vec(n, -3.0, 3.0);
         let a = rng.vec(n, -5.0, 5.0);
-        let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
+        let tau = DVector::from_column_slice(rnea(&model, &mut data, &q, &v, &a).unwrap());
         let a2 = aba(&model, &mut data, &q, &v, tau.as_slice()).unwrap();
-        prop_assert!(rel_err(a2.as_slice(), &a) < 1e-9, "a {:?} vs {:?}", a2.as_slice(), a);
+        prop_assert!(rel_err(a2, &a) < 1e-9, "a {:?} vs {:?}", a2, a);
     }
 
     /// RNEA(q, v, a) = M(q)·a + nle(q, v), M symmetric positive definite.
@@ -46,9 +46,9 @@ proptest! {
         let q = rng.vec(n, -3.0, 3.0);
         let v = rng.vec(n, -3.0, 3.0);
         let a = rng.vec(n, -5.0, 5.0);
-        let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
-        let nle = nonlinear_effects(&model, &mut data, &q, &v).unwrap().clone();
-        let m = crba(&model, &mut data, &q).unwrap().clone();
+        let tau = DVector::from_column_slice(rnea(&model, &mut data, &q, &v, &a).unwrap());
+        let nle = DVector::from_column_slice(nonlinear_effects(&model, &mut data, &q, &v).unwrap());
+        let m = crba(&model, &mut data, &q).unwrap().into_owned();
         let expect = &m * DVector::from_column_slice(&a) + nle;
         prop_assert!(rel_err(tau.as_slice(), expect.as_slice()) < 1e-10);
         prop_assert!(rel_err(m.as_slice(), m.transpose().as_slice()) == 0.0);
@@ -62,7 +62,7 @@ proptest! {
             let mut e = vec![0.0; n];
             e[k] = 1.0;
             let col = rnea(&model0, &mut data0, &q, &zero, &e).unwrap();
-            prop_assert!(rel_err(col.as_slice(), m.column(k).as_slice()) < 1e-12);
+            prop_assert!(rel_err(col, m.column(k).as_slice()) < 1e-12);
         }
     }
 
@@ -79,18 +79,18 @@ proptest! {
         let point = Vector3::new(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5));
         let force = Vector3::new(rng.uniform(-50.0, 50.0), rng.uniform(-50.0, 50.0), rng.uniform(-50.0, 50.0));
         let couple = Vector3::new(rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0));
-        let tau0 = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
+        let tau0 = DVector::from_column_slice(rnea(&model, &mut data, &q, &v, &a).unwrap());
         let ext = ExternalForce::new(frame, point, force).with_couple(couple);
-        let tau1 = rnea_ext(&model, &mut data, &q, &v, &a, &[ext]).unwrap().clone();
-        let j = frame_jacobian(&model, &mut data, &q, frame, &point).unwrap().clone();
+        let tau1 = DVector::from_column_slice(rnea_ext(&model, &mut data, &q, &v, &a, &[ext]).unwrap());
+        let j = frame_jacobian(&model, &mut data, &q, frame, &point).unwrap().into_owned();
         let jt_f = j.rows(3, 3).transpose() * force + j.rows(0, 3).transpose() * couple;
         // τ needed drops by what the external force supplies.
         prop_assert!(rel_err((&tau0 - &tau1).as_slice(), jt_f.as_slice()) < 1e-10);
         // ABA with the same force recovers a.
         let a2 = aba_ext(&model, &mut data, &q, &v, tau1.as_slice(), &[ext]).unwrap();
-        prop_assert!(rel_err(a2.as_slice(), &a) < 1e-9);
+        prop_assert!(rel_err(a2, &a) < 1e-9);
         // The point Jacobian is the linear block.
-        let jp = frame_point_jacobian(&model, &mut data, &q, frame, &point).unwrap().clone();
+        let jp = frame_point_jacobian(&model, &mut data, &q, frame, &point).unwrap().into_owned();
         prop_assert!(rel_err(jp.as_slice(), j.rows(3, 3).clone_owned().as_slice()) == 0.0);
     }
 
@@ -104,13 +104,13 @@ proptest! {
         let q = rng.vec(n, -3.0, 3.0);
         let v = rng.vec(n, -3.0, 3.0);
         let t = kinetic_energy(&model, &mut data, &q, &v).unwrap();
-        let m = crba(&model, &mut data, &q).unwrap().clone();
+        let m = crba(&model, &mut data, &q).unwrap().into_owned();
         let vv = DVector::from_column_slice(&v);
         let t2 = 0.5 * vv.dot(&(&m * &vv));
         prop_assert!((t - t2).abs() <= 1e-10 * t2.abs().max(1.0));
         let frame = gait_dyn::model::FrameId(rng.below(model.frames().len()));
         let point = Vector3::new(0.1, -0.2, 0.3);
-        let j = frame_point_jacobian(&model, &mut data, &q, frame, &point).unwrap().clone();
+        let j = frame_point_jacobian(&model, &mut data, &q, frame, &point).unwrap().into_owned();
         let h = 1e-6;
         for k in 0..n {
             let mut qp = q.clone();
@@ -125,7 +125,7 @@ proptest! {
             prop_assert!((fd - j.column(k)).norm() < 1e-7, "column {k}: {fd} vs {}", j.column(k));
         }
         // Gravity torques are the gradient of the potential energy (finite differences).
-        let g = gravity_torques(&model, &mut data, &q).unwrap().clone();
+        let g = DVector::from_column_slice(gravity_torques(&model, &mut data, &q).unwrap());
         for k in 0..n {
             let mut qp = q.clone();
             let mut qm = q.clone();
@@ -162,7 +162,7 @@ fn power_balance_along_trajectory() {
         let deriv =
             |data: &mut gait_dyn::model::Data, q: &[f64], v: &[f64]| -> (Vec<f64>, Vec<f64>, f64) {
                 let tau = torque(q, v);
-                let a = aba(&model, data, q, v, &tau).unwrap().as_slice().to_vec();
+                let a = aba(&model, data, q, v, &tau).unwrap().to_vec();
                 let p: f64 = v.iter().zip(&tau).map(|(a, b)| a * b).sum();
                 (v.to_vec(), a, p)
             };
@@ -211,11 +211,9 @@ fn chains_consistent() {
         let q = rng.vec(n, -1.0, 1.0);
         let v = rng.vec(n, -1.0, 1.0);
         let a = rng.vec(n, -1.0, 1.0);
-        let tau = rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
-        let m: DMatrix<f64> = crba(&model, &mut data, &q).unwrap().clone();
-        let nle = nonlinear_effects(&model, &mut data, &q, &v)
-            .unwrap()
-            .clone();
+        let tau = DVector::from_column_slice(rnea(&model, &mut data, &q, &v, &a).unwrap());
+        let m: DMatrix<f64> = crba(&model, &mut data, &q).unwrap().into_owned();
+        let nle = DVector::from_column_slice(nonlinear_effects(&model, &mut data, &q, &v).unwrap());
         let a2 = m.cholesky().unwrap().solve(&(tau - nle));
         assert!(rel_err(a2.as_slice(), &a) < 1e-9);
     }

@@ -323,7 +323,7 @@ fn forward_rhs(
         let (q, v) = y.split_at(n);
         let a = aba(model, &mut data, q, v, &tau)?;
         d[..n].copy_from_slice(v);
-        d[n..].copy_from_slice(a.as_slice());
+        d[n..].copy_from_slice(a);
         Ok(())
     }
 }

@@ -59,15 +59,14 @@ fn replay(
                      v: &DVector<f64>|
      -> Result<DVector<f64>, Box<dyn std::error::Error>> {
         let (tau, f) = drive(t)?;
-        Ok(aba_ext(
+        Ok(DVector::from_column_slice(aba_ext(
             model,
             &mut data,
             q.as_slice(),
             v.as_slice(),
             tau.as_slice(),
             &f,
-        )?
-        .clone())
+        )?))
     };
     let mut t = t0;
     for _ in 0..n {
@@ -162,16 +161,15 @@ fn crutch_contribution_is_j_transpose_f_by_finite_differences() -> R {
     let force = InverseStudy::crutch_direction(beta) * cf;
     for t in [0.0, 0.13, 0.41] {
         let s = study.kinematics_at(t)?;
-        let tau0 = rnea(model, &mut data, &s.q, &s.v, &s.a)?.clone();
-        let tau1 = rnea_ext(
+        let tau0 = DVector::from_column_slice(rnea(model, &mut data, &s.q, &s.v, &s.a)?);
+        let tau1 = DVector::from_column_slice(rnea_ext(
             model,
             &mut data,
             &s.q,
             &s.v,
             &s.a,
             &[study.crutch_force(cf, beta)],
-        )?
-        .clone();
+        )?);
         let jtd = study.crutch_torque_per_newton(&s.q, beta)?;
         for k in 0..model.nv() {
             // ∂p/∂q_k by central differences of the shoulder's world position.

@@ -490,7 +490,7 @@ proptest! {
         let (z, zd, zdd) = (arr(z), arr(zd), arr(zdd));
         let lhs = lagrange_lhs(&z, &zd, &zdd, &cfg);
         let tau = tc.linear().inverse_dynamics(&mut ld, &z, &zd, &zdd).unwrap();
-        let e = rel_err(tau.as_slice(), &lhs);
+        let e = rel_err(tau, &lhs);
         prop_assert!(e < 1e-9, "no crutch: rel err {e:e}\nengine {tau:?}\nlagrange {lhs:?}");
 
         let force = Vector3::new(f[0], f[1], f[2]);
@@ -500,7 +500,7 @@ proptest! {
             .linear()
             .inverse_dynamics_ext(&mut ld, &z, &zd, &zdd, &[tc.crutch_force(force)])
             .unwrap();
-        let e = rel_err(tau.as_slice(), &expect);
+        let e = rel_err(tau, &expect);
         prop_assert!(e < 1e-9, "crutch: rel err {e:e}\nengine {tau:?}\nlagrange {expect:?}");
 
         // The engine's crutch generalised forces J_zᵀ·F are eq. 3.29 too.
@@ -531,7 +531,7 @@ proptest! {
             tc.linear()
                 .forward_dynamics_ext(&mut ld, &z, &zd, &qz, &[tc.crutch_force(force)])
                 .unwrap()
-                .as_slice()
+
                 .to_vec(),
         );
         let lhs = lagrange_lhs(&z, &zd, &zdd, &cfg);

@@ -138,17 +138,17 @@ proptest! {
         let mut ld = lc.data();
         let mut data = reduced.data();
 
-        let fd = lc.forward_dynamics(&mut ld, &z, &zd, &tz).unwrap().as_slice().to_vec();
-        let aba_r = from_red(aba(&reduced, &mut data, &zr, &zdr, &tzr).unwrap().as_slice());
+        let fd = lc.forward_dynamics(&mut ld, &z, &zd, &tz).unwrap().to_vec();
+        let aba_r = from_red(aba(&reduced, &mut data, &zr, &zdr, &tzr).unwrap());
         let e = rel_err(&fd, &aba_r);
         prop_assert!(e < 1e-9, "FD vs ABA on lock_joints: {e:e}");
 
-        let id = lc.inverse_dynamics(&mut ld, &z, &zd, &zdd).unwrap().as_slice().to_vec();
-        let rnea_r = from_red(rnea(&reduced, &mut data, &zr, &zdr, &zddr).unwrap().as_slice());
+        let id = lc.inverse_dynamics(&mut ld, &z, &zd, &zdd).unwrap().to_vec();
+        let rnea_r = from_red(rnea(&reduced, &mut data, &zr, &zdr, &zddr).unwrap());
         let e = rel_err(&id, &rnea_r);
         prop_assert!(e < 1e-9, "ID vs RNEA on lock_joints: {e:e}");
 
-        let mz = lc.mass_matrix(&mut ld, &z).unwrap().clone();
+        let mz = lc.mass_matrix(&mut ld, &z).unwrap().into_owned();
         let mr = crba(&reduced, &mut data, &zr).unwrap();
         for a in 0..nz {
             for b in 0..nz {
@@ -206,8 +206,8 @@ fn locking_equals_fixed_urdf() {
             zdr[i] = zd[c];
             tzr[i] = tz[c];
         }
-        let mz = lc.mass_matrix(&mut ld, &z).unwrap().clone();
-        let mf = crba(&fixed, &mut data, &zr).unwrap().clone();
+        let mz = lc.mass_matrix(&mut ld, &z).unwrap().into_owned();
+        let mf = crba(&fixed, &mut data, &zr).unwrap().into_owned();
         for a in 0..8 {
             for b in 0..8 {
                 assert!(
@@ -218,16 +218,17 @@ fn locking_equals_fixed_urdf() {
                 );
             }
         }
-        let gz = lc.gravity_forces(&mut ld, &z).unwrap().clone();
+        let gz = lc.gravity_forces(&mut ld, &z).unwrap().to_vec();
         let gf = gravity_torques(&fixed, &mut data, &zr).unwrap();
         for a in 0..8 {
             assert!((gz[a] - gf[idx[a]]).abs() < 1e-10, "g[{}]", lc.names()[a]);
         }
-        let fd = lc.forward_dynamics(&mut ld, &z, &zd, &tz).unwrap().clone();
+        let fd = lc.forward_dynamics(&mut ld, &z, &zd, &tz).unwrap().to_vec();
         let af = aba(&fixed, &mut data, &zr, &zdr, &tzr).unwrap();
         for a in 0..8 {
             assert!(
-                (fd[a] - af[idx[a]]).abs() < 1e-8 * (1.0 + af.amax()),
+                (fd[a] - af[idx[a]]).abs()
+                    < 1e-8 * (1.0 + af.iter().fold(0.0f64, |m, x| m.max(x.abs()))),
                 "z̈[{}]",
                 lc.names()[a]
             );
@@ -306,9 +307,9 @@ fn singular_reduced_mass_is_reported() {
     let z = rng.vec(12, -0.5, 0.5);
     let zd = rng.vec(12, -1.0, 1.0);
     let tz = rng.vec(12, -10.0, 10.0);
-    let fd = lc.forward_dynamics(&mut ld, &z, &zd, &tz).unwrap().clone();
+    let fd = lc.forward_dynamics(&mut ld, &z, &zd, &tz).unwrap();
     let a = aba(&inertial, &mut data, &z, &zd, &tz).unwrap();
-    assert!(rel_err(fd.as_slice(), a.as_slice()) < 1e-8);
+    assert!(rel_err(fd, a) < 1e-8);
 }
 
 /// Dependent columns of G (two coordinates driving the same joint) are singular whatever the
@@ -490,23 +491,23 @@ fn mimic_model_loads_and_runs() {
         }
         q[j3] += 0.2;
         q[j4] += 0.3;
-        let tau = rnea(&plain, &mut data, &q, &v, &a).unwrap().clone();
+        let tau = DVector::from_column_slice(rnea(&plain, &mut data, &q, &v, &a).unwrap());
         // Virtual work: τ_z1 = τ1, τ_z2 = τ2 − 0.5·τ3 − τ4.
         let expect = [tau[j1], tau[j2] - 0.5 * tau[j3] - tau[j4]];
-        let tz = lc.inverse_dynamics(&mut ld, &z, &zd, &zdd).unwrap().clone();
-        assert!(rel_err(tz.as_slice(), &expect) < 1e-12);
+        let tz = lc
+            .inverse_dynamics(&mut ld, &z, &zd, &zdd)
+            .unwrap()
+            .to_vec();
+        assert!(rel_err(&tz, &expect) < 1e-12);
         // Energy: ½ żᵀ·M_z·ż is the kinetic energy of the full model.
-        let mz = lc.mass_matrix(&mut ld, &z).unwrap().clone();
+        let mz = lc.mass_matrix(&mut ld, &z).unwrap().into_owned();
         let zdv = DVector::from_column_slice(&zd);
         let t = 0.5 * zdv.dot(&(&mz * &zdv));
         let te = kinetic_energy(&plain, &mut data, &q, &v).unwrap();
         assert!((t - te).abs() < 1e-12 * (1.0 + te));
         // Forward dynamics inverts inverse dynamics.
-        let zdd2 = lc
-            .forward_dynamics(&mut ld, &z, &zd, tz.as_slice())
-            .unwrap()
-            .clone();
-        assert!(rel_err(zdd2.as_slice(), &zdd) < 1e-9);
+        let zdd2 = lc.forward_dynamics(&mut ld, &z, &zd, &tz).unwrap().to_vec();
+        assert!(rel_err(&zdd2, &zdd) < 1e-9);
     }
 }
 

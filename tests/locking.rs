@@ -94,15 +94,15 @@ proptest! {
         let mut tf = vec![0.0; nv];
         for (k, &i) in free.iter().enumerate() { qf[i] = qr[k]; vf[i] = vr[k]; tf[i] = tr[k]; }
         let mut dfull = full.data();
-        let m = crba(&full, &mut dfull, &qf).unwrap().clone();
-        let nle = nonlinear_effects(&full, &mut dfull, &qf, &vf).unwrap().clone();
+        let m = crba(&full, &mut dfull, &qf).unwrap().into_owned();
+        let nle = DVector::from_column_slice(nonlinear_effects(&full, &mut dfull, &qf, &vf).unwrap());
         let mff = DMatrix::from_fn(free.len(), free.len(), |r, c| m[(free[r], free[c])]);
         let rhs = DVector::from_fn(free.len(), |r, _| tf[free[r]] - nle[free[r]]);
         let a_expect = mff.clone().cholesky().unwrap().solve(&rhs);
         let mut dred = reduced.data();
-        let a_red = aba(&reduced, &mut dred, &qr, &vr, &tr).unwrap().clone();
+        let a_red = DVector::from_column_slice(aba(&reduced, &mut dred, &qr, &vr, &tr).unwrap());
         prop_assert!(rel_err(a_red.as_slice(), a_expect.as_slice()) < 1e-9);
-        let m_red = crba(&reduced, &mut dred, &qr).unwrap().clone();
+        let m_red = crba(&reduced, &mut dred, &qr).unwrap().into_owned();
         prop_assert!(rel_err(m_red.as_slice(), mff.as_slice()) < 1e-11);
 
         // The same joints written `fixed` in the URDF.
@@ -110,10 +110,10 @@ proptest! {
         prop_assert_eq!(fixed_model.joint_names(), reduced.joint_names());
         prop_assert!((fixed_model.total_mass() - reduced.total_mass()).abs() < 1e-12 * full.total_mass());
         let mut dfix = fixed_model.data();
-        let g_fix = gravity_torques(&fixed_model, &mut dfix, &qr).unwrap().clone();
-        let g_red = gravity_torques(&reduced, &mut dred, &qr).unwrap().clone();
+        let g_fix = DVector::from_column_slice(gravity_torques(&fixed_model, &mut dfix, &qr).unwrap());
+        let g_red = DVector::from_column_slice(gravity_torques(&reduced, &mut dred, &qr).unwrap());
         prop_assert!(rel_err(g_fix.as_slice(), g_red.as_slice()) < 1e-11);
-        let m_fix = crba(&fixed_model, &mut dfix, &qr).unwrap().clone();
+        let m_fix = crba(&fixed_model, &mut dfix, &qr).unwrap().into_owned();
         prop_assert!(rel_err(m_fix.as_slice(), m_red.as_slice()) < 1e-11);
         // Every frame of the full model keeps its world placement.
         forward_kinematics(&full, &mut dfull, &qf).unwrap();
@@ -141,8 +141,8 @@ fn empty_lock_list_gives_the_same_model() {
     let q = rng.vec(full.nv(), -1.0, 1.0);
     let v = rng.vec(full.nv(), -1.0, 1.0);
     let (mut d1, mut d2) = (full.data(), same.data());
-    let t1 = rnea(&full, &mut d1, &q, &v, &v).unwrap().clone();
-    let t2 = rnea(&same, &mut d2, &q, &v, &v).unwrap().clone();
+    let t1 = DVector::from_column_slice(rnea(&full, &mut d1, &q, &v, &v).unwrap());
+    let t2 = DVector::from_column_slice(rnea(&same, &mut d2, &q, &v, &v).unwrap());
     assert_eq!(t1, t2);
     assert_eq!(full.total_mass(), same.total_mass());
 }

@@ -9,7 +9,7 @@
 use std::collections::HashMap;
 
 use gait_dyn::gait::skeleton::{Segment, SkeletonParameters};
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{DVector, Matrix3, Rotation3, Unit, Vector3};
 
 const SHIPPED: &str = include_str!("../urdf/gait_skeleton.urdf");
 const PELVIS_INERTIA: &str = include_str!("../urdf/gait_skeleton_pelvis_inertia.urdf");
@@ -541,14 +541,14 @@ fn engine_reads_the_written_urdf_to_the_shipped_model() {
                 "{f} vs FK"
             );
         }
-        let ma = crba(&a, &mut da, &q).unwrap().clone();
-        let mb = crba(&b, &mut db, &q).unwrap().clone();
+        let ma = crba(&a, &mut da, &q).unwrap().into_owned();
+        let mb = crba(&b, &mut db, &q).unwrap().into_owned();
         assert!(
             (&ma - &mb).norm() < 1e-12 * ma.norm(),
             "mass matrices differ"
         );
-        let ta = rnea(&a, &mut da, &q, &v, &acc).unwrap().clone();
-        let tb = rnea(&b, &mut db, &q, &v, &acc).unwrap().clone();
+        let ta = DVector::from_column_slice(rnea(&a, &mut da, &q, &v, &acc).unwrap());
+        let tb = DVector::from_column_slice(rnea(&b, &mut db, &q, &v, &acc).unwrap());
         assert!(
             (&ta - &tb).norm() < 1e-12 * ta.norm(),
             "inverse dynamics differs"
@@ -572,7 +572,7 @@ fn point_mass_pelvis_makes_the_full_tree_singular() {
     let mut dr = r.data();
     let idx = |n: &str| a.joint_index(n).unwrap();
     let zero = vec![0.0; 12];
-    let m0 = crba(&a, &mut da, &zero).unwrap().clone();
+    let m0 = crba(&a, &mut da, &zero).unwrap().into_owned();
     let mut null = nalgebra::DVector::zeros(12);
     null[idx("st_hip_flex")] = 1.0;
     null[idx("sw_hip_flex")] = -1.0;
@@ -585,7 +585,7 @@ fn point_mass_pelvis_makes_the_full_tree_singular() {
     let mut rng = Lcg(5);
     for _ in 0..10 {
         let q = random_vec(&mut rng, 12, 0.5);
-        let m = crba(&a, &mut da, &q).unwrap().clone();
+        let m = crba(&a, &mut da, &q).unwrap().into_owned();
         let eig = nalgebra::SymmetricEigen::new(m.clone()).eigenvalues;
         let (min, max) = (eig.min(), eig.max());
         let mut sorted: Vec<f64> = eig.iter().copied().collect();
@@ -604,7 +604,7 @@ fn point_mass_pelvis_makes_the_full_tree_singular() {
             sorted[1]
         );
         let eig_r =
-            nalgebra::SymmetricEigen::new(crba(&r, &mut dr, &q).unwrap().clone()).eigenvalues;
+            nalgebra::SymmetricEigen::new(crba(&r, &mut dr, &q).unwrap().into_owned()).eigenvalues;
         eprintln!(
             "pelvis-inertia variant: smallest eigenvalue {:.5}",
             eig_r.min()

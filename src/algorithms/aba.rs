@@ -7,31 +7,39 @@ use super::kinematics::{
 };
 use super::rnea::{segment_subspace_motion, segment_velocity};
 use crate::error::{Error, Result};
-use crate::model::{AxisKind, Data, JointKind, Model};
+use crate::model::{check_out, AxisKind, Data, JointKind, Model};
 use crate::spatial::{Force, Motion};
-use nalgebra::{DVector, Matrix3, Vector3, Vector6};
-
-/// Relative size, against the model's inertia scale, below which an articulated inertia
-/// pivot `D_i` counts as singular.
-pub const SINGULAR_PIVOT_TOLERANCE: f64 = 1e-11;
+use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Forward dynamics: the joint accelerations `a = M(q)⁻¹ (τ − C(q, v)·v − g(q))` in O(n),
-/// left in [`Data::ddq`].
+/// borrowed from the workspace (also [`Data::ddq`]). [`aba_into`] writes into a buffer of the
+/// caller's instead.
 ///
 /// A motion that moves no mass (a zero articulated inertia pivot, e.g. the full gait skeleton's
 /// pelvis turning about the hip-to-hip line) is reported as [`Error::SingularInertia`] naming
-/// the joint and body, never returned as noise.
+/// the joint and body, never returned as noise. What counts as zero is relative to each joint's
+/// own articulated inertia and settable: [`Data::set_pivot_tolerance`],
+/// [`DEFAULT_PIVOT_TOLERANCE`](crate::model::DEFAULT_PIVOT_TOLERANCE).
+///
+/// # Errors
+/// [`Error::DataMismatch`] for a workspace of another model; [`Error::Dimension`] or
+/// [`Error::NonFiniteInput`] for a `q`, `v` or `tau` of the wrong length or with a non-finite
+/// entry; [`Error::SingularInertia`] as above.
 pub fn aba<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
     v: &[f64],
     tau: &[f64],
-) -> Result<&'a DVector<f64>> {
+) -> Result<&'a [f64]> {
     aba_ext(model, data, q, v, tau, &[])
 }
 
-/// Forward dynamics with external forces acting on the bodies.
+/// Forward dynamics with external forces acting on the bodies, borrowed from the workspace.
+///
+/// # Errors
+/// As [`aba`], plus [`Error::UnknownName`] for an external force on a frame the model does
+/// not have and [`Error::NonFiniteInput`] for a non-finite one.
 pub fn aba_ext<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -39,10 +47,33 @@ pub fn aba_ext<'a>(
     v: &[f64],
     tau: &[f64],
     fext: &[ExternalForce],
-) -> Result<&'a DVector<f64>> {
+) -> Result<&'a [f64]> {
+    // The result buffer leaves the workspace for the call (no allocation: a Vec moves).
+    let mut ddq = std::mem::take(&mut data.ddq);
+    let r = aba_into(model, data, q, v, tau, fext, &mut ddq);
+    data.ddq = ddq;
+    r.map(|()| data.ddq.as_slice())
+}
+
+/// [`aba_ext`] writing the joint accelerations into `out` (length nv), for a buffer the caller
+/// keeps (empty `fext` for plain [`aba`]). Allocates nothing.
+///
+/// # Errors
+/// As [`aba_ext`], plus [`Error::Dimension`] naming `out` when it is not of length nv.
+pub fn aba_into(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    fext: &[ExternalForce],
+    out: &mut [f64],
+) -> Result<()> {
+    data.check(model)?;
     model.check_q("q", q)?;
     crate::model::check_vector("v", v, model.nv())?;
     crate::model::check_vector("tau", tau, model.nv())?;
+    check_out("out", out, model.nv())?;
     update_segment_transforms(model, data, q);
     let with_fext = !fext.is_empty();
     if with_fext {
@@ -68,7 +99,7 @@ pub fn aba_ext<'a>(
     // Pass 2: articulated inertias from the leaves in. A collapsed joint's n×n pivot block
     // D = Sᵀ I^A S is eliminated last coordinate first, so its pivots are exactly the
     // uncollapsed chain's D_i (the massless links' Schur complements), checked the same way.
-    let tol = SINGULAR_PIVOT_TOLERANCE * model.inertia_scale;
+    let rel_tol = data.pivot_tolerance;
     for k in (0..ns).rev() {
         let seg = &model.segs[k];
         let n = seg.n;
@@ -108,6 +139,9 @@ pub fn aba_ext<'a>(
         if with_fext {
             u -= data.seg_fdelta[k];
         }
+        // Relative to a bound of the subtree's inertia about the joint, which bounds every pivot
+        // here and the rounding error that forms it (DEFAULT_PIVOT_TOLERANCE).
+        let tol = rel_tol * model.seg_pivot_scale[k];
         let dinv = invert_pivots(model, seg.coords, n, &d, tol)?;
         data.seg_u[k] = u_cols;
         data.seg_dinv[k] = dinv;
@@ -164,12 +198,12 @@ pub fn aba_ext<'a>(
             for j in 0..n {
                 qdd += dinv[(i, j)] * r[j];
             }
-            data.ddq[seg.coords[i]] = qdd;
+            out[seg.coords[i]] = qdd;
         }
-        let sq = segment_subspace_motion(model, data, k, data.ddq.as_slice());
+        let sq = segment_subspace_motion(model, data, k, out);
         data.seg_a[k] = ap + sq;
     }
-    Ok(&data.ddq)
+    Ok(())
 }
 
 /// Checks the pivots of an n×n joint-space articulated inertia `d` (eliminated from the last
@@ -191,6 +225,7 @@ fn invert_pivots(
                 joint: model.joints[coords[p]].name.clone(),
                 body: model.body_names[coords[p]].clone(),
                 pivot: piv,
+                tolerance: tol,
             });
         }
         for i in 0..p {

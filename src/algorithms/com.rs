@@ -5,7 +5,10 @@ use crate::error::Result;
 use crate::model::{Data, Model};
 use nalgebra::Vector3;
 
-/// World position of the centre of mass of all moving bodies (m).
+/// World position of the centre of mass of all moving bodies (m); runs forward kinematics.
+///
+/// # Errors
+/// As [`forward_kinematics`].
 pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vector3<f64>> {
     forward_kinematics(model, data, q)?;
     let mut h = Vector3::zeros();

@@ -3,21 +3,69 @@
 //! `M_ij = S_iᵀ I^c_j S_j` is a 6-term dot product (no force carried up the tree).
 
 use super::kinematics::{update_segment_transforms, x_inertia_to_parent};
-use crate::error::{Error, Result};
-use crate::model::{Data, JointKind, Model};
+use crate::error::Result;
+use crate::model::{check_shape, Data, JointKind, Model};
 use crate::spatial::rotation::Rot;
 use crate::spatial::Motion;
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 
-/// The joint-space mass matrix `M(q)` (nv × nv, symmetric, both triangles filled), left in
-/// [`Data::mass_matrix`].
-pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMatrix<f64>> {
+/// The joint-space mass matrix `M(q)` (nv × nv, symmetric, both triangles filled), borrowed
+/// from the workspace (also [`Data::mass_matrix`]). Every entry is written on every call
+/// (entries of coordinates on different branches are zero). [`crba_into`] writes into a
+/// matrix of the caller's instead.
+///
+/// # Errors
+/// [`Error::DataMismatch`] for a workspace of another model; [`Error::Dimension`] or
+/// [`Error::NonFiniteInput`] for a `q` of the wrong length or with a non-finite entry.
+pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixView<'a, f64>> {
+    let mut m = std::mem::take(&mut data.mass_matrix);
+    let r = crba_prepare(model, data, q);
+    if r.is_ok() {
+        fill_mass_matrix(model, data, &mut m, model.nv());
+    }
+    data.mass_matrix = m;
+    r.map(|()| data.mass_matrix())
+}
+
+/// [`crba`] writing `M(q)` into `out` (nv × nv, any column stride: e.g. a block of a larger
+/// matrix), every entry. Allocates nothing.
+///
+/// # Errors
+/// As [`crba`], plus [`Error::Shape`] naming `out` when it is not nv × nv.
+pub fn crba_into(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    mut out: DMatrixViewMut<'_, f64>,
+) -> Result<()> {
+    let nv = model.nv();
+    data.check(model)?;
+    check_shape("out", out.shape(), (nv, nv))?;
+    crba_prepare(model, data, q)?;
+    let (_, cs) = out.strides();
+    if cs == nv || nv <= 1 {
+        // SAFETY: row stride 1 (the view type's) and column stride nv: the view's nv·nv
+        // entries are exactly the contiguous run from its first, borrowed mutably here.
+        let m = unsafe { std::slice::from_raw_parts_mut(out.as_mut_ptr(), nv * nv) };
+        fill_mass_matrix(model, data, m, nv);
+    } else {
+        // A view with gaps between its columns: fill the workspace's matrix and copy.
+        let mut m = std::mem::take(&mut data.mass_matrix);
+        fill_mass_matrix(model, data, &mut m, nv);
+        out.copy_from(&DMatrixView::from_slice(&m, nv, nv));
+        data.mass_matrix = m;
+    }
+    Ok(())
+}
+
+/// The checks, segment transforms, world placements, world subspace columns and composite
+/// inertias of CRBA.
+fn crba_prepare(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    data.check(model)?;
     model.check_q("q", q)?;
     update_segment_transforms(model, data, q);
     let ns = model.segs.len();
-    let nv = model.nv();
     let Data {
-        mass_matrix,
         seg_x,
         seg_s,
         seg_ic,
@@ -56,19 +104,21 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
             seg_ic[p] += ic;
         }
     }
-    let m = mass_matrix.as_mut_slice();
-    if m.len() != nv * nv || coord_os.len() != nv {
-        // A workspace made for another model: refuse rather than write out of bounds.
-        return Err(Error::Dimension {
-            what: "data.mass_matrix (workspace of another model?)",
-            expected: nv * nv,
-            got: m.len(),
-        });
-    }
+    Ok(())
+}
+
+/// Fills the column-major nv × nv `m` (every entry) from the composite inertias of
+/// [`crba_prepare`].
+fn fill_mass_matrix(model: &Model, data: &Data, m: &mut [f64], nv: usize) {
+    let coord_os = &data.coord_os;
+    let seg_ic = &data.seg_ic;
+    assert!(m.len() == nv * nv && coord_os.len() == nv && model.coord_anc_start.len() == nv + 1);
     // Column c: F = I^c S_c with the composite inertia of c's segment; then M_ac = S_aᵀ F for
     // c and every coordinate a before it on the way to the base (its own segment's earlier
     // joints included; the later ones take their turn as c). Ancestors have smaller indices
     // (λ(i) < i), so these writes fill the upper triangle down column c, contiguously; the
+    // other rows above the diagonal (coordinates on other branches, M_ac = 0) are zeroed run
+    // by run from a pattern made at build time, so every entry is written on every call. The
     // lower triangle is mirrored afterwards in cache-sized tiles (a strided write per entry
     // costs more than the entry's arithmetic once M outgrows the L1 cache).
     for c in 0..nv {
@@ -76,8 +126,12 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
         let f = seg_ic[model.seg_of[c]].mul_motion(os);
         let col = c * nv;
         let anc = &model.coord_anc[model.coord_anc_start[c]..model.coord_anc_start[c + 1]];
+        let zero = &model.coord_zero[model.coord_zero_start[c]..model.coord_zero_start[c + 1]];
+        for &(r0, r1) in zero {
+            m[col + r0 as usize..col + r1 as usize].fill(0.0);
+        }
         // SAFETY: c < nv and the ancestors are coordinates < c (λ(i) < i), coord_os has nv
-        // entries and m nv·nv (checked above).
+        // entries and m nv·nv (asserted above).
         unsafe {
             *m.get_unchecked_mut(c + col) = os.dot(&f);
             for &a in anc {
@@ -86,10 +140,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
             }
         }
     }
-    // Entries for two coordinates on different branches are never written: they keep the
-    // zeros of `Data::new` (as before this rewrite).
     mirror_upper(m, nv);
-    Ok(&data.mass_matrix)
 }
 
 /// Copies the strict upper triangle of a column-major nv × nv matrix onto the lower one, in
@@ -101,7 +152,7 @@ fn mirror_upper(m: &mut [f64], nv: usize) {
         // Small: the whole matrix sits in a few cache lines anyway.
         for j in 0..nv {
             for i in j + 1..nv {
-                // SAFETY: i, j < nv and m has nv·nv entries (checked by the caller).
+                // SAFETY: i, j < nv and m has nv·nv entries (asserted by the caller).
                 unsafe { *m.get_unchecked_mut(i + j * nv) = *m.get_unchecked(j + i * nv) };
             }
         }
@@ -112,7 +163,7 @@ fn mirror_upper(m: &mut [f64], nv: usize) {
             // Tile rows ib.., columns jb..: lower-triangle entries (i > j) take M[j, i].
             for j in jb..(jb + T).min(nv) {
                 for i in ib.max(j + 1)..(ib + T).min(nv) {
-                    // SAFETY: i, j < nv and m has nv·nv entries (checked by the caller).
+                    // SAFETY: i, j < nv and m has nv·nv entries (asserted by the caller).
                     unsafe { *m.get_unchecked_mut(i + j * nv) = *m.get_unchecked(j + i * nv) };
                 }
             }

@@ -4,8 +4,15 @@ use super::kinematics::{forward_kinematics, update_link_transforms};
 use crate::error::Result;
 use crate::model::{check_vector, Data, Model};
 
-/// Kinetic energy `T = ½ Σ vᵢ · Iᵢ vᵢ` (J) at `(q, v)`.
+/// Kinetic energy `T = ½ Σ vᵢ · Iᵢ vᵢ` (J) at `(q, v)`; leaves the body velocities in the
+/// workspace ([`Data::body_velocities`]).
+///
+/// # Errors
+/// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model;
+/// [`Error::Dimension`](crate::error::Error::Dimension) or
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a bad `q` or `v`.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
+    data.check(model)?;
     model.check_q("q", q)?;
     check_vector("v", v, model.nv())?;
     update_link_transforms(model, data, q);
@@ -23,7 +30,10 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
 }
 
 /// Potential energy of gravity `V = −Σ mᵢ g·cᵢ` (J), zero with every centre of mass at the
-/// world origin's height.
+/// world origin's height. Runs forward kinematics.
+///
+/// # Errors
+/// As [`forward_kinematics`].
 pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64> {
     forward_kinematics(model, data, q)?;
     let mut v = 0.0;

@@ -2,54 +2,130 @@
 
 use super::kinematics::forward_kinematics;
 use crate::error::Result;
-use crate::model::{Data, FrameId, JointKind, Model};
-use nalgebra::{Matrix3xX, Matrix6xX, Vector3};
+use crate::model::{check_shape, Data, FrameId, JointKind, Model};
+use nalgebra::{Dim, Dyn, MatrixView, MatrixViewMut, Vector3, U3, U6};
 
 /// The 6 × nv Jacobian of a point fixed on `frame` (given in the frame's coordinates):
 /// `(ω; ṗ) = J(q)·v`, with rows 0–2 the frame's angular velocity and rows 3–5 the point's
-/// linear velocity, both in world coordinates. Left in [`Data::jacobian`]; runs forward
-/// kinematics.
+/// linear velocity, both in world coordinates. Borrowed from the workspace (also
+/// [`Data::jacobian`]); runs forward kinematics. [`frame_jacobian_into`] writes into a matrix
+/// of the caller's instead.
+///
+/// # Errors
+/// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model;
+/// [`Error::UnknownName`](crate::error::Error::UnknownName) for a frame id the model does not
+/// have; [`Error::Dimension`](crate::error::Error::Dimension) or
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a bad `q` or `point`.
 pub fn frame_jacobian<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
     frame: FrameId,
     point: &Vector3<f64>,
-) -> Result<&'a Matrix6xX<f64>> {
-    fill(model, data, q, frame, point)?;
-    Ok(&data.jacobian)
+) -> Result<MatrixView<'a, f64, U6, Dyn>> {
+    let mut j = std::mem::take(&mut data.jacobian);
+    let nv = data.nv();
+    let r = frame_jacobian_into(
+        model,
+        data,
+        q,
+        frame,
+        point,
+        MatrixViewMut::<f64, U6, Dyn>::from_slice(&mut j, nv),
+    );
+    data.jacobian = j;
+    r.map(|()| data.jacobian())
+}
+
+/// [`frame_jacobian`] writing into `out` (6 × nv, any strides), every entry. Allocates nothing.
+///
+/// # Errors
+/// As [`frame_jacobian`], plus [`Error::Shape`](crate::error::Error::Shape) naming `out` when
+/// it is not 6 × nv.
+pub fn frame_jacobian_into<RS: Dim, CS: Dim>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: FrameId,
+    point: &Vector3<f64>,
+    mut out: MatrixViewMut<'_, f64, U6, Dyn, RS, CS>,
+) -> Result<()> {
+    data.check(model)?;
+    check_shape("out", out.shape(), (6, model.nv()))?;
+    out.fill(0.0);
+    walk(model, data, q, frame, point, |b, w, v| {
+        for r in 0..3 {
+            out[(r, b)] = w[r];
+            out[(r + 3, b)] = v[r];
+        }
+    })
 }
 
 /// The 3 × nv Jacobian of the world position of a point fixed on `frame` (point given in the
 /// frame's coordinates): `ṗ = J(q)·v`. A force `F` (world) at that point produces the joint
-/// torques `Jᵀ·F`. Left in [`Data::point_jacobian`]; runs forward kinematics.
+/// torques `Jᵀ·F`. Borrowed from the workspace (also [`Data::point_jacobian`]); runs forward
+/// kinematics. [`frame_point_jacobian_into`] writes into a matrix of the caller's instead.
+///
+/// # Errors
+/// As [`frame_jacobian`].
 pub fn frame_point_jacobian<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
     frame: FrameId,
     point: &Vector3<f64>,
-) -> Result<&'a Matrix3xX<f64>> {
-    fill(model, data, q, frame, point)?;
-    for c in 0..model.nv() {
-        for r in 0..3 {
-            data.point_jacobian[(r, c)] = data.jacobian[(r + 3, c)];
-        }
-    }
-    Ok(&data.point_jacobian)
+) -> Result<MatrixView<'a, f64, U3, Dyn>> {
+    let mut j = std::mem::take(&mut data.point_jacobian);
+    let nv = data.nv();
+    let r = frame_point_jacobian_into(
+        model,
+        data,
+        q,
+        frame,
+        point,
+        MatrixViewMut::<f64, U3, Dyn>::from_slice(&mut j, nv),
+    );
+    data.point_jacobian = j;
+    r.map(|()| data.point_jacobian())
 }
 
-fn fill(
+/// [`frame_point_jacobian`] writing into `out` (3 × nv, any strides), every entry. Allocates
+/// nothing.
+///
+/// # Errors
+/// As [`frame_jacobian`], plus [`Error::Shape`](crate::error::Error::Shape) naming `out` when
+/// it is not 3 × nv.
+pub fn frame_point_jacobian_into<RS: Dim, CS: Dim>(
     model: &Model,
     data: &mut Data,
     q: &[f64],
     frame: FrameId,
     point: &Vector3<f64>,
+    mut out: MatrixViewMut<'_, f64, U3, Dyn, RS, CS>,
+) -> Result<()> {
+    data.check(model)?;
+    check_shape("out", out.shape(), (3, model.nv()))?;
+    out.fill(0.0);
+    walk(model, data, q, frame, point, |b, _, v| {
+        for r in 0..3 {
+            out[(r, b)] = v[r];
+        }
+    })
+}
+
+/// Runs forward kinematics and hands `column(body, ω-column, ṗ-column)` the non-zero columns:
+/// the joints on the frame's path to the base.
+fn walk(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: FrameId,
+    point: &Vector3<f64>,
+    mut column: impl FnMut(usize, &Vector3<f64>, &Vector3<f64>),
 ) -> Result<()> {
     let f = model.frame(frame)?;
     crate::model::check_vector("point", point.as_slice(), 3)?;
     forward_kinematics(model, data, q)?;
-    data.jacobian.fill(0.0);
     let p_world = data.frame_rot[frame.0] * point + data.frame_pos[frame.0];
     let mut body = f.body;
     while let Some(b) = body {
@@ -59,10 +135,7 @@ fn fill(
             JointKind::Revolute => (axis, axis.cross(&(p_world - data.o_pos[b]))),
             JointKind::Prismatic => (Vector3::zeros(), axis),
         };
-        for r in 0..3 {
-            data.jacobian[(r, b)] = w[r];
-            data.jacobian[(r + 3, b)] = v[r];
-        }
+        column(b, &w, &v);
         body = model.parent[b];
     }
     Ok(())

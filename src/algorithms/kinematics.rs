@@ -253,8 +253,13 @@ pub(crate) fn update_body_placements(model: &Model, data: &mut Data) {
 /// Forward kinematics: fills the world placement of every body and every named frame, read
 /// back with [`Data::frame_placement`], [`Data::frame_rotation`] and [`Data::frame_position`].
 ///
-/// Errors if `q` has the wrong length or a non-finite entry.
+/// # Errors
+/// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model;
+/// [`Error::Dimension`](crate::error::Error::Dimension) or
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q` of the wrong length
+/// or with a non-finite entry.
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    data.check(model)?;
     model.check_q("q", q)?;
     update_link_transforms(model, data, q);
     update_body_placements(model, data);

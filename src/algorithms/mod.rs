@@ -1,14 +1,19 @@
 //! The rigid-body algorithms, one per file, each a free function on `(&Model, &mut Data, …)`
-//! that allocates nothing and leaves its result in the [`Data`](crate::model::Data).
+//! that allocates nothing. Each comes in two forms (as RigidBodyDynamics.jl's `f!`/`f`):
+//! `f_into(…, out)` writes the result into a buffer of the caller's (`&mut [f64]` or a matrix
+//! view), and `f(…)` leaves it in the [`Data`](crate::model::Data) and returns it borrowed
+//! (`&[f64]` or a matrix view, valid until the workspace is used again). A `Data` serves only
+//! the model that made it: every function refuses another's with
+//! [`Error::DataMismatch`](crate::error::Error::DataMismatch).
 //!
 //! | function | what | RBDA |
 //! |---|---|---|
 //! | [`forward_kinematics`] | world placement of every body and frame | §4.1 |
-//! | [`rnea`], [`rnea_ext`] | inverse dynamics τ(q, v, a) | table 5.1 |
-//! | [`aba`], [`aba_ext`] | forward dynamics a(q, v, τ) | table 7.1 |
-//! | [`crba`] | joint-space mass matrix M(q) | table 6.2 |
-//! | [`nonlinear_effects`], [`gravity_torques`] | bias forces C(q,v)v + g(q), and g(q) | §5.3 |
-//! | [`frame_jacobian`], [`frame_point_jacobian`] | world Jacobians of a point on a frame | §8.1 |
+//! | [`rnea`], [`rnea_ext`], [`rnea_into`] | inverse dynamics τ(q, v, a) | table 5.1 |
+//! | [`aba`], [`aba_ext`], [`aba_into`] | forward dynamics a(q, v, τ) | table 7.1 |
+//! | [`crba`], [`crba_into`] | joint-space mass matrix M(q) | table 6.2 |
+//! | [`nonlinear_effects`], [`gravity_torques`] (and `_into`) | bias forces C(q,v)v + g(q), and g(q) | §5.3 |
+//! | [`frame_jacobian`], [`frame_point_jacobian`] (and `_into`) | world Jacobians of a point on a frame | §8.1 |
 //! | [`kinetic_energy`], [`potential_energy`], [`center_of_mass`] | energies, centre of mass | §2.13 |
 
 // The passes index several per-body and per-coordinate arrays with one index; iterator chains
@@ -24,11 +29,18 @@ mod jacobian;
 mod kinematics;
 mod rnea;
 
-pub use aba::{aba, aba_ext};
+pub use aba::{aba, aba_ext, aba_into};
 pub use com::center_of_mass;
-pub use crba::crba;
+pub use crba::{crba, crba_into};
 pub use energy::{kinetic_energy, potential_energy};
 pub use external::ExternalForce;
-pub use jacobian::{frame_jacobian, frame_point_jacobian};
+pub use jacobian::{
+    frame_jacobian, frame_jacobian_into, frame_point_jacobian, frame_point_jacobian_into,
+};
 pub use kinematics::forward_kinematics;
-pub use rnea::{gravity_torques, nonlinear_effects, rnea, rnea_ext};
+pub use rnea::{
+    gravity_torques, gravity_torques_into, nonlinear_effects, nonlinear_effects_into, rnea,
+    rnea_ext, rnea_into,
+};
+
+pub use crate::model::DEFAULT_PIVOT_TOLERANCE;

@@ -6,24 +6,36 @@ use super::kinematics::{
     update_segment_transforms, x_apply_motion, x_inv_apply_force,
 };
 use crate::error::Result;
-use crate::model::{Data, JointKind, Model};
+use crate::model::{check_out, check_vector, Data, JointKind, Model};
 use crate::spatial::{Force, Motion};
-use nalgebra::{DVector, Vector3};
+use nalgebra::Vector3;
 
-/// Inverse dynamics: the joint torques `τ = M(q)·a + C(q, v)·v + g(q)` (length nv), left in
-/// [`Data::tau`]. Gravity enters as a fictitious base acceleration `−g` (RBDA §5.3).
+/// Inverse dynamics: the joint torques `τ = M(q)·a + C(q, v)·v + g(q)` (length nv), borrowed
+/// from the workspace (also [`Data::tau`]). Gravity enters as a fictitious base acceleration
+/// `−g` (RBDA §5.3). [`rnea_into`] writes into a buffer of the caller's instead.
+///
+/// # Errors
+/// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model;
+/// [`Error::Dimension`](crate::error::Error::Dimension) or
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q`, `v` or `a` of the
+/// wrong length or with a non-finite entry.
 pub fn rnea<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
     v: &[f64],
     a: &[f64],
-) -> Result<&'a DVector<f64>> {
+) -> Result<&'a [f64]> {
     rnea_ext(model, data, q, v, a, &[])
 }
 
 /// Inverse dynamics with external forces acting on the bodies: the joint torques needed to
-/// produce `a` while `fext` pushes on the model.
+/// produce `a` while `fext` pushes on the model, borrowed from the workspace.
+///
+/// # Errors
+/// As [`rnea`], plus [`Error::UnknownName`](crate::error::Error::UnknownName) for an external
+/// force on a frame the model does not have and
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a non-finite one.
 pub fn rnea_ext<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -31,18 +43,42 @@ pub fn rnea_ext<'a>(
     v: &[f64],
     a: &[f64],
     fext: &[ExternalForce],
-) -> Result<&'a DVector<f64>> {
+) -> Result<&'a [f64]> {
+    // The result buffer leaves the workspace for the call (no allocation: a Vec moves).
+    let mut tau = std::mem::take(&mut data.tau);
+    let r = rnea_into(model, data, q, v, a, fext, &mut tau);
+    data.tau = tau;
+    r.map(|()| data.tau.as_slice())
+}
+
+/// [`rnea_ext`] writing the joint torques into `out` (length nv), for a buffer the caller keeps
+/// (empty `fext` for plain [`rnea`]). Allocates nothing.
+///
+/// # Errors
+/// As [`rnea_ext`], plus [`Error::Dimension`](crate::error::Error::Dimension) naming `out`
+/// when it is not of length nv.
+pub fn rnea_into(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    fext: &[ExternalForce],
+    out: &mut [f64],
+) -> Result<()> {
+    data.check(model)?;
     model.check_q("q", q)?;
-    crate::model::check_vector("v", v, model.nv())?;
-    crate::model::check_vector("a", a, model.nv())?;
+    check_vector("v", v, model.nv())?;
+    check_vector("a", a, model.nv())?;
+    check_out("out", out, model.nv())?;
     update_segment_transforms(model, data, q);
     if !fext.is_empty() {
         update_link_transforms(model, data, q);
         update_body_placements(model, data);
         accumulate(model, data, fext)?;
     }
-    rnea_passes(model, data, v, a, !fext.is_empty());
-    Ok(&data.tau)
+    rnea_passes(model, data, v, a, !fext.is_empty(), out);
+    Ok(())
 }
 
 /// Velocity of segment `k` from its parent's (segment coordinates), `v = X v_λ + S q̇`, and the
@@ -108,7 +144,14 @@ pub(crate) fn segment_subspace_motion(model: &Model, data: &Data, k: usize, qdd:
 
 /// The two passes of table 5.1 on current segment transforms.
 #[inline]
-pub(crate) fn rnea_passes(model: &Model, data: &mut Data, v: &[f64], a: &[f64], with_fext: bool) {
+pub(crate) fn rnea_passes(
+    model: &Model,
+    data: &mut Data,
+    v: &[f64],
+    a: &[f64],
+    with_fext: bool,
+    tau: &mut [f64],
+) {
     let a0 = Motion::new(Vector3::zeros(), -model.gravity);
     let ns = model.segs.len();
     for k in 0..ns {
@@ -139,11 +182,11 @@ pub(crate) fn rnea_passes(model: &Model, data: &mut Data, v: &[f64], a: &[f64], 
             JointKind::Prismatic => &f.lin,
         };
         for j in 0..seg.n {
-            data.tau[seg.coords[j]] = cols[j].dot(part);
+            tau[seg.coords[j]] = cols[j].dot(part);
         }
         if with_fext && seg.n > 1 {
             for j in 1..seg.n {
-                data.tau[seg.coords[j]] += data.seg_fdelta[k][j];
+                tau[seg.coords[j]] += data.seg_fdelta[k][j];
             }
         }
         if let Some(p) = seg.parent {
@@ -153,38 +196,81 @@ pub(crate) fn rnea_passes(model: &Model, data: &mut Data, v: &[f64], a: &[f64], 
     }
 }
 
-/// Bias forces `C(q, v)·v + g(q)` (RNEA with zero acceleration), left in [`Data::tau`].
+/// Bias forces `C(q, v)·v + g(q)` (RNEA with zero acceleration), borrowed from the workspace
+/// (also [`Data::tau`]).
+///
+/// # Errors
+/// As [`rnea`] (for `q` and `v`).
 pub fn nonlinear_effects<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
     v: &[f64],
-) -> Result<&'a DVector<f64>> {
-    model.check_q("q", q)?;
-    crate::model::check_vector("v", v, model.nv())?;
-    update_segment_transforms(model, data, q);
-    zero_passes(model, data, Some(v));
-    Ok(&data.tau)
+) -> Result<&'a [f64]> {
+    let mut tau = std::mem::take(&mut data.tau);
+    let r = nonlinear_effects_into(model, data, q, v, &mut tau);
+    data.tau = tau;
+    r.map(|()| data.tau.as_slice())
 }
 
-/// Gravity torques `g(q)` (RNEA with zero velocity and acceleration), left in [`Data::tau`].
-pub fn gravity_torques<'a>(
+/// [`nonlinear_effects`] writing into `out` (length nv). Allocates nothing.
+///
+/// # Errors
+/// As [`nonlinear_effects`], plus [`Error::Dimension`](crate::error::Error::Dimension) naming
+/// `out`.
+pub fn nonlinear_effects_into(
     model: &Model,
-    data: &'a mut Data,
+    data: &mut Data,
     q: &[f64],
-) -> Result<&'a DVector<f64>> {
+    v: &[f64],
+    out: &mut [f64],
+) -> Result<()> {
+    data.check(model)?;
     model.check_q("q", q)?;
+    check_vector("v", v, model.nv())?;
+    check_out("out", out, model.nv())?;
     update_segment_transforms(model, data, q);
-    zero_passes(model, data, None);
-    Ok(&data.tau)
+    zero_passes(model, data, Some(v), out);
+    Ok(())
 }
 
-fn zero_passes(model: &Model, data: &mut Data, v: Option<&[f64]>) {
+/// Gravity torques `g(q)` (RNEA with zero velocity and acceleration), borrowed from the
+/// workspace (also [`Data::tau`]).
+///
+/// # Errors
+/// As [`rnea`] (for `q`).
+pub fn gravity_torques<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a [f64]> {
+    let mut tau = std::mem::take(&mut data.tau);
+    let r = gravity_torques_into(model, data, q, &mut tau);
+    data.tau = tau;
+    r.map(|()| data.tau.as_slice())
+}
+
+/// [`gravity_torques`] writing into `out` (length nv). Allocates nothing.
+///
+/// # Errors
+/// As [`gravity_torques`], plus [`Error::Dimension`](crate::error::Error::Dimension) naming
+/// `out`.
+pub fn gravity_torques_into(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    out: &mut [f64],
+) -> Result<()> {
+    data.check(model)?;
+    model.check_q("q", q)?;
+    check_out("out", out, model.nv())?;
+    update_segment_transforms(model, data, q);
+    zero_passes(model, data, None, out);
+    Ok(())
+}
+
+fn zero_passes(model: &Model, data: &mut Data, v: Option<&[f64]>, out: &mut [f64]) {
     // `data.zeros` stays all zero; taken out for the call so no allocation is needed.
     let zeros = std::mem::take(&mut data.zeros);
     match v {
-        Some(v) => rnea_passes(model, data, v, &zeros, false),
-        None => rnea_passes(model, data, &zeros, &zeros, false),
+        Some(v) => rnea_passes(model, data, v, &zeros, false, out),
+        None => rnea_passes(model, data, &zeros, &zeros, false, out),
     }
     data.zeros = zeros;
 }

@@ -848,14 +848,13 @@ impl Case<'_> {
                 let q = self.map.q(&z, &self.q0_base);
                 let v = self.map.qd(&zd);
                 let a = self.map.qd(&zdd);
-                Ok(rnea(
+                Ok(DVector::from_column_slice(rnea(
                     &self.map.model,
                     data,
                     q.as_slice(),
                     v.as_slice(),
                     a.as_slice(),
-                )?
-                .clone())
+                )?))
             }
         }
     }
@@ -879,12 +878,10 @@ impl Case<'_> {
             .iter()
             .map(|f| self.coords.crutch_force(*f))
             .collect();
-        let a = self
-            .coords
+        self.coords
             .linear()
-            .forward_dynamics_ext(ld, z, zd, &tau_z, &fext)?;
+            .forward_dynamics_into(ld, z, zd, &tau_z, &fext, &mut dy[6..])?;
         dy[..6].copy_from_slice(zd);
-        dy[6..].copy_from_slice(a.as_slice());
         Ok(())
     }
 

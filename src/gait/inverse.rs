@@ -62,7 +62,7 @@
 use nalgebra::{DVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::algorithms::{frame_point_jacobian, rnea_ext, ExternalForce};
+use crate::algorithms::{frame_point_jacobian, rnea_ext, rnea_into, ExternalForce};
 use crate::gait::clinical::{clinical_to_joints_jet, ClinicalAngles, ClinicalError, Jet};
 use crate::gait::data::{
     DataError, GaitEvents, NormalGait, OpenSimAngles, OpenSimMoments, OpenSimToSkeleton,
@@ -737,7 +737,14 @@ impl InverseStudy {
         let mut data = self.model.data();
         let f = [self.crutch_force(cf, beta)];
         let fext: &[ExternalForce] = if cf == 0.0 { &[] } else { &f };
-        Ok(rnea_ext(&self.model, &mut data, &s.q, &s.v, &s.a, fext)?.clone())
+        Ok(DVector::from_column_slice(rnea_ext(
+            &self.model,
+            &mut data,
+            &s.q,
+            &s.v,
+            &s.a,
+            fext,
+        )?))
     }
 
     /// `Jᵀd` at `q`: the joint torques one newton of crutch force at β relieves (N·m/N).
@@ -800,9 +807,18 @@ impl InverseStudy {
             data_nm_per_kg: vec![Vec::with_capacity(times.len()); nj],
         };
         let mut levers = Vec::with_capacity(times.len());
+        let mut tau0 = DVector::zeros(nj);
         for &t in &times {
             let s = self.kinematics_at(t)?;
-            let tau0 = rnea_ext(&self.model, &mut data, &s.q, &s.v, &s.a, &[])?.clone();
+            rnea_into(
+                &self.model,
+                &mut data,
+                &s.q,
+                &s.v,
+                &s.a,
+                &[],
+                tau0.as_mut_slice(),
+            )?;
             let jtd = {
                 let j = frame_point_jacobian(
                     &self.model,

@@ -340,11 +340,6 @@ pub(crate) fn build_with(desc: Description, collapse: bool) -> Result<Model> {
             });
         }
     }
-    let inertia_scale = inertia
-        .iter()
-        .map(|i| i.mass + i.inertia.trace())
-        .sum::<f64>()
-        .max(1e-300);
     let joint_names = joints.iter().map(|j| j.name.clone()).collect();
     let mut model = Model {
         name: desc.name.clone(),
@@ -358,17 +353,152 @@ pub(crate) fn build_with(desc: Description, collapse: bool) -> Result<Model> {
         gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
         base_name: desc.links[root].name.clone(),
         base_inertia,
-        inertia_scale,
         desc,
         segs: Vec::new(),
         seg_of: Vec::new(),
         coord_parent: Vec::new(),
         coord_anc: Vec::new(),
         coord_anc_start: Vec::new(),
+        coord_zero: Vec::new(),
+        coord_zero_start: Vec::new(),
+        seg_pivot_scale: Vec::new(),
         collapse,
+        layout: 0,
     };
-    (model.segs, model.seg_of) = segments(&model, collapse);
-    model.coord_parent = coord_parents(&model.segs, nb);
-    (model.coord_anc, model.coord_anc_start) = coord_ancestors(&model.coord_parent);
+    finish(&mut model, collapse);
     Ok(model)
+}
+
+/// Derives everything the dynamics passes need from the tree: the segments (collapsed or not),
+/// the coordinate ancestry of CRBA, and the layout fingerprint that binds a [`super::Data`].
+pub(crate) fn finish(m: &mut Model, collapse: bool) {
+    m.collapse = collapse;
+    (m.segs, m.seg_of) = segments(m, collapse);
+    let nv = m.joints.len();
+    m.coord_parent = coord_parents(&m.segs, nv);
+    (m.coord_anc, m.coord_anc_start) = coord_ancestors(&m.coord_parent);
+    (m.coord_zero, m.coord_zero_start) = coord_zero_runs(&m.coord_anc, &m.coord_anc_start);
+    m.seg_pivot_scale = pivot_scales(m);
+    m.layout = layout_fingerprint(m);
+}
+
+/// For each segment, a configuration-independent upper bound of the articulated inertia block
+/// its joint acts in: for a revolute joint the trace of the subtree's rigid rotational inertia
+/// about the joint origin, `Σ_b trace(Ī_b) + 2 m_b r_b²` with `r_b` bounded by the lengths of
+/// the links between (triangle inequality); for a prismatic joint `3 Σ_b m_b`. Every pivot of
+/// ABA at the joint, and the rounding error that forms it from the subtree's inertias, scale
+/// with it: the pivot test of ABA is relative to it (`DEFAULT_PIVOT_TOLERANCE`).
+fn pivot_scales(m: &Model) -> Vec<f64> {
+    let nb = m.joints.len();
+    let mut out = Vec::with_capacity(m.segs.len());
+    for seg in &m.segs {
+        let root = seg.body;
+        let mut s = 0.0;
+        for b in 0..nb {
+            // Distance bound from the segment origin to b's origin, if b is below it.
+            let mut r = 0.0;
+            let mut i = b;
+            let below = loop {
+                if i == root {
+                    break true;
+                }
+                r += m.x_tree[i].trans.norm();
+                match m.parent[i] {
+                    Some(p) => i = p,
+                    None => break false,
+                }
+            };
+            if !below {
+                continue;
+            }
+            let inr = &m.inertia[b];
+            s += match seg.kind {
+                JointKind::Prismatic => 3.0 * inr.mass,
+                JointKind::Revolute => {
+                    let c = if inr.mass > 0.0 {
+                        inr.h.norm() / inr.mass
+                    } else {
+                        0.0
+                    };
+                    let r = r + c;
+                    // Ī about the origin bounds Ī about the COM; add the shift to the joint.
+                    inr.inertia.trace() + 2.0 * inr.mass * r * r
+                }
+            };
+        }
+        out.push(s);
+    }
+    out
+}
+
+/// For each column `c` of the mass matrix, the rows `r < c` that are not ancestors of `c` (the
+/// entries CRBA does not compute, zero for a tree: different branches), as half-open runs
+/// `[start, end)`, flattened with offsets (nv + 1 entries). A chain has none.
+pub(crate) fn coord_zero_runs(anc: &[u32], anc_start: &[usize]) -> (Vec<(u32, u32)>, Vec<usize>) {
+    let nv = anc_start.len().saturating_sub(1);
+    let mut runs = Vec::new();
+    let mut start = Vec::with_capacity(nv + 1);
+    let mut is_anc = vec![false; nv];
+    for c in 0..nv {
+        start.push(runs.len());
+        let list = &anc[anc_start[c]..anc_start[c + 1]];
+        for &a in list {
+            is_anc[a as usize] = true;
+        }
+        let mut r = 0;
+        while r < c {
+            if is_anc[r] {
+                r += 1;
+                continue;
+            }
+            let s = r;
+            while r < c && !is_anc[r] {
+                r += 1;
+            }
+            runs.push((s as u32, r as u32));
+        }
+        for &a in list {
+            is_anc[a as usize] = false;
+        }
+    }
+    start.push(runs.len());
+    (runs, start)
+}
+
+/// A 64-bit FNV-1a hash of everything a [`super::Data`]'s layout depends on: coordinate and
+/// body counts, the body tree, the segments of the dynamics passes (parent, coordinates, kind)
+/// and the frames (count and bodies). Inertias and gravity are left out, so a copy of a model
+/// with other inertias (that keeps the same segments) or gravity shares its workspaces.
+fn layout_fingerprint(m: &Model) -> u64 {
+    const PRIME: u64 = 0x0000_0100_0000_01b3;
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |x: usize| {
+        for b in (x as u64).to_le_bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(PRIME);
+        }
+    };
+    let opt = |p: Option<usize>| p.map_or(0, |p| p + 1);
+    eat(m.joints.len());
+    for p in &m.parent {
+        eat(opt(*p));
+    }
+    eat(m.segs.len());
+    for seg in &m.segs {
+        eat(opt(seg.parent));
+        eat(seg.n);
+        for &c in &seg.coords[..seg.n] {
+            eat(c);
+        }
+        eat(match seg.kind {
+            JointKind::Revolute => 1,
+            JointKind::Prismatic => 2,
+        });
+        eat(seg.body);
+    }
+    eat(m.frames.len());
+    for f in &m.frames {
+        eat(opt(f.body));
+    }
+    h
 }

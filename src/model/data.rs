@@ -1,16 +1,49 @@
-//! The [`Data`] workspace: every temporary of every algorithm, allocated once per model.
+//! The [`Data`] workspace: every temporary of every algorithm, allocated once per model and
+//! bound to it.
 
 use super::Model;
+use crate::error::{Error, Result};
 use crate::spatial::{Force, Inertia, Motion, Transform};
 use nalgebra::{
-    DMatrix, DVector, Isometry3, Matrix3, Matrix3xX, Matrix6, Matrix6xX, Rotation3, Translation3,
-    UnitQuaternion, Vector3, Vector6,
+    DMatrixView, Dyn, Isometry3, Matrix3, Matrix6, MatrixView, Rotation3, Translation3,
+    UnitQuaternion, Vector3, Vector6, U3, U6,
 };
 
+/// Default relative tolerance of the articulated-body algorithm's pivot test (see
+/// [`Data::set_pivot_tolerance`]).
+///
+/// A pivot `D = Sᵀ I^A S` (RBDA eq. 7.24; for a collapsed joint each pivot of its eliminated
+/// n×n block) counts as singular when it is not above this tolerance times a scale of that
+/// joint's own: a configuration-independent bound of the inertia of the subtree it moves,
+/// about the joint (for a revolute joint `Σ_b trace(Ī_b) + 2 m_b r_b²` over the bodies `b`
+/// below it, `r_b` bounded by the link lengths between; for a prismatic joint `3 Σ_b m_b`),
+/// computed once when the model is built. That bound exceeds every pivot the joint can have,
+/// and the rounding error of a pivot (formed from the subtree's inertias carried to the
+/// joint, with cancellation) scales with it, so a pivot 10¹¹ times below it is that rounding,
+/// not inertia: 10⁵ times above double precision's `ε ≈ 2.2e-16` leaves room for the error
+/// accumulated over a deep tree. Being per joint, a light part of a heavy model (a pelvis of
+/// 1e-9 kg·m² under a 72 kg skeleton) is judged against its own subtree, not the whole body.
+/// (The articulated inertia's own diagonal is no such scale: where a motion moves no mass it
+/// is itself rounding.)
+pub const DEFAULT_PIVOT_TOLERANCE: f64 = 1e-11;
+
 /// Workspace for one [`Model`]: the algorithms write their intermediate and final results here,
-/// so that a call allocates nothing. Results stay readable after the call (e.g. [`Data::tau`]).
+/// so that a call allocates nothing. Results stay readable after the call through borrowing
+/// accessors ([`Data::tau`], [`Data::ddq`], [`Data::mass_matrix`], [`Data::jacobian`], …).
+///
+/// A `Data` is bound to the tree shape of the model that made it ([`Model::data`]): every
+/// algorithm compares the two fingerprints ([`Model::layout_fingerprint`], O(1)) and refuses a
+/// workspace of another model with [`Error::DataMismatch`].
 #[derive(Clone, Debug)]
 pub struct Data {
+    /// Layout fingerprint of the model that made this workspace.
+    layout: u64,
+    /// That model's description, for the error message of a mismatch.
+    made_for: String,
+    /// That model's number of coordinates.
+    nv: usize,
+    /// Relative pivot tolerance of ABA (see [`DEFAULT_PIVOT_TOLERANCE`]).
+    pub(crate) pivot_tolerance: f64,
     /// Link transforms `i_X_λ(i)` (parent to body) of the uncollapsed tree (kinematics).
     pub(crate) x_up: Vec<Transform>,
     /// World orientation of each body (`0_R_i`).
@@ -62,16 +95,15 @@ pub struct Data {
     /// A length-nv vector of zeros (never written).
     pub(crate) zeros: Vec<f64>,
     /// Joint torques/forces from RNEA (length nv).
-    pub tau: DVector<f64>,
+    pub(crate) tau: Vec<f64>,
     /// Joint accelerations from ABA (length nv).
-    pub ddq: DVector<f64>,
-    /// Joint-space mass matrix from CRBA (nv × nv, both triangles filled).
-    pub mass_matrix: DMatrix<f64>,
-    /// Frame Jacobian (6 × nv): rows 0–2 angular velocity, rows 3–5 the point's linear velocity,
-    /// world coordinates.
-    pub jacobian: Matrix6xX<f64>,
-    /// Point Jacobian (3 × nv), world coordinates.
-    pub point_jacobian: Matrix3xX<f64>,
+    pub(crate) ddq: Vec<f64>,
+    /// Joint-space mass matrix from CRBA (nv × nv column-major, both triangles filled).
+    pub(crate) mass_matrix: Vec<f64>,
+    /// Frame Jacobian (6 × nv column-major).
+    pub(crate) jacobian: Vec<f64>,
+    /// Point Jacobian (3 × nv column-major).
+    pub(crate) point_jacobian: Vec<f64>,
 }
 
 impl Data {
@@ -82,6 +114,10 @@ impl Data {
         let nv = model.nv();
         let nf = model.frames.len();
         Data {
+            layout: model.layout,
+            made_for: model.layout_summary(),
+            nv,
+            pivot_tolerance: DEFAULT_PIVOT_TOLERANCE,
             x_up: vec![Transform::identity(); nb],
             o_rot: vec![Matrix3::identity(); nb],
             o_pos: vec![Vector3::zeros(); nb],
@@ -106,12 +142,107 @@ impl Data {
             frame_rot: vec![Matrix3::identity(); nf],
             frame_pos: vec![Vector3::zeros(); nf],
             zeros: vec![0.0; nv],
-            tau: DVector::zeros(nv),
-            ddq: DVector::zeros(nv),
-            mass_matrix: DMatrix::zeros(nv, nv),
-            jacobian: Matrix6xX::zeros(nv),
-            point_jacobian: Matrix3xX::zeros(nv),
+            tau: vec![0.0; nv],
+            ddq: vec![0.0; nv],
+            mass_matrix: vec![0.0; nv * nv],
+            jacobian: vec![0.0; 6 * nv],
+            point_jacobian: vec![0.0; 3 * nv],
         }
+    }
+
+    /// Checks that this workspace was made for `model`'s tree shape (O(1)).
+    ///
+    /// # Errors
+    /// [`Error::DataMismatch`] when it was made by a model of another layout fingerprint.
+    #[inline]
+    pub fn check(&self, model: &Model) -> Result<()> {
+        if self.layout == model.layout {
+            Ok(())
+        } else {
+            Err(self.mismatch(model))
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn mismatch(&self, model: &Model) -> Error {
+        Error::DataMismatch {
+            workspace: "Data",
+            made_for: self.made_for.clone(),
+            used_with: model.layout_summary(),
+            fix: "model.data()",
+        }
+    }
+
+    /// The layout fingerprint of the model this workspace was made for.
+    pub fn layout_fingerprint(&self) -> u64 {
+        self.layout
+    }
+
+    /// Number of coordinates of the model this workspace was made for.
+    pub fn nv(&self) -> usize {
+        self.nv
+    }
+
+    /// Joint torques/forces of the last [`crate::algorithms::rnea`] (or
+    /// [`crate::algorithms::rnea_ext`], [`crate::algorithms::nonlinear_effects`],
+    /// [`crate::algorithms::gravity_torques`]) on this workspace, length nv.
+    pub fn tau(&self) -> &[f64] {
+        &self.tau
+    }
+
+    /// Joint accelerations of the last [`crate::algorithms::aba`] (or
+    /// [`crate::algorithms::aba_ext`]) on this workspace, length nv.
+    pub fn ddq(&self) -> &[f64] {
+        &self.ddq
+    }
+
+    /// Joint-space mass matrix of the last [`crate::algorithms::crba`] (nv × nv, both
+    /// triangles). Use `.into_owned()` for a matrix that outlives the workspace.
+    pub fn mass_matrix(&self) -> DMatrixView<'_, f64> {
+        let nv = self.nv;
+        DMatrixView::from_slice(&self.mass_matrix, nv, nv)
+    }
+
+    /// Frame Jacobian (6 × nv) of the last [`crate::algorithms::frame_jacobian`]: rows 0–2 the
+    /// angular velocity, rows 3–5 the point's linear velocity, world coordinates.
+    pub fn jacobian(&self) -> MatrixView<'_, f64, U6, Dyn> {
+        MatrixView::<f64, U6, Dyn>::from_slice(&self.jacobian, self.nv)
+    }
+
+    /// Point Jacobian (3 × nv, world coordinates) of the last
+    /// [`crate::algorithms::frame_point_jacobian`].
+    pub fn point_jacobian(&self) -> MatrixView<'_, f64, U3, Dyn> {
+        MatrixView::<f64, U3, Dyn>::from_slice(&self.point_jacobian, self.nv)
+    }
+
+    /// The relative pivot tolerance of the articulated-body algorithm on this workspace
+    /// ([`DEFAULT_PIVOT_TOLERANCE`] unless set).
+    pub fn pivot_tolerance(&self) -> f64 {
+        self.pivot_tolerance
+    }
+
+    /// Sets the relative pivot tolerance of [`crate::algorithms::aba`] on this workspace: a
+    /// pivot `D` of a joint counts as singular ([`Error::SingularInertia`]) when
+    /// `D ≤ tolerance · scale` with `scale` a bound of the inertia of the subtree the joint
+    /// moves, about the joint (see [`DEFAULT_PIVOT_TOLERANCE`] for what and why). 0 accepts
+    /// every positive pivot (rounding noise included); larger values refuse near-singular
+    /// states earlier.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for a negative or non-finite tolerance, or one of 1 or more (a pivot
+    /// never exceeds the scale, so every state would be refused).
+    pub fn set_pivot_tolerance(&mut self, tolerance: f64) -> Result<()> {
+        if !(0.0..1.0).contains(&tolerance) {
+            return Err(Error::Invalid {
+                what: format!("pivot tolerance {tolerance:e}"),
+                reason: "it must be finite, at least 0 and below 1 (relative to a bound \
+                         of the inertia each joint moves)"
+                    .into(),
+            });
+        }
+        self.pivot_tolerance = tolerance;
+        Ok(())
     }
 
     /// World placement of a frame as of the last [`crate::algorithms::forward_kinematics`]

@@ -23,7 +23,7 @@ mod data;
 mod reduce;
 mod urdf;
 
-pub use data::Data;
+pub use data::{Data, DEFAULT_PIVOT_TOLERANCE};
 pub(crate) use urdf::MimicDesc;
 
 use crate::error::{Error, Result};
@@ -162,8 +162,6 @@ pub struct Model {
     pub(crate) base_name: String,
     /// Links rigidly attached to the fixed base, merged (they never move).
     pub(crate) base_inertia: Inertia,
-    /// Scale for singularity tests in ABA (kg·m² + kg).
-    pub(crate) inertia_scale: f64,
     /// The link/joint description the model was built from (for locking and edits).
     pub(crate) desc: build::Description,
     /// The bodies of the dynamics passes (collapsed or one per joint).
@@ -180,8 +178,17 @@ pub struct Model {
     pub(crate) coord_anc: Vec<u32>,
     /// Offsets into `coord_anc`, nv + 1 entries.
     pub(crate) coord_anc_start: Vec<usize>,
+    /// For each coordinate `c`, `coord_zero[coord_zero_start[c]..coord_zero_start[c + 1]]`
+    /// lists the runs of rows `r < c` off `c`'s path to the base (CRBA zeroes them).
+    pub(crate) coord_zero: Vec<(u32, u32)>,
+    /// Offsets into `coord_zero`, nv + 1 entries.
+    pub(crate) coord_zero_start: Vec<usize>,
+    /// Per segment, the scale ABA's pivot test is relative to (see `build::pivot_scales`).
+    pub(crate) seg_pivot_scale: Vec<f64>,
     /// Whether multi-axis joints were collapsed.
     pub(crate) collapse: bool,
+    /// Fingerprint of the workspace layout (see [`Model::layout_fingerprint`]).
+    pub(crate) layout: u64,
 }
 
 impl Model {
@@ -209,11 +216,28 @@ impl Model {
     }
     fn with_collapse(&self, collapse: bool) -> Model {
         let mut m = self.clone();
-        m.collapse = collapse;
-        (m.segs, m.seg_of) = build::segments(&m, collapse);
-        m.coord_parent = build::coord_parents(&m.segs, m.joints.len());
-        (m.coord_anc, m.coord_anc_start) = build::coord_ancestors(&m.coord_parent);
+        build::finish(&mut m, collapse);
         m
+    }
+    /// A fingerprint of this model's tree shape: coordinate and body counts, the parents, the
+    /// bodies of the dynamics passes (collapsed joints) and the frames. A [`Data`] remembers
+    /// the fingerprint of the model that made it, and every algorithm refuses it
+    /// ([`Error::DataMismatch`]) with a model of another fingerprint. Copies with other
+    /// gravity ([`Model::with_gravity`]) or other inertias that keep the same bodies
+    /// ([`Model::with_link_inertial`]) keep the fingerprint and may share workspaces.
+    pub fn layout_fingerprint(&self) -> u64 {
+        self.layout
+    }
+    /// A one-line description of the model for error messages.
+    pub(crate) fn layout_summary(&self) -> String {
+        format!(
+            "model '{}' ({} coordinates, {} bodies in the dynamics passes, {} frames, layout {:016x})",
+            self.name,
+            self.nv(),
+            self.segs.len(),
+            self.frames.len(),
+            self.layout
+        )
     }
     /// Whether multi-axis joints are collapsed in the dynamics passes.
     pub fn is_collapsed(&self) -> bool {
@@ -388,6 +412,36 @@ impl Model {
     pub(crate) fn check_q(&self, what: &'static str, x: &[f64]) -> Result<()> {
         check_vector(what, x, self.nq())
     }
+}
+
+/// Checks the length of an output buffer of an `_into` function.
+#[inline]
+pub(crate) fn check_out(what: &'static str, out: &[f64], n: usize) -> Result<()> {
+    if out.len() != n {
+        return Err(Error::Dimension {
+            what,
+            expected: n,
+            got: out.len(),
+        });
+    }
+    Ok(())
+}
+
+/// Checks an output matrix's shape.
+#[inline]
+pub(crate) fn check_shape(
+    what: &'static str,
+    got: (usize, usize),
+    expected: (usize, usize),
+) -> Result<()> {
+    if got != expected {
+        return Err(Error::Shape {
+            what,
+            expected,
+            got,
+        });
+    }
+    Ok(())
 }
 
 /// Checks a vector's length and that every entry is finite.

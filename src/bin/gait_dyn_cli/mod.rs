@@ -1,7 +1,7 @@
 //! The `gait-dyn` commands: argument parsing (hand-written, no dependency), `inspect`, `id`,
 //! `fd`. Every failure is a [`CliError`] carrying the documented exit code.
 
-use gait_dyn::algorithms::{aba, forward_kinematics, rnea_ext, ExternalForce};
+use gait_dyn::algorithms::{aba_into, forward_kinematics, rnea_ext, ExternalForce};
 use gait_dyn::error::Error as ModelError;
 use gait_dyn::gait::trajectory::{CubicSpline, FourierSeries};
 use gait_dyn::integrate::{self, IntegrateError, Options};
@@ -941,9 +941,8 @@ fn forward(args: &[String]) -> Result<(), CliError> {
     let rhs = |t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), ModelError> {
         interpolate(time, &tau_cols, t, &mut tau);
         let (q, v) = y.split_at(nv);
-        let acc = aba(&model, &mut data, q, v, &tau)?;
+        aba_into(&model, &mut data, q, v, &tau, &[], &mut dy[nv..])?;
         dy[..nv].copy_from_slice(v);
-        dy[nv..].copy_from_slice(acc.as_slice());
         Ok(())
     };
     let y0: Vec<f64> = q0.iter().chain(&v0).copied().collect();
