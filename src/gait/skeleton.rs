@@ -4,6 +4,8 @@
 //! pelvis, swing thigh, swing shank and torso, joined by the 12 revolute joints of
 //! `urdf/gait_skeleton.urdf` (see `docs/model.md` for every joint, axis and sign).
 //!
+//! * [`thesis_model`] is the shipped `urdf/gait_skeleton.urdf` built into the library (no file
+//!   to find at run time): `gait_dyn::gait::skeleton::thesis_model()?`.
 //! * [`SkeletonParameters::thesis`] gives the thesis's numbers (Appendix C, `Parameters`
 //!   and `Inertia1..6`), the same as the shipped `urdf/gait_skeleton.urdf`.
 //! * [`SkeletonParameters::de_leva`] builds a subject-specific skeleton from body mass,
@@ -24,6 +26,22 @@ use thiserror::Error;
 /// de Leva (1996) segment table as shipped in `data/de_leva_1996.csv` (BMC transcription,
 /// CC BY 4.0; see the data README). Embedded so that the library never reads files at run time.
 const DE_LEVA_CSV: &str = include_str!("../../data/de_leva_1996.csv");
+
+/// The shipped thesis skeleton, `urdf/gait_skeleton.urdf`, embedded in the library.
+pub const THESIS_URDF: &str = include_str!("../../urdf/gait_skeleton.urdf");
+
+/// The thesis's 12-joint gait skeleton (chapter 3, Fig. 3.1; `urdf/gait_skeleton.urdf`, built
+/// into the library so no path is needed): fixed at the stance ankle, the pelvis a 5 kg point
+/// mass as in the thesis. That point mass leaves the full tree with a null motion, so forward
+/// dynamics (ABA) on all 12 joints needs a pelvis inertia first, e.g.
+/// `thesis_model()?.with_link_inertial("pelvis", 5.0, Vector3::new(0.0, 0.0855, 0.0),
+/// Matrix3::identity() * 0.01)?` (see docs/model.md); inverse dynamics needs nothing.
+///
+/// # Errors
+/// None in practice (the embedded file is tested); the engine's loader errors otherwise.
+pub fn thesis_model() -> Result<crate::model::Model, crate::error::Error> {
+    crate::model::Model::from_urdf_str(THESIS_URDF)
+}
 
 /// Errors from building or validating skeleton parameters.
 #[derive(Debug, Clone, PartialEq, Error)]
