@@ -257,7 +257,8 @@ impl LinearCoordinates {
     /// Errors: everything [`Model::from_urdf_str`] rejects except `<mimic>`, plus a mimic of
     /// an unknown or fixed joint, a fixed mimic joint, and a cycle of mimics.
     pub fn from_urdf_str(xml: &str) -> Result<Self> {
-        let (model, mimics) = Model::from_urdf_str_with_mimic(xml)?;
+        let (desc, mimics) = crate::io::urdf::parse_description_with_mimic(xml)?;
+        let model = crate::model::build::build(desc)?;
         let nq = model.nq();
         // Per joint: Some((mimicked joint index, multiplier, offset)).
         let mut follows: Vec<Option<(usize, f64, f64)>> = vec![None; nq];
@@ -337,13 +338,13 @@ impl LinearCoordinates {
             path: path.to_path_buf(),
             source,
         })?;
-        if meta.len() as usize > Model::MAX_URDF_BYTES {
+        if meta.len() as usize > crate::io::urdf::MAX_URDF_BYTES {
             return Err(Error::TooLarge {
                 what: format!(
                     "{} is {} bytes, above the {} byte bound",
                     path.display(),
                     meta.len(),
-                    Model::MAX_URDF_BYTES
+                    crate::io::urdf::MAX_URDF_BYTES
                 ),
             });
         }

@@ -18,13 +18,12 @@
 //! results equal the uncollapsed tree's to rounding; [`Model::uncollapsed`] or
 //! [`LoadOptions`] turns it off. See docs/performance.md.
 
-mod build;
+pub(crate) mod build;
 mod data;
+pub mod function;
 mod reduce;
-mod urdf;
 
 pub use data::{Data, DEFAULT_PIVOT_TOLERANCE};
-pub(crate) use urdf::MimicDesc;
 
 use crate::error::{Error, Result};
 use crate::spatial::rotation::rot_t_matrix;
@@ -88,7 +87,7 @@ impl Joint {
 /// A body of the dynamics passes: one URDF joint, or a collapsed chain of up to three revolute
 /// joints through massless links with coincident origins (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Segment {
+pub(crate) struct DynBody {
     /// Parent segment (`None` = the fixed base); always a smaller index.
     pub parent: Option<usize>,
     /// Number of coordinates, 1 to 3.
@@ -165,7 +164,7 @@ pub struct Model {
     /// The link/joint description the model was built from (for locking and edits).
     pub(crate) desc: build::Description,
     /// The bodies of the dynamics passes (collapsed or one per joint).
-    pub(crate) segs: Vec<Segment>,
+    pub(crate) segs: Vec<DynBody>,
     /// The segment of each URDF body (= coordinate).
     pub(crate) seg_of: Vec<usize>,
     /// The coordinate before each coordinate on its way to the base (the previous joint of a
@@ -400,13 +399,6 @@ impl Model {
         let mut m = build::build_with(desc, self.collapse)?;
         m.gravity = self.gravity;
         Ok(m)
-    }
-
-    /// Loads URDF text whose `<mimic>` joints are kept as relations (for
-    /// `crate::linear::LinearCoordinates::from_urdf_str`), with the model of the other joints.
-    pub(crate) fn from_urdf_str_with_mimic(xml: &str) -> Result<(Model, Vec<MimicDesc>)> {
-        let (desc, mimics) = urdf::parse_description_with_mimic(xml)?;
-        Ok((build::build(desc)?, mimics))
     }
 
     pub(crate) fn check_q(&self, what: &'static str, x: &[f64]) -> Result<()> {
