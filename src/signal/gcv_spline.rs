@@ -55,7 +55,7 @@ impl GcvSpline {
         y: &[f64],
         criterion: GcvCriterion,
     ) -> Result<Self, SignalError> {
-        if degree % 2 == 0 || degree == 0 || degree > 2 * MAX_HALF_ORDER - 1 {
+        if degree.is_multiple_of(2) || degree == 0 || degree > 2 * MAX_HALF_ORDER - 1 {
             return Err(SignalError::InvalidArgument {
                 argument: "degree",
                 value: degree as f64,
@@ -257,7 +257,8 @@ impl Work {
                     if gf3 > gf2 {
                         break;
                     }
-                    if self.stat[4] >= 999_999_999_999_999.88 {
+                    // GCVSPL writes 999999999999999.88; it is the same double.
+                    if self.stat[4] >= 999_999_999_999_999.9 {
                         done = true;
                         break;
                     }
