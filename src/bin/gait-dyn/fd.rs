@@ -2,7 +2,7 @@
 
 use crate::args::*;
 use crate::files::*;
-use gait_dyn::algorithms::aba;
+use gait_dyn::algorithms::aba_into;
 use gait_dyn::error::Error as ModelError;
 use gait_dyn::integrate::{self, IntegrateError, Options};
 use gait_dyn::io::OutputColumn;
@@ -208,9 +208,8 @@ pub(crate) fn forward(args: &[String]) -> Result<(), CliError> {
     let rhs = |t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), ModelError> {
         interpolate(time, &tau_cols, t, &mut tau);
         let (q, v) = y.split_at(nv);
-        let acc = aba(&model, &mut data, q, v, &tau)?;
+        aba_into(&model, &mut data, q, v, &tau, &[], &mut dy[nv..])?;
         dy[..nv].copy_from_slice(v);
-        dy[nv..].copy_from_slice(acc.as_slice());
         Ok(())
     };
     let y0: Vec<f64> = q0.iter().chain(&v0).copied().collect();

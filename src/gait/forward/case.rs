@@ -59,7 +59,13 @@ impl Case<'_> {
                 let q = lin.configuration(&mut ld, &z)?.to_vec();
                 let v = lin.velocity(&mut ld, &zd)?.to_vec();
                 let a = lin.velocity(&mut ld, &zdd)?.to_vec();
-                Ok(rnea(&self.map.model, data, &q, &v, &a)?.clone())
+                Ok(DVector::from_column_slice(rnea(
+                    &self.map.model,
+                    data,
+                    &q,
+                    &v,
+                    &a,
+                )?))
             }
         }
     }
@@ -83,12 +89,10 @@ impl Case<'_> {
             .iter()
             .map(|f| self.coords.crutch_force(*f))
             .collect();
-        let a = self
-            .coords
+        self.coords
             .linear()
-            .forward_dynamics_ext(ld, z, zd, &tau_z, &fext)?;
+            .forward_dynamics_into(ld, z, zd, &tau_z, &fext, &mut dy[6..])?;
         dy[..6].copy_from_slice(zd);
-        dy[6..].copy_from_slice(a.as_slice());
         Ok(())
     }
 
