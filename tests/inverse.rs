@@ -142,8 +142,8 @@ fn solved_crutch_force_zeroes_the_stance_abductor() -> R {
                 tau[add]
             );
             // The series' torques are the engine's with that force, every joint.
-            for j in 0..model.nv() {
-                let d = (tau[j] - cf.torques.torque_nm[j][i]).abs();
+            for (j, tau_j) in tau.iter().enumerate() {
+                let d = (tau_j - cf.torques.torque_nm[j][i]).abs();
                 assert!(d < 1e-9, "joint {j} t = {t}: {d:e}");
             }
         }

@@ -3,6 +3,9 @@
 //! parsed frames, axes and functions equal to OpenSim 4.6's (tests/data/opensim/kinematics.json,
 //! made by tests/reference/opensim/kinematics.py).
 
+// Numbers are quoted digit for digit as the .osim files print them.
+#![allow(clippy::excessive_precision)]
+
 use gait_dyn::io::osim::{BodyRef, Function, JointType, MotionType, OsimModel, Speeds};
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;

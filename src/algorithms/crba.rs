@@ -15,8 +15,8 @@ use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 /// matrix of the caller's instead.
 ///
 /// # Errors
-/// [`Error::DataMismatch`] for a workspace of another model; [`Error::Dimension`] or
-/// [`Error::NonFiniteInput`] for a `q` of the wrong length or with a non-finite entry.
+/// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model; [`Error::Dimension`](crate::error::Error::Dimension) or
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q` of the wrong length or with a non-finite entry.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixView<'a, f64>> {
     let mut m = std::mem::take(&mut data.mass_matrix);
     let r = crba_prepare(model, data, q);
@@ -31,7 +31,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixV
 /// matrix), every entry. Allocates nothing.
 ///
 /// # Errors
-/// As [`crba`], plus [`Error::Shape`] naming `out` when it is not nv × nv.
+/// As [`crba`], plus [`Error::Shape`](crate::error::Error::Shape) naming `out` when it is not nv × nv.
 pub fn crba_into(
     model: &Model,
     data: &mut Data,

@@ -63,6 +63,10 @@
 //! but used by no axis, a frame path that leads nowhere or in a circle, numbers that are not
 //! finite. Every error carries the file name, line and column.
 
+// `OsimError` carries the file, line, column and component at fault (about 140 bytes): the
+// reader runs once per file, so returning it by value costs nothing that matters.
+#![allow(clippy::result_large_err)]
+
 pub use crate::model::function::{Function, FunctionError};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use quick_xml::events::Event;
@@ -973,7 +977,7 @@ impl<'t> Ctx<'t> {
 
 /// Rust's float syntax plus the spellings C++ streams write (`inf`, `nan`, `1.#INF`).
 fn parse_f64(token: &str) -> Option<f64> {
-    token.parse().ok().or_else(|| match token {
+    token.parse().ok().or(match token {
         "1.#INF" | "Infinity" => Some(f64::INFINITY),
         "-1.#INF" | "-Infinity" => Some(f64::NEG_INFINITY),
         "1.#QNAN" | "-1.#IND" | "NaN" => Some(f64::NAN),

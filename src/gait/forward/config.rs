@@ -152,7 +152,7 @@ pub struct CodeQuirks {
     pub work_full_abductor_torque: bool,
     /// The code's work sum is a 101-point rectangle sum over 0.3 s (`steps = 100; time = 0.3`:
     /// `Σ_{n=0..100} |P(0.003 n)|·0.003`, i.e. 0.303 s) of the 0.4 s, times 72 kg instead of
-    /// the body mass. When this is on, [`RunMetrics::work_j`] is that sum (truncated at the run's
+    /// the body mass. When this is on, [`RunMetrics::work_j`](super::metrics::RunMetrics::work_j) is that sum (truncated at the run's
     /// end if it stops before 0.3 s).
     pub work_riemann_0_3s: bool,
 }
