@@ -59,15 +59,25 @@ proptest! {
         prop_assert!((d - reference).abs() < 1e-12, "{d} vs parry {reference}");
     }
 
-    /// Same capsule distance as parry's capsule query, which the leg-clearance metric used.
-    /// Parry's capsule query is iterative (GJK) and is the less accurate of the two: from the
-    /// origin to a 0.2617 m ball at (0, 0, −0.9253) it gives 0.663573606 m, 4.4e-9 m off the
-    /// exact 0.9252966616 − 0.2617230596 = 0.6635736020 m, which the closed form returns.
+    /// The capsule distance is the segment distance less both radii, floored at 0: against
+    /// parry's closed-form segment query to 1e-12 m. Against parry's own capsule query, which
+    /// the leg-clearance metric used before, to 1e-4 m only: that query is iterative (GJK) and
+    /// the less accurate of the two (up to 1.03e-5 m off in the cases drawn here, 50 000 at a
+    /// time; one is `capsule_to_ball_exact` below), so clearances move by about that much.
     #[test]
     fn capsules_agree_with_parry(s in segment_pair(), r in 0.0..0.3f64, q in 0.0..0.3f64) {
-        let reference = parry_capsules(&s, r, q);
+        let id = Isometry3::identity();
+        let axis = distance(
+            &id,
+            &Segment::new(p3(&s[0]), p3(&s[1])),
+            &id,
+            &Segment::new(p3(&s[2]), p3(&s[3])),
+        )
+        .expect("segment pairs are supported");
         let d = capsule_distance(&s[0], &s[1], r, &s[2], &s[3], q);
-        prop_assert!((d - reference).abs() < 1e-7, "{d} vs parry {reference}");
+        prop_assert!((d - (axis - r - q).max(0.0)).abs() < 1e-12);
+        let reference = parry_capsules(&s, r, q);
+        prop_assert!((d - reference).abs() < 1e-4, "{d} vs parry capsules {reference}");
     }
 
     /// The closest points lie on the segments at the parameters returned, their distance is the
@@ -88,4 +98,16 @@ proptest! {
             }
         }
     }
+}
+
+/// A capsule and a ball where parry's capsule query is 5.1e-6 m off (0.43979104 m): the exact
+/// distance, from the segment's end (the closest point), computed in rational arithmetic from
+/// these very doubles and rounded once, is 0.4397859923100192 m.
+#[test]
+fn capsule_to_ball_exact() {
+    let a = Vector3::new(0.0, -0.9790082777516701, -0.5209178712806489);
+    let b = Vector3::new(0.742219395577244, -0.8251910177657771, -0.6539213155722242);
+    let c = Vector3::new(0.6277165859644943, 0.0, -0.3827796093446055);
+    let d = capsule_distance(&a, &b, 0.26302131363536235, &c, &c, 0.1733028093178523);
+    assert!((d - 0.4397859923100192).abs() < 1e-15, "{d}");
 }
