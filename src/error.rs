@@ -2,8 +2,34 @@
 
 use std::path::PathBuf;
 
+/// What a name names, in [`Error::UnknownName`] and [`Error::DuplicateName`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum NameKind {
+    /// A URDF link (a body, moving or merged).
+    Link,
+    /// A joint.
+    Joint,
+    /// A frame (a link's frame, merged links included).
+    Frame,
+    /// A coordinate of linear coordinates.
+    Coordinate,
+}
+
+impl std::fmt::Display for NameKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            NameKind::Link => "link",
+            NameKind::Joint => "joint",
+            NameKind::Frame => "frame",
+            NameKind::Coordinate => "coordinate",
+        })
+    }
+}
+
 /// Errors of the engine layer (URDF loading, model building, algorithms).
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// The URDF file could not be read.
     #[error("cannot read URDF file {path}: {source}")]
@@ -42,8 +68,8 @@ pub enum Error {
     /// Two elements share a name.
     #[error("duplicate {kind} name '{name}'")]
     DuplicateName {
-        /// "link" or "joint".
-        kind: &'static str,
+        /// What kind of name.
+        kind: NameKind,
         /// The name.
         name: String,
     },
@@ -149,8 +175,8 @@ pub enum Error {
     /// A name that the model does not know.
     #[error("unknown {kind} '{name}'")]
     UnknownName {
-        /// "joint" or "frame".
-        kind: &'static str,
+        /// What kind of name.
+        kind: NameKind,
         /// The name.
         name: String,
     },

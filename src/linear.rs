@@ -21,7 +21,7 @@ use crate::algorithms::{
     crba, forward_kinematics, frame_point_jacobian, gravity_torques, kinetic_energy,
     nonlinear_effects, potential_energy, rnea, rnea_ext, ExternalForce,
 };
-use crate::error::{Error, Result};
+use crate::error::{Error, NameKind, Result};
 use crate::model::{check_vector, Data, FrameId, Model};
 use nalgebra::{DMatrix, DVector, Matrix3xX};
 use std::path::Path;
@@ -152,7 +152,7 @@ impl LinearCoordinates {
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
                 return Err(Error::DuplicateName {
-                    kind: "coordinate",
+                    kind: NameKind::Coordinate,
                     name: n.clone(),
                 });
             }
@@ -345,7 +345,7 @@ impl LinearCoordinates {
             .iter()
             .position(|n| n == name)
             .ok_or_else(|| Error::UnknownName {
-                kind: "coordinate",
+                kind: NameKind::Coordinate,
                 name: name.to_string(),
             })
     }

@@ -2,7 +2,7 @@
 //! and bad numeric input to the algorithms is refused.
 
 use gait_dyn::algorithms::{aba, crba, rnea};
-use gait_dyn::error::Error;
+use gait_dyn::error::{Error, NameKind};
 use gait_dyn::model::Model;
 
 /// The shipped gait skeleton with the thesis's point-mass pelvis (zero rotational inertia).
@@ -240,7 +240,7 @@ fn duplicate_names() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(e.cause(), Error::DuplicateName { kind: "link", name } if name == "torso"),
+        matches!(e.cause(), Error::DuplicateName { kind: NameKind::Link, name } if name == "torso"),
         "{e}"
     );
     // The second definition in file order is the one at fault.
@@ -254,7 +254,7 @@ fn duplicate_names() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(e.cause(), Error::DuplicateName { kind: "joint", name } if name == "st_knee"),
+        matches!(e.cause(), Error::DuplicateName { kind: NameKind::Joint, name } if name == "st_knee"),
         "{e}"
     );
     let second = bad.rfind(r#"<joint name="st_knee""#).unwrap();

@@ -130,8 +130,8 @@ proptest! {
     /// Lagrange's equations (2.25) of eqs. 2.26–2.31, derived exactly with dual numbers;
     /// a body couple gives the generalised moments of eqs. 2.38–2.40. Tolerance 1e-11 relative.
     #[test]
-    fn ball_and_socket_link_matches_section_2_1(seed in any::<u64>()) {
-        let mut rng = Rng::new(seed);
+    fn ball_and_socket_link_matches_section_2_1(tape in common::tape()) {
+        let mut rng = Rng::from_tape(tape);
         let q = rng.vec(3, -1.4, 1.4);
         let v = rng.vec(3, -5.0, 5.0);
         let a = rng.vec(3, -20.0, 20.0);

@@ -144,8 +144,8 @@ proptest! {
 
     /// Random trees of one- to three-axis joints through massless links.
     #[test]
-    fn multiaxis_trees_agree(seed in any::<u64>()) {
-        let mut rng = Rng::new(seed);
+    fn multiaxis_trees_agree(tape in common::tape()) {
+        let mut rng = Rng::from_tape(tape);
         let n = 1 + rng.below(7);
         let xml = random_multiaxis_tree_urdf(&mut rng, n);
         let a = Model::from_urdf_str(&xml).unwrap();
@@ -167,8 +167,8 @@ proptest! {
 
     /// The identity tests' random trees (two-axis joints, prismatic joints, merged fixed links).
     #[test]
-    fn random_trees_agree(seed in any::<u64>()) {
-        let mut rng = Rng::new(seed);
+    fn random_trees_agree(tape in common::tape()) {
+        let mut rng = Rng::from_tape(tape);
         let n = 1 + rng.below(9);
         let xml = random_tree_urdf(&mut rng, n);
         let a = Model::from_urdf_str(&xml).unwrap();
@@ -179,8 +179,8 @@ proptest! {
 
     /// The gait skeleton (pelvis inertia variant) at random states.
     #[test]
-    fn gait_skeleton_agrees(seed in any::<u64>()) {
-        let mut rng = Rng::new(seed);
+    fn gait_skeleton_agrees(tape in common::tape()) {
+        let mut rng = Rng::from_tape(tape);
         let a = Model::from_urdf(urdf("gait_skeleton_pelvis_inertia.urdf")).unwrap();
         let b = Model::from_urdf_with(urdf("gait_skeleton_pelvis_inertia.urdf"), LoadOptions { collapse: false }).unwrap();
         compare(&a, &b, &mut rng)?;

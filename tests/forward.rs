@@ -1,4 +1,4 @@
-//! The thesis's 6-DOF forward dynamics (gait::forward) and its metrics (gait::metrics).
+//! The thesis's 6-DOF forward dynamics (gait::forward) and its metrics (gait::forward::metrics).
 
 use gait_dyn::algorithms::{forward_kinematics, rnea, rnea_ext, ExternalForce};
 use gait_dyn::gait::coordinates::SwingLegReading;
@@ -82,10 +82,34 @@ fn outputs_finite() {
         let m = &r.metrics;
         assert!(m.work_j.is_finite() && m.work_j > 0.0);
         assert!(m.step_length_m.is_finite() && m.pelvis_advance_m > 0.0);
+        // Energy cost by another route than metrics.rs: joint rates q̇ = G·ż from the map and
+        // the integrated ż (not the samples' q̇), |τ_j·q̇_j| summed by hand with the trapezoid
+        // rule, the body mass from the skeleton parameters and the advance from the first and
+        // last pelvis positions.
+        let params = SkeletonParameters::thesis();
+        let map = ThesisMap::new(&params, SwingLegReading::SagittalSwingLeg).expect("map");
+        let power = |x: &Sample| -> f64 {
+            let qd = map.g() * DVector::from_column_slice(&x.zd);
+            x.tau
+                .iter()
+                .zip(qd.iter())
+                .map(|(t, v)| (t * v).abs())
+                .sum()
+        };
+        let mut work = 0.0;
+        for w in r.samples.windows(2) {
+            work += 0.5 * (w[1].t - w[0].t) * (power(&w[0]) + power(&w[1]));
+        }
+        let (first, last) = (&r.samples[0], &r.samples[r.samples.len() - 1]);
+        let advance = last.pelvis[0] - first.pelvis[0];
+        let expected = work / (params.total_mass() * advance);
         let cost = m
             .energy_cost_per_advance_j_per_kg_m
             .expect("pelvis moves forward");
-        assert!((cost - m.work_j / (r.body_mass_kg * m.pelvis_advance_m)).abs() < 1e-12);
+        assert!(
+            (cost - expected).abs() < 1e-9 * expected.abs(),
+            "energy cost {cost} vs {expected} by hand"
+        );
         // Paralysed abductors: zero applied st_hip_add torque.
         let j = r
             .joint_names

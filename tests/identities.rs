@@ -10,8 +10,8 @@ use gait_dyn::model::Model;
 use nalgebra::{DMatrix, DVector, Vector3};
 use proptest::prelude::*;
 
-fn random_model(seed: u64) -> (Model, Rng) {
-    let mut rng = Rng::new(seed);
+/// A random tree (1 to 9 bodies) from `rng`, and `rng` to draw its states from.
+fn random_model(mut rng: Rng) -> (Model, Rng) {
     let n = 1 + rng.below(9);
     let xml = random_tree_urdf(&mut rng, n);
     (
@@ -25,8 +25,8 @@ proptest! {
 
     /// ABA inverts RNEA (tolerance 1e-9 relative: both are O(n) recursions in f64).
     #[test]
-    fn aba_inverts_rnea(seed in any::<u64>()) {
-        let (model, mut rng) = random_model(seed);
+    fn aba_inverts_rnea(tape in common::tape()) {
+        let (model, mut rng) = random_model(Rng::from_tape(tape));
         let n = model.nv();
         let mut data = model.data();
         let q = rng.vec(n, -3.0, 3.0);
@@ -39,8 +39,8 @@ proptest! {
 
     /// RNEA(q, v, a) = M(q)·a + nle(q, v), M symmetric positive definite.
     #[test]
-    fn rnea_is_mass_matrix_plus_bias(seed in any::<u64>()) {
-        let (model, mut rng) = random_model(seed);
+    fn rnea_is_mass_matrix_plus_bias(tape in common::tape()) {
+        let (model, mut rng) = random_model(Rng::from_tape(tape));
         let n = model.nv();
         let mut data = model.data();
         let q = rng.vec(n, -3.0, 3.0);
@@ -68,8 +68,8 @@ proptest! {
 
     /// A world force F at a point on a frame acts on the joints as Jᵀ·F, and a couple as J_ωᵀ·C.
     #[test]
-    fn external_force_is_jacobian_transpose(seed in any::<u64>()) {
-        let (model, mut rng) = random_model(seed);
+    fn external_force_is_jacobian_transpose(tape in common::tape()) {
+        let (model, mut rng) = random_model(Rng::from_tape(tape));
         let n = model.nv();
         let mut data = model.data();
         let q = rng.vec(n, -3.0, 3.0);
@@ -97,8 +97,8 @@ proptest! {
     /// Kinetic energy is ½ vᵀ M v, and the point Jacobian matches finite differences of
     /// forward kinematics (central, h = 1e-6: tolerance 1e-7).
     #[test]
-    fn energy_and_jacobian_consistent(seed in any::<u64>()) {
-        let (model, mut rng) = random_model(seed);
+    fn energy_and_jacobian_consistent(tape in common::tape()) {
+        let (model, mut rng) = random_model(Rng::from_tape(tape));
         let n = model.nv();
         let mut data = model.data();
         let q = rng.vec(n, -3.0, 3.0);
@@ -144,7 +144,7 @@ proptest! {
 #[test]
 fn power_balance_along_trajectory() {
     for seed in [1u64, 7, 42, 99] {
-        let (model, mut rng) = random_model(seed);
+        let (model, mut rng) = random_model(Rng::new(seed));
         let n = model.nv();
         let mut data = model.data();
         let mut q = rng.vec(n, -1.0, 1.0);

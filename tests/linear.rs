@@ -112,8 +112,8 @@ proptest! {
     /// `LinearCoordinates::locking` equals ABA, RNEA and CRBA on `model.lock_joints(...)` for
     /// random trees, random locks, random states.
     #[test]
-    fn locking_equals_lock_joints(seed in any::<u64>(), n in 2usize..9) {
-        let mut rng = Rng::new(seed);
+    fn locking_equals_lock_joints(tape in common::tape(), n in 2usize..9) {
+        let mut rng = Rng::from_tape(tape);
         let model = Model::from_urdf_str(&random_tree_urdf(&mut rng, n)).unwrap();
         let locks = random_locks(&model, &mut rng);
         let lock_refs: Vec<(&str, f64)> = locks.iter().map(|(s, v)| (s.as_str(), *v)).collect();

@@ -64,8 +64,8 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
     #[test]
-    fn locked_model_equals_restricted_dynamics_and_fixed_urdf(seed in any::<u64>()) {
-        let mut rng = Rng::new(seed);
+    fn locked_model_equals_restricted_dynamics_and_fixed_urdf(tape in common::tape()) {
+        let mut rng = Rng::from_tape(tape);
         let n = 2 + rng.below(7);
         let xml = random_tree_urdf(&mut rng, n);
         let full = Model::from_urdf_str(&xml).unwrap();

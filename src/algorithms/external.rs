@@ -1,7 +1,7 @@
 //! External forces as users think of them: a force in world coordinates at a point fixed on a
 //! frame, plus an optional couple. Converted here to body-coordinate spatial forces.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, NameKind, Result};
 use crate::model::{Data, FrameId, Model};
 use crate::spatial::Force;
 use nalgebra::Vector3;
@@ -52,7 +52,7 @@ pub(crate) fn accumulate(model: &Model, data: &mut Data, fext: &[ExternalForce])
             .frames
             .get(e.frame.0)
             .ok_or_else(|| Error::UnknownName {
-                kind: "frame",
+                kind: NameKind::Frame,
                 name: format!("#{} (external force {k})", e.frame.0),
             })?;
         for (what, v) in [

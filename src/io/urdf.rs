@@ -2,7 +2,7 @@
 //! [`crate::model::build`] orders the tree and merges fixed joints.
 
 use super::urdf_scan as scan;
-use crate::error::{Error, Result};
+use crate::error::{Error, NameKind, Result};
 use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
 use crate::model::{JointKind, Model};
 use crate::spatial::{Inertia, Transform};
@@ -126,7 +126,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
     for (i, l) in robot.links.iter().enumerate() {
         if link_index.insert(l.name.as_str(), i).is_some() {
             return Err(Error::DuplicateName {
-                kind: "link",
+                kind: NameKind::Link,
                 name: l.name.clone(),
             });
         }
@@ -160,7 +160,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
     for j in &robot.joints {
         if joint_names.insert(j.name.as_str(), ()).is_some() {
             return Err(Error::DuplicateName {
-                kind: "joint",
+                kind: NameKind::Joint,
                 name: j.name.clone(),
             });
         }

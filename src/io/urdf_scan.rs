@@ -9,7 +9,7 @@
 //! joint starts, so that later, semantic errors can be located too.
 
 use super::urdf::{MAX_MAGNITUDE, MAX_URDF_BYTES, MAX_XML_DEPTH, MAX_XML_ELEMENTS};
-use crate::error::{Error, Result};
+use crate::error::{Error, NameKind, Result};
 use quick_xml::events::{BytesStart, Event};
 use std::collections::{HashMap, HashSet};
 
@@ -60,7 +60,7 @@ impl Scan {
                 _ => self.links.get(name).map(|l| l.inertial.unwrap_or(l.at)),
             },
             Error::DuplicateName { kind, name } => match *kind {
-                "joint" => self.joints.get(name).map(|j| j.at),
+                NameKind::Joint => self.joints.get(name).map(|j| j.at),
                 _ => self.links.get(name).map(|l| l.at),
             },
             _ => None,
@@ -476,7 +476,7 @@ fn open(
                     line,
                     column,
                     inner: Box::new(Error::DuplicateName {
-                        kind: "link",
+                        kind: NameKind::Link,
                         name: n,
                     }),
                 });
@@ -492,7 +492,7 @@ fn open(
                     line,
                     column,
                     inner: Box::new(Error::DuplicateName {
-                        kind: "joint",
+                        kind: NameKind::Joint,
                         name: n,
                     }),
                 });

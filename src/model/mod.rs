@@ -25,7 +25,7 @@ mod reduce;
 
 pub use data::Data;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, NameKind, Result};
 use crate::spatial::rotation::rot_t_matrix;
 pub use crate::spatial::AxisKind;
 use crate::spatial::{Inertia, Motion, Transform};
@@ -320,7 +320,7 @@ impl Model {
             .iter()
             .position(|n| n == name)
             .ok_or_else(|| Error::UnknownName {
-                kind: "joint",
+                kind: NameKind::Joint,
                 name: name.to_string(),
             })
     }
@@ -331,14 +331,14 @@ impl Model {
             .position(|f| f.name == name)
             .map(FrameId)
             .ok_or_else(|| Error::UnknownName {
-                kind: "frame",
+                kind: NameKind::Frame,
                 name: name.to_string(),
             })
     }
     /// The frame behind an id.
     pub fn frame(&self, id: FrameId) -> Result<&Frame> {
         self.frames.get(id.0).ok_or_else(|| Error::UnknownName {
-            kind: "frame",
+            kind: NameKind::Frame,
             name: format!("#{}", id.0),
         })
     }
@@ -367,7 +367,7 @@ impl Model {
             .iter()
             .position(|l| l.name == link)
             .ok_or_else(|| Error::UnknownName {
-                kind: "link",
+                kind: NameKind::Link,
                 name: link.to_string(),
             })?;
         build::validate_inertial(link, mass, &com, &inertia_com)?;

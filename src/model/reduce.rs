@@ -2,7 +2,7 @@
 
 use super::build::{self, DescKind};
 use super::Model;
-use crate::error::{Error, Result};
+use crate::error::{Error, NameKind, Result};
 
 impl Model {
     /// Returns a reduced model in which each listed joint is fixed at the given value (radians
@@ -27,7 +27,7 @@ impl Model {
                 .iter_mut()
                 .find(|j| j.name == name)
                 .ok_or_else(|| Error::UnknownName {
-                    kind: "joint",
+                    kind: NameKind::Joint,
                     name: name.to_string(),
                 })?;
             let kind = match jd.kind {

@@ -1,29 +1,68 @@
-//! Shared test helpers: a small RNG, random URDF trees, dual numbers for exact derivatives.
+//! Shared test helpers: a shrinking source of random choices (a proptest tape), random URDF
+//! trees, dual numbers for exact derivatives.
 #![allow(dead_code)]
 
 use std::fmt::Write;
 
-/// xorshift64* — deterministic per proptest seed.
-pub struct Rng(u64);
+/// The source of every random choice the generators below make: either a tape of numbers in
+/// `[0, 1)` drawn by proptest ([`tape`]), so that a failing case shrinks (every entry shrinks
+/// toward 0, which picks the first parent, the x axis, a revolute joint, the lower end of every
+/// range: smaller, simpler trees and states), or, for fixed non-property cases, a seeded
+/// xorshift64*.
+pub struct Rng {
+    state: u64,
+    tape: Vec<f64>,
+    pos: usize,
+}
+
+/// Length of a proptest tape: enough for the largest generated tree and its states; longer
+/// uses wrap around.
+pub const TAPE_LEN: usize = 640;
+
+/// A proptest strategy for a tape of [`TAPE_LEN`] numbers in `[0, 1)`: feed it to
+/// [`Rng::from_tape`] and draw trees and states from that.
+pub fn tape() -> impl proptest::strategy::Strategy<Value = Vec<f64>> {
+    proptest::collection::vec(0.0..1.0f64, TAPE_LEN)
+}
 
 impl Rng {
+    /// A seeded generator (fixed cases outside proptest).
     pub fn new(seed: u64) -> Self {
-        Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+        Rng {
+            state: seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
+            tape: Vec::new(),
+            pos: 0,
+        }
     }
-    pub fn next_u64(&mut self) -> u64 {
-        let mut x = self.0;
+    /// A generator that replays a proptest-drawn tape (see [`tape`]).
+    pub fn from_tape(tape: Vec<f64>) -> Self {
+        Rng {
+            state: 1,
+            tape,
+            pos: 0,
+        }
+    }
+    /// The next number in `[0, 1)`.
+    fn unit(&mut self) -> f64 {
+        if !self.tape.is_empty() {
+            let u = self.tape[self.pos % self.tape.len()];
+            self.pos += 1;
+            return u;
+        }
+        let mut x = self.state;
         x ^= x >> 12;
         x ^= x << 25;
         x ^= x >> 27;
-        self.0 = x;
-        x.wrapping_mul(0x2545_F491_4F6C_DD1D)
+        self.state = x;
+        (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
     }
     /// Uniform in [lo, hi).
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+        lo + (hi - lo) * self.unit()
     }
+    /// Uniform in `0..n`.
     pub fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
+        ((self.unit() * n as f64) as usize).min(n - 1)
     }
     pub fn vec(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
         (0..n).map(|_| self.uniform(lo, hi)).collect()
