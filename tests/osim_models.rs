@@ -1,4 +1,5 @@
-//! The shipped public OpenSim models (tests/data/opensim/models/, see its README) read into
+//! The shipped public OpenSim models (tests/data/opensim/models/, see its README, and the
+//! gait2354, arm26 and double-pendulum files the signal tests ship) read into
 //! `OsimModel`: counts, names and numbers as in the files, and body poses composed from the
 //! parsed frames, axes and functions equal to OpenSim 4.6's (tests/data/opensim/kinematics.json,
 //! made by tests/reference/opensim/kinematics.py).
@@ -8,15 +9,21 @@ use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
 use std::collections::HashMap;
 
-const MODELS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/opensim/models");
+const MODELS: &str = "tests/data/opensim/models";
 
+/// Reads a model by its path from the repository root.
 fn load(file: &str) -> OsimModel {
-    OsimModel::from_file(format!("{MODELS}/{file}")).unwrap_or_else(|e| panic!("{e}"))
+    OsimModel::from_file(format!("{}/{file}", env!("CARGO_MANIFEST_DIR")))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn model(file: &str) -> OsimModel {
+    load(&format!("{MODELS}/{file}"))
 }
 
 #[test]
 fn gait2354_structure_and_numbers_as_in_the_file() {
-    let m = load("gait2354_subject01_simbody.osim");
+    let m = load("data/opensim_gait2354/subject01_simbody.osim");
     assert_eq!(m.version, 40000);
     assert_eq!(m.name, "subject01");
     assert_eq!(m.ground, "ground");
@@ -136,7 +143,7 @@ fn gait2354_structure_and_numbers_as_in_the_file() {
 
 #[test]
 fn joint_types_and_constraints_of_the_public_models() {
-    let walker = load("WalkerModel.osim");
+    let walker = model("WalkerModel.osim");
     let planar = walker
         .joints
         .iter()
@@ -148,7 +155,7 @@ fn joint_types_and_constraints_of_the_public_models() {
     assert_eq!(planar.transform.axes[3].coordinate, Some(1));
     assert_eq!(planar.transform.axes[4].coordinate, Some(2));
 
-    let soccer = load("SoccerKickingModel.osim");
+    let soccer = model("SoccerKickingModel.osim");
     let free = soccer
         .joints
         .iter()
@@ -166,7 +173,7 @@ fn joint_types_and_constraints_of_the_public_models() {
     assert_eq!(soccer.constraints.len(), 1);
     assert_eq!(soccer.constraints[0].kind, "CoordinateCouplerConstraint");
 
-    let raj = load("Rajagopal2016.osim");
+    let raj = model("Rajagopal2016.osim");
     assert_eq!(raj.constraints.len(), 2);
     assert!(raj.joints.iter().any(|j| j.kind == JointType::Universal));
     raj.require_coordinate_rates("Rajagopal2016.osim").unwrap();
@@ -225,7 +232,7 @@ fn body_poses_equal_opensim46() {
     .unwrap();
     let reference: Value = serde_json::from_str(&text).unwrap();
     let models = reference["models"].as_array().unwrap();
-    assert_eq!(models.len(), 11);
+    assert_eq!(models.len(), 12);
     let mut worst = 0.0f64;
     for r in models {
         let file = r["file"].as_str().unwrap();

@@ -160,7 +160,7 @@ pub enum OsimError {
         missing: String,
     },
     /// An element's text is not what it must hold (numbers, a boolean, a name).
-    #[error("{file}:{line}:{column}: {component}: <{field}> {reason} (\"{text}\")")]
+    #[error("{file}:{line}:{column}: {component}: <{field}> {reason}")]
     BadValue {
         /// File.
         file: String,
@@ -172,9 +172,7 @@ pub enum OsimError {
         component: String,
         /// The element.
         field: String,
-        /// Its text (shortened).
-        text: String,
-        /// What is wrong.
+        /// What is wrong, with the element's text (shortened).
         reason: String,
     },
     /// Two components of one kind share a name.
@@ -841,8 +839,7 @@ impl<'t> Ctx<'t> {
             column: n.at.column,
             component: component.into(),
             field: n.name.clone(),
-            text,
-            reason: reason.into(),
+            reason: format!("{} (\"{text}\")", reason.into()),
         }
     }
 
@@ -973,12 +970,15 @@ impl<'t> Ctx<'t> {
 
 /// Rust's float syntax plus the spellings C++ streams write (`inf`, `nan`, `1.#INF`).
 fn parse_f64(token: &str) -> Option<f64> {
-    token.parse().ok().or_else(|| match token {
+    if let Ok(v) = token.parse() {
+        return Some(v);
+    }
+    match token {
         "1.#INF" | "Infinity" => Some(f64::INFINITY),
         "-1.#INF" | "-Infinity" => Some(f64::NEG_INFINITY),
         "1.#QNAN" | "-1.#IND" | "NaN" => Some(f64::NAN),
         _ => None,
-    })
+    }
 }
 
 /// Parses one OpenSim function element (`<SimmSpline>`, `<LinearFunction>`, …); `component`

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Body poses in ground computed by OpenSim 4.6 for the shipped models, for tests/osim_models.rs.
 
-For each model in tests/data/opensim/models/: OpenSim's coordinate names in its CoordinateSet
+For each model listed in MODELS below: OpenSim's coordinate names in its CoordinateSet
 order, its bodies, and, at the default pose and at three seeded random poses (each coordinate
 uniform in its range, clipped to ±1.2 rad / ±0.3 m around its default so poses stay plausible),
 every body's origin and rotation matrix in ground (`Body.getTransformInGround`). Constraints
@@ -19,8 +19,18 @@ import sys
 
 import opensim as osim
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-MODELS = os.path.join(HERE, "..", "..", "data", "opensim", "models")
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
+# Repository-relative paths: the public models shipped for the reader's tests, and the models
+# the signal pipeline's tests ship (gait2354 of the ID trial, arm26, a double pendulum).
+MODELS = sorted(
+    "tests/data/opensim/models/" + f
+    for f in os.listdir(os.path.join(ROOT, "tests", "data", "opensim", "models"))
+    if f.endswith(".osim")
+) + [
+    "data/opensim_gait2354/subject01_simbody.osim",
+    "tests/data/opensim/arm26.osim",
+    "tests/data/opensim/double_pendulum.osim",
+]
 
 
 def pose(model, state):
@@ -40,10 +50,8 @@ def main():
     out = {"generator": "tests/reference/opensim/kinematics.py",
            "opensim_version": osim.GetVersion(), "models": []}
     osim.Logger.setLevelString("error")
-    for name in sorted(os.listdir(MODELS)):
-        if not name.endswith(".osim"):
-            continue
-        model = osim.Model(os.path.join(MODELS, name))
+    for name in MODELS:
+        model = osim.Model(os.path.join(ROOT, name))
         state = model.initSystem()
         coords = list(model.getCoordinateSet())
         rng = random.Random(name)
