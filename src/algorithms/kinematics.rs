@@ -2,7 +2,7 @@
 //! (RBDA §4.1: `i_X_λ(i) = X_J(q_i) · X_T(i)`, composed from the base outwards).
 
 use crate::error::Result;
-use crate::model::{Data, JointKind, Model, Segment};
+use crate::model::{Data, DynBody, JointKind, Model};
 use crate::spatial::rotation::{rot, rot_t, rot_t_mat, rot_t_matrix, Rot};
 use crate::spatial::{Force, Inertia, Motion, Transform};
 use nalgebra::{Matrix3, Matrix6, Vector3};
@@ -15,7 +15,7 @@ pub(crate) fn seg_rot<'a>(model: &Model, data: &'a Data, k: usize) -> Rot<'a> {
 
 /// The rotation of a segment's transform `x`, given the coordinates' `(sin, cos)`.
 #[inline(always)]
-pub(crate) fn rot_of<'a>(seg: &Segment, sincos: &[(f64, f64)], x: &'a Transform) -> Rot<'a> {
+pub(crate) fn rot_of<'a>(seg: &DynBody, sincos: &[(f64, f64)], x: &'a Transform) -> Rot<'a> {
     Rot::new(seg.elem, sincos[seg.coords[0]], &x.rot)
 }
 
@@ -148,7 +148,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
-/// Segment transforms `s_X_λ(s)` and motion-subspace columns for configuration `q`, for the
+/// Dynamics-body transforms `s_X_λ(s)` and motion-subspace columns for configuration `q`, for the
 /// dynamics passes (no checks). A collapsed segment's transform is
 /// `X_J(q_k) X_T(k) ⋯ X_J(q_1) X_T(1)` with only `X_T(1)` translating, so it is a rotation
 /// product after one translation; its subspace columns are the joint axes carried into the last
@@ -200,7 +200,7 @@ pub(crate) fn update_segment_transforms(model: &Model, data: &mut Data, q: &[f64
 /// segment's `vi`; a massless link inside a collapsed joint has the uncollapsed recursion
 /// `v_{j+1} = X_{j+1} v_j + S_{j+1} q̇_{j+1}` run backwards (`X_{j+1}` a pure rotation here).
 #[inline]
-pub(crate) fn fill_body_velocities(seg: &Segment, data: &mut Data, vi: &Motion, qd: &[f64]) {
+pub(crate) fn fill_body_velocities(seg: &DynBody, data: &mut Data, vi: &Motion, qd: &[f64]) {
     data.v[seg.body] = *vi;
     let n = seg.n;
     if n == 1 {
@@ -253,8 +253,13 @@ pub(crate) fn update_body_placements(model: &Model, data: &mut Data) {
 /// Forward kinematics: fills the world placement of every body and every named frame, read
 /// back with [`Data::frame_placement`], [`Data::frame_rotation`] and [`Data::frame_position`].
 ///
-/// Errors if `q` has the wrong length or a non-finite entry.
+/// # Errors
+/// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model;
+/// [`Error::Dimension`](crate::error::Error::Dimension) or
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q` of the wrong length
+/// or with a non-finite entry.
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    data.check(model)?;
     model.check_q("q", q)?;
     update_link_transforms(model, data, q);
     update_body_placements(model, data);
