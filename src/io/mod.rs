@@ -3,7 +3,7 @@
 //! | file | what |
 //! |---|---|
 //! | [`urdf`](crate::model::Model::from_urdf) | URDF → the model description that `model::build` turns into a [`Model`](crate::model::Model) |
-//! | [`motion`] | motion tables: CSV, OpenSim `.mot`/`.sto` (read and write) |
+//! | `motion` (re-exported here) | motion tables: CSV, OpenSim `.mot`/`.sto` (read and write) |
 //! | [`osim`] | OpenSim model files (`.osim`) → [`osim::OsimModel`] |
 
 mod motion;
