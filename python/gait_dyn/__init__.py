@@ -56,3 +56,8 @@ __all__ = [
     "thesis_urdf",
     "__version__",
 ]
+
+from ._native import read_motion, write_motion  # noqa: E402
+from . import gait  # noqa: E402
+
+__all__ += ["read_motion", "write_motion", "gait"]

@@ -749,6 +749,105 @@ pub fn write_csv_file(path: &Path, columns: &[OutputColumn<'_>]) -> Result<(), I
     })
 }
 
+/// Writes a table as an OpenSim storage file (`.sto`/`.mot`, version 1, tab-separated):
+/// `time` then the table's columns. With `in_degrees` every column except `time` and the
+/// translations (`*_tx`, `*_ty`, `*_tz`) is converted from radians to degrees and the header says
+/// `inDegrees=yes`, which is the convention [`parse_mot`] reads back. Column names must not
+/// contain tabs or line breaks.
+pub fn write_sto<W: Write>(
+    mut out: W,
+    table: &MotionTable,
+    name: &str,
+    in_degrees: bool,
+) -> Result<(), IoError> {
+    let rows = table.time.len();
+    if table.names.len() != table.columns.len() {
+        return Err(IoError::InvalidTable(format!(
+            "{} names for {} columns",
+            table.names.len(),
+            table.columns.len()
+        )));
+    }
+    for (n, c) in table.names.iter().zip(&table.columns) {
+        if n.is_empty() || n.contains(['\t', '\n', '\r', ' ']) {
+            return Err(IoError::InvalidTable(format!(
+                "column name `{n}` is empty or contains whitespace"
+            )));
+        }
+        if c.len() != rows {
+            return Err(IoError::InvalidTable(format!(
+                "column `{n}` has {} values but time has {rows}",
+                c.len()
+            )));
+        }
+    }
+    let title = if name.trim().is_empty() { "motion" } else { name.trim() };
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        "{title}\nversion=1\nnRows={rows}\nnColumns={}\ninDegrees={}\nendheader\ntime",
+        table.names.len() + 1,
+        if in_degrees { "yes" } else { "no" }
+    );
+    let scale: Vec<f64> = table
+        .names
+        .iter()
+        .map(|n| {
+            let translation = n.ends_with("_tx") || n.ends_with("_ty") || n.ends_with("_tz");
+            if in_degrees && !translation {
+                180.0 / std::f64::consts::PI
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    for n in &table.names {
+        s.push('\t');
+        s.push_str(n);
+    }
+    s.push('\n');
+    for i in 0..rows {
+        push_number(&mut s, table.time[i]);
+        for (c, k) in table.columns.iter().zip(&scale) {
+            s.push('\t');
+            push_number(&mut s, c[i] * k);
+        }
+        s.push('\n');
+    }
+    let io = |source| IoError::Io {
+        path: "<output>".into(),
+        source,
+    };
+    out.write_all(s.as_bytes()).map_err(io)?;
+    out.flush().map_err(io)
+}
+
+/// Writes a table to a file: `.sto`/`.mot` (case-insensitive) as OpenSim storage
+/// ([`write_sto`]), anything else as CSV ([`MotionTable::write_csv`]).
+pub fn write_motion(path: &Path, table: &MotionTable, in_degrees: bool) -> Result<(), IoError> {
+    let file = std::fs::File::create(path).map_err(|source| IoError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let out = std::io::BufWriter::new(file);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase());
+    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("motion");
+    let r = match ext.as_deref() {
+        Some("mot") | Some("sto") => write_sto(out, table, stem, in_degrees),
+        _ => table.write_csv(out),
+    };
+    r.map_err(|e| match e {
+        IoError::Io { source, .. } => IoError::Io {
+            path: path.display().to_string(),
+            source,
+        },
+        other => other,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -771,6 +870,27 @@ mod tests {
             let mut s = String::new();
             push_number(&mut s, v);
             assert_eq!(s.parse::<f64>().ok(), Some(v), "{s}");
+        }
+    }
+
+    #[test]
+    fn sto_round_trip() {
+        let table = MotionTable {
+            names: vec!["hip_flexion_r".into(), "pelvis_tx".into()],
+            time: vec![0.0, 0.01, 0.02],
+            columns: vec![vec![0.1, -0.25, 1.0 / 3.0], vec![0.5, 0.51, 0.52]],
+        };
+        for deg in [false, true] {
+            let mut buf = Vec::new();
+            write_sto(&mut buf, &table, "trial", deg).expect("write");
+            let text = String::from_utf8(buf).expect("utf8");
+            let back = parse_mot(&text, "trial.sto", &ReadOptions::default()).expect("read");
+            assert_eq!(back.names, table.names);
+            assert_eq!(back.time, table.time);
+            for (a, b) in back.columns.iter().flatten().zip(table.columns.iter().flatten()) {
+                // Radians are exact; degrees go through one multiplication and one division.
+                assert!((a - b).abs() <= 4.0 * f64::EPSILON * b.abs(), "{a} vs {b}");
+            }
         }
     }
 }
