@@ -13,6 +13,7 @@
 use gait_dyn::algorithms::center_of_mass;
 use gait_dyn::gait::coordinates::{SwingLegReading, ThesisCoordinates, NZ};
 use gait_dyn::model::Model;
+use gait_dyn::model::STANDARD_GRAVITY;
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use std::ops::{Add, Mul, Neg, Sub};
@@ -31,7 +32,7 @@ const A3: f64 = 0.171 / 2.0;
 const A4: f64 = 0.4095 * 0.4222;
 const A5: f64 = 0.4459 * 0.4344;
 const A6: f64 = 0.5534 * 0.5319;
-const G: f64 = 9.81;
+const G: f64 = STANDARD_GRAVITY;
 /// Inertia1…Inertia6, principal moments about each COM in body axes (Inertia3 = 0).
 const INERTIA: [[f64; 3]; 6] = [
     [0.0369, 0.0387, 0.0063],
@@ -490,7 +491,7 @@ proptest! {
         let (z, zd, zdd) = (arr(z), arr(zd), arr(zdd));
         let lhs = lagrange_lhs(&z, &zd, &zdd, &cfg);
         let tau = tc.linear().inverse_dynamics(&mut ld, &z, &zd, &zdd).unwrap();
-        let e = rel_err(tau.as_slice(), &lhs);
+        let e = rel_err(tau, &lhs);
         prop_assert!(e < 1e-9, "no crutch: rel err {e:e}\nengine {tau:?}\nlagrange {lhs:?}");
 
         let force = Vector3::new(f[0], f[1], f[2]);
@@ -500,7 +501,7 @@ proptest! {
             .linear()
             .inverse_dynamics_ext(&mut ld, &z, &zd, &zdd, &[tc.crutch_force(force)])
             .unwrap();
-        let e = rel_err(tau.as_slice(), &expect);
+        let e = rel_err(tau, &expect);
         prop_assert!(e < 1e-9, "crutch: rel err {e:e}\nengine {tau:?}\nlagrange {expect:?}");
 
         // The engine's crutch generalised forces J_zᵀ·F are eq. 3.29 too.
@@ -531,7 +532,7 @@ proptest! {
             tc.linear()
                 .forward_dynamics_ext(&mut ld, &z, &zd, &qz, &[tc.crutch_force(force)])
                 .unwrap()
-                .as_slice()
+
                 .to_vec(),
         );
         let lhs = lagrange_lhs(&z, &zd, &zdd, &cfg);

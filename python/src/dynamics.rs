@@ -4,7 +4,7 @@
 
 use gait_dyn::algorithms::{self as alg, ExternalForce};
 use gait_dyn::model::{Data, FrameId, Model};
-use nalgebra::Vector3;
+use nalgebra::{DMatrixViewMut, Vector3};
 use numpy::{PyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyFloat, PyList};
@@ -393,8 +393,7 @@ pub fn rnea<'py>(
             py,
             &["q", "v", "a"],
             |model, data, x, f, out| {
-                let tau = alg::rnea_ext(model, data, x[0], x[1], x[2], f)?;
-                out.copy_from_slice(tau.as_slice());
+                alg::rnea_into(model, data, x[0], x[1], x[2], f, out)?;
                 Ok(())
             },
         )
@@ -423,8 +422,7 @@ pub fn aba<'py>(
             py,
             &["q", "v", "tau"],
             |model, data, x, f, out| {
-                let ddq = alg::aba_ext(model, data, x[0], x[1], x[2], f)?;
-                out.copy_from_slice(ddq.as_slice());
+                alg::aba_into(model, data, x[0], x[1], x[2], f, out)?;
                 Ok(())
             },
         )
@@ -448,8 +446,7 @@ pub fn crba<'py>(
             &["q"],
             |model, data, x, _, out| {
                 // Symmetric: column-major storage is also row-major.
-                let mm = alg::crba(model, data, x[0])?;
-                out.copy_from_slice(mm.as_slice());
+                alg::crba_into(model, data, x[0], DMatrixViewMut::from_slice(out, nv, nv))?;
                 Ok(())
             },
         )
@@ -473,8 +470,7 @@ pub fn nonlinear_effects<'py>(
             py,
             &["q", "v"],
             |model, data, x, _, out| {
-                let t = alg::nonlinear_effects(model, data, x[0], x[1])?;
-                out.copy_from_slice(t.as_slice());
+                alg::nonlinear_effects_into(model, data, x[0], x[1], out)?;
                 Ok(())
             },
         )
@@ -497,8 +493,7 @@ pub fn gravity_torques<'py>(
             py,
             &["q"],
             |model, data, x, _, out| {
-                let t = alg::gravity_torques(model, data, x[0])?;
-                out.copy_from_slice(t.as_slice());
+                alg::gravity_torques_into(model, data, x[0], out)?;
                 Ok(())
             },
         )
