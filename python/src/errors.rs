@@ -89,6 +89,8 @@ pub fn engine_kind(e: &EngineError) -> Kind {
     use EngineError::*;
     match e.cause() {
         Io { .. } => Kind::File,
+        // Python never sees a Data: each Model owns its workspaces, so a mismatch is a bug.
+        DataMismatch { .. } => Kind::Internal,
         UnknownName { .. } | NotMoving { .. } | Dimension { .. } | NonFiniteInput { .. }
         | Invalid { .. } => Kind::Input,
         _ => Kind::Model,
@@ -147,7 +149,7 @@ impl From<ForwardError> for Failure {
             }
             ForwardError::Skeleton(_) => Kind::Model,
             ForwardError::Data(_) | ForwardError::Fit { .. } => Kind::Format,
-            ForwardError::Integrator(_) | ForwardError::Distance { .. } => Kind::Simulation,
+            ForwardError::Integrator(_) => Kind::Simulation,
         };
         Failure::new(kind, e.to_string())
     }

@@ -10,7 +10,7 @@ use gait_dyn::gait::forward::{
 };
 use gait_dyn::gait::forward::metrics::RunMetrics;
 use gait_dyn::gait::inverse::{
-    self as inv, AbductorSeries, CrutchForceSeries, CrutchLoad, InverseOptions, InverseStudy,
+    self as inv, AbductorSeries, CrutchForceSeries, CrutchMagnitude, InverseOptions, InverseStudy,
     TorqueSeries, WorkPerStep, WorkRule,
 };
 use gait_dyn::gait::statics::{self, StaticPlanarModel};
@@ -214,10 +214,10 @@ fn abductor_dict<'py>(
 // ---------------------------------------------------------------------------------------------
 // Inverse study.
 
-fn timing_name(t: inv::Timing) -> &'static str {
+fn timing_name(t: gait_dyn::gait::data::Timing) -> &'static str {
     match t {
-        inv::Timing::DataEvents => "data",
-        inv::Timing::Thesis => "thesis",
+        gait_dyn::gait::data::Timing::DataEvents => "data",
+        gait_dyn::gait::data::Timing::Thesis => "thesis",
     }
 }
 
@@ -263,8 +263,8 @@ impl PyInverseStudy {
     ) -> PyResult<Self> {
         guard(|| {
             let timing = match timing {
-                "data" => inv::Timing::DataEvents,
-                "thesis" => inv::Timing::Thesis,
+                "data" => gait_dyn::gait::data::Timing::DataEvents,
+                "thesis" => gait_dyn::gait::data::Timing::Thesis,
                 o => {
                     return Err(Failure::input(format!(
                         "timing must be \"data\" or \"thesis\", not {o:?}"
@@ -380,9 +380,9 @@ impl PyInverseStudy {
     ) -> PyResult<Bound<'py, PyDict>> {
         guard(|| {
             let load = match (fraction_bw, newtons, coefficient) {
-                (Some(f), None, None) => CrutchLoad::FractionOfWeight(f),
-                (None, Some(n), None) => CrutchLoad::Newtons(n),
-                (None, None, Some(c)) => CrutchLoad::CoefficientTimesMass(c),
+                (Some(f), None, None) => CrutchMagnitude::FractionOfWeight(f),
+                (None, Some(n), None) => CrutchMagnitude::Newtons(n),
+                (None, None, Some(c)) => CrutchMagnitude::CoefficientTimesMass(c),
                 _ => {
                     return Err(Failure::input(
                         "give exactly one of fraction_bw, newtons, coefficient",
@@ -521,7 +521,7 @@ fn study_of(case: &Bound<'_, PyDict>) -> Result<ForwardStudy, Failure> {
             }
             "timing" => {
                 s.timing = match get_str(&key, &v)?.as_str() {
-                    "subject" => fwd::Timing::SubjectEvents,
+                    "subject" => fwd::Timing::DataEvents,
                     "thesis" => fwd::Timing::Thesis,
                     o => {
                         return Err(Failure::input(format!(
@@ -627,7 +627,7 @@ fn run_dict<'py>(py: Python<'py>, r: &ForwardRun) -> PyResult<Bound<'py, PyDict>
     d.set_item("toe_strike_t", r.toe_strike_t)?;
     d.set_item("single_support_s", r.single_support_s)?;
     d.set_item("joint_names", r.joint_names.clone())?;
-    d.set_item("coordinate_names", fwd::COORDINATE_NAMES.to_vec())?;
+    d.set_item("coordinate_names", gait_dyn::gait::coordinates::COORDINATE_NAMES.to_vec())?;
     d.set_item("body_mass_kg", r.body_mass_kg)?;
     d.set_item("crutch_force_n", r.crutch_force_n.map(|f| f.to_vec()))?;
     let col = |f: &dyn Fn(&fwd::Sample) -> f64| -> Vec<f64> { r.samples.iter().map(f).collect() };
@@ -682,7 +682,7 @@ fn run_dict<'py>(py: Python<'py>, r: &ForwardRun) -> PyResult<Bound<'py, PyDict>
         "crutch",
         r.perturbation
             .crutch
-            .map(|c| (c.load_fraction_bw, c.angle_rad)),
+            .map(|c| (c.load_fraction, c.angle)),
     )?;
     Ok(d)
 }

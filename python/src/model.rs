@@ -3,7 +3,6 @@
 
 use std::sync::{Mutex, MutexGuard};
 
-use gait_dyn::gait::skeleton::SkeletonParameters;
 use gait_dyn::model::{Data, Model};
 use nalgebra::{Matrix3, Vector3};
 use pyo3::prelude::*;
@@ -144,9 +143,10 @@ impl PyModel {
     }
 }
 
-/// The built-in skeleton's URDF text (the thesis's six-segment, 12-joint gait skeleton).
+/// The built-in skeleton's URDF text (the thesis's six-segment, 12-joint gait skeleton,
+/// `urdf/gait_skeleton.urdf`, as `gait_dyn::gait::skeleton::thesis_model` loads it).
 pub fn thesis_urdf_text() -> String {
-    SkeletonParameters::thesis().to_urdf()
+    gait_dyn::gait::skeleton::THESIS_URDF.to_string()
 }
 
 #[pymethods]
