@@ -14,7 +14,7 @@ The gait floor (the thesis's studies) is in :mod:`gait_dyn.gait`; motion files i
 :func:`read_motion` / :func:`write_motion`. Errors are :class:`gait_dyn.Error` subclasses.
 """
 
-from ._errors import Error, FileError, FormatError, InputError, ModelError, SimulationError
+from ._errors import Error, FileError, FormatError, InputError, ModelError
 from ._native import (
     ExternalForce,
     Model,
@@ -39,7 +39,6 @@ __all__ = [
     "ModelError",
     "FileError",
     "FormatError",
-    "SimulationError",
     "Model",
     "ExternalForce",
     "rnea",

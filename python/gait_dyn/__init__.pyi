@@ -14,7 +14,6 @@ from ._errors import (
     FormatError as FormatError,
     InputError as InputError,
     ModelError as ModelError,
-    SimulationError as SimulationError,
 )
 
 __version__: str

@@ -14,7 +14,8 @@ class InputError(Error, ValueError):
 
 class ModelError(Error, ValueError):
     """A model cannot be built or used: malformed or non-physical URDF (the message gives the
-    line and column), an unsupported joint type, a singular articulated inertia."""
+    line and column), an unsupported joint type, a singular articulated inertia, a forward study
+    that cannot be integrated on the model."""
 
 
 class FileError(Error, OSError):
@@ -26,8 +27,7 @@ class FormatError(Error, ValueError):
     number, rows of different lengths."""
 
 
-class SimulationError(Error):
-    """A forward study could not be integrated (the integrator rejected its input)."""
+__all__ = ["Error", "InputError", "ModelError", "FileError", "FormatError"]
 
-
-__all__ = ["Error", "InputError", "ModelError", "FileError", "FormatError", "SimulationError"]
+for _cls in (Error, InputError, ModelError, FileError, FormatError):
+    _cls.__module__ = "gait_dyn"  # shown in tracebacks as gait_dyn.InputError

@@ -20,7 +20,6 @@ pub enum Kind {
     Model,
     File,
     Format,
-    Simulation,
     Internal,
 }
 
@@ -58,7 +57,6 @@ impl Failure {
                 Kind::Model => "ModelError",
                 Kind::File => "FileError",
                 Kind::Format => "FormatError",
-                Kind::Simulation => "SimulationError",
                 Kind::Internal => "Error",
             };
             match errors_module(py).and_then(|m| m.bind(py).getattr(name)) {
@@ -149,7 +147,8 @@ impl From<ForwardError> for Failure {
             }
             ForwardError::Skeleton(_) => Kind::Model,
             ForwardError::Data(_) | ForwardError::Fit { .. } => Kind::Format,
-            ForwardError::Integrator(_) => Kind::Simulation,
+            // The integrator failing with no partial result: the model's equations cannot be solved.
+            ForwardError::Integrator(_) => Kind::Model,
         };
         Failure::new(kind, e.to_string())
     }

@@ -9,7 +9,7 @@ from gait_dyn import gait
 
 
 def test_hierarchy():
-    for cls in (gd.InputError, gd.ModelError, gd.FileError, gd.FormatError, gd.SimulationError):
+    for cls in (gd.InputError, gd.ModelError, gd.FileError, gd.FormatError):
         assert issubclass(cls, gd.Error)
     assert issubclass(gd.InputError, ValueError)
     assert issubclass(gd.ModelError, ValueError)
@@ -62,8 +62,12 @@ def test_model_errors(skeleton, tmp_path):
     z = np.zeros(12)
     with pytest.raises(gd.ModelError, match="singular articulated inertia"):
         gd.aba(skeleton, z, z, z)
-    with pytest.raises(ValueError):
-        gd.Model.from_urdf_string("<robot name='r'><link name='a'/></robot>")
+    with pytest.raises(ValueError, match="unsupported type 'floating'"):
+        gd.Model.from_urdf_string(
+            "<robot name='r'><link name='a'/><link name='b'><inertial><mass value='1'/>"
+            "<inertia ixx='1' iyy='1' izz='1' ixy='0' ixz='0' iyz='0'/></inertial></link>"
+            "<joint name='j' type='floating'><parent link='a'/><child link='b'/></joint></robot>"
+        )
 
 
 def test_file_errors(tmp_path):
@@ -86,9 +90,11 @@ def test_format_errors(tmp_path):
         gd.read_motion(c)
 
 
-def test_simulation_error():
-    with pytest.raises(gd.SimulationError):
+def test_forward_study_input_errors():
+    with pytest.raises(gd.InputError, match="rtol"):
         gait.forward_run(rtol=-1.0, horizon=0.01)
+    with pytest.raises(gd.InputError, match="elbow"):
+        gait.forward_run(strength={"elbow": 0.5}, horizon=0.01)
 
 
 def test_errors_are_not_panics(skeleton):
