@@ -93,6 +93,51 @@ pub enum Timing {
     Thesis,
 }
 
+/// How the measured stance-hip moment becomes the `st_hip_rot` torque (conjugate to θ3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum HipRotationTorque {
+    /// OpenSim's whole hip moment vector (flexion, adduction and rotation moments together)
+    /// projected on the skeleton's `st_hip_rot` axis at the measured pose (power-conserving;
+    /// `gait::data::OpenSimToSkeleton::moments`). The library's default.
+    #[default]
+    ProjectedHipMoment,
+    /// The hip-rotation moment alone (`−hip_rotation_r_moment`, the sign that makes both readings
+    /// agree at the neutral pose), as the thesis's code does (`M3z = BW·TorqueHRST`).
+    HipRotationMoment,
+}
+
+/// Which measured angle is the reference θ3 (initial condition and plotted normal curve).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Theta3Reading {
+    /// The pelvis's rotation in the world (OpenSim `pelvis_rotation`, after its ≈ 4° tilt in the
+    /// tilt–list–rotation sequence). The library's default.
+    #[default]
+    PelvisRotation,
+    /// Minus the stance hip's rotation (pelvis relative to the femur), as the thesis's code does
+    /// (`HRST = −HR`).
+    MinusHipRotation,
+}
+
+/// How the OpenSim stride is read into the 6-DOF reference: the conventions that change the
+/// numbers of the hip-rotation coordinate θ3 (docs/forward-dynamics.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct DataReading {
+    /// The torque on θ3.
+    pub hip_rotation_torque: HipRotationTorque,
+    /// The reference θ3.
+    pub theta3: Theta3Reading,
+}
+
+impl DataReading {
+    /// The thesis code's reading: the hip-rotation moment on θ3 and θ3 = −hip rotation.
+    pub fn thesis_code() -> Self {
+        Self {
+            hip_rotation_torque: HipRotationTorque::HipRotationMoment,
+            theta3: Theta3Reading::MinusHipRotation,
+        }
+    }
+}
+
 /// A contralateral crutch: a constant force at the swing-side shoulder.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Crutch {
@@ -294,6 +339,9 @@ pub struct ForwardStudy {
     /// plane). With `PerpendicularToPelvis` the reference φ4, φ5 (absolute angles) are used as
     /// pelvis-relative angles, an approximation of the order of the pelvic angles.
     pub swing_leg: SwingLegReading,
+    /// How the stride is read into the reference θ3 and its torque (default: the library's
+    /// projected moment and world pelvis rotation).
+    pub reading: DataReading,
 }
 
 impl Default for ForwardStudy {
@@ -312,6 +360,7 @@ impl Default for ForwardStudy {
             capsules: CapsuleRadii::default(),
             horizon_s: None,
             swing_leg: SwingLegReading::SagittalSwingLeg,
+            reading: DataReading::default(),
         }
     }
 }

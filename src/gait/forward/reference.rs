@@ -12,6 +12,7 @@ use crate::signal::FourierSeries;
 #[derive(Debug, Clone, PartialEq)]
 pub struct NormalGaitReference {
     timing: Timing,
+    reading: DataReading,
     cycle_s: f64,
     stance_c0: f64,
     swing_c0: f64,
@@ -29,8 +30,21 @@ pub(super) fn sagittal_angle(r: &nalgebra::Matrix3<f64>) -> f64 {
 }
 
 impl NormalGaitReference {
-    /// Fits the reference from the stride for a timing.
+    /// Fits the reference from the stride for a timing, with the library's default reading.
     pub fn new(gait: &NormalGait, timing: Timing) -> Result<Self, ForwardError> {
+        Self::with_reading(gait, timing, DataReading::default())
+    }
+
+    /// Fits the reference from the stride for a timing and a [`DataReading`].
+    pub fn with_reading(
+        gait: &NormalGait,
+        timing: Timing,
+        reading: DataReading,
+    ) -> Result<Self, ForwardError> {
+        let idx_rot = SkeletonJoints::<f64>::NAMES
+            .iter()
+            .position(|n| *n == "st_hip_rot")
+            .unwrap_or(0);
         let mut cyc = Vec::new();
         // Per sample: right shank, right thigh, pelvis rotation, obliquity, left thigh, left shank.
         let mut cols: [Vec<f64>; 6] = Default::default();
@@ -45,11 +59,18 @@ impl NormalGaitReference {
             cyc.push(c);
             cols[0].push(sagittal_angle(&seg.stance_shank.value()));
             cols[1].push(sagittal_angle(&seg.stance_thigh.value()));
-            cols[2].push(clin.pelvis_rotation);
+            cols[2].push(match reading.theta3 {
+                Theta3Reading::PelvisRotation => clin.pelvis_rotation,
+                Theta3Reading::MinusHipRotation => -clin.st_hip_rotation,
+            });
             cols[3].push(clin.pelvis_obliquity);
             cols[4].push(sagittal_angle(&seg.swing_thigh.value()));
             cols[5].push(sagittal_angle(&seg.swing_shank.value()));
-            let m = gait.skeleton_moments(i)?.to_array();
+            let mut m = gait.skeleton_moments(i)?.to_array();
+            if reading.hip_rotation_torque == HipRotationTorque::HipRotationMoment {
+                // The stance hip's child is the pelvis: the thigh acts on it with −M.
+                m[idx_rot] = -gait.moments[i].hip_rotation_r;
+            }
             for (j, v) in m.iter().enumerate() {
                 tq[j].push(*v);
             }
@@ -118,6 +139,7 @@ impl NormalGaitReference {
         };
         Ok(Self {
             timing,
+            reading,
             cycle_s,
             stance_c0,
             swing_c0,
@@ -130,6 +152,11 @@ impl NormalGaitReference {
     /// The timing.
     pub fn timing(&self) -> Timing {
         self.timing
+    }
+
+    /// The reading of the stride.
+    pub fn reading(&self) -> DataReading {
+        self.reading
     }
 
     /// Duration of single support, s.

@@ -40,7 +40,7 @@ impl ForwardStudy {
     /// Runs the study (loads the embedded stride and fits the reference).
     pub fn run(&self) -> Result<ForwardRun, ForwardError> {
         let gait = NormalGait::embedded()?;
-        let reference = NormalGaitReference::new(&gait, self.timing)?;
+        let reference = NormalGaitReference::with_reading(&gait, self.timing, self.reading)?;
         self.run_with(&reference)
     }
 
@@ -133,6 +133,17 @@ impl ForwardStudy {
     /// one reference between runs).
     pub fn run_with(&self, reference: &NormalGaitReference) -> Result<ForwardRun, ForwardError> {
         self.validate()?;
+        if reference.reading() != self.reading {
+            return Err(ForwardError::InvalidParameter {
+                name: "reading".into(),
+                value: f64::NAN,
+                reason: format!(
+                    "the reference was fitted with {:?}, the study asks {:?}",
+                    reference.reading(),
+                    self.reading
+                ),
+            });
+        }
         if reference.timing() != self.timing {
             return Err(ForwardError::InvalidParameter {
                 name: "timing".into(),
@@ -318,16 +329,22 @@ pub(super) fn map_indices(map: &ThesisMap) -> MetricJoints {
 
 /// Runs many studies, in parallel with the `parallel` feature (rayon, on by default) and one
 /// after another without it, calling `progress(done, total)` after each; the reference fits
-/// are made once per timing. Results are in the order of `studies`.
+/// are made once per timing and reading. Results are in the order of `studies`.
 pub fn run_all(
     studies: &[ForwardStudy],
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Vec<Result<ForwardRun, ForwardError>> {
+    // One fit per (timing, reading) the studies use.
+    let mut keys: Vec<(Timing, DataReading)> = Vec::new();
+    for s in studies {
+        if !keys.contains(&(s.timing, s.reading)) {
+            keys.push((s.timing, s.reading));
+        }
+    }
     let refs = NormalGait::embedded().map(|gait| {
-        (
-            NormalGaitReference::new(&gait, Timing::SubjectEvents),
-            NormalGaitReference::new(&gait, Timing::Thesis),
-        )
+        keys.iter()
+            .map(|&(t, r)| NormalGaitReference::with_reading(&gait, t, r))
+            .collect::<Vec<_>>()
     });
     let done = AtomicUsize::new(0);
     let total = studies.len();
@@ -341,12 +358,12 @@ pub fn run_all(
                 Err(e) => Err(ForwardError::Integrator(format!(
                     "normal-gait data could not be loaded: {e}"
                 ))),
-                Ok((a, b)) => {
-                    let reference = match s.timing {
-                        Timing::SubjectEvents => a,
-                        Timing::Thesis => b,
-                    };
-                    match reference {
+                Ok(fits) => {
+                    let k = keys
+                        .iter()
+                        .position(|&key| key == (s.timing, s.reading))
+                        .unwrap_or(0);
+                    match &fits[k] {
                         Ok(r) => s.run_with(r),
                         Err(e) => Err(ForwardError::Integrator(format!(
                             "reference fit failed: {e}"
