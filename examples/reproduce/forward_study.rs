@@ -2,12 +2,12 @@
 //! A.2–A.3), run with `gait_dyn::gait::forward`.
 
 use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, CASE_COLORS, GREY_C};
-use crate::summary::IntegratorInfo;
+use crate::summary::{monotone, Convention, Dir, IntegratorInfo, Mode, Verdict};
 use crate::{Ctx, Part};
 use gait_dyn::gait::forward::metrics::abs_work;
 use gait_dyn::gait::forward::{
-    run_all, CodeQuirks, ForwardRun, ForwardStudy, Perturbation, Sample, StopReason, Timing,
-    Tolerances, TorqueMode,
+    run_all, CodeQuirks, DataReading, ForwardRun, ForwardStudy, Perturbation, Sample, StopReason,
+    Timing, Tolerances, TorqueMode,
 };
 
 /// Per-case columns of a sweep: work over the common window, work over the whole run, run end,
@@ -19,10 +19,11 @@ type SweepColumns = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
 /// `REPRODUCE_DEFAULT_TOLERANCES=1` in the environment runs every case with the library's
 /// default tolerances instead, to check the looser figure tolerances by comparing the two
 /// runs' `summary.json` (docs/reproduce.md).
-fn base_study(mode: TorqueMode, timing: Timing, label: String, p: Perturbation) -> ForwardStudy {
+fn base_study(fd: FdMode, label: String, p: Perturbation) -> ForwardStudy {
     let mut s = ForwardStudy::new(label, p);
-    s.torque_mode = mode;
-    s.timing = timing;
+    s.torque_mode = fd.torque_mode();
+    s.timing = fd.timing();
+    s.reading = fd.reading();
     // Coarser output than the default: the figures need ~100 points, the work integral is
     // trapezoidal on these samples.
     s.sample_dt = 2e-3;
@@ -74,21 +75,64 @@ fn tolerance_check(studies: &[ForwardStudy], runs: &[&ForwardRun]) -> Result<(f6
     Ok((dz, rel))
 }
 
+/// The four FD set-ups of the summary's columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FdMode {
+    /// The thesis: measured moments, thesis timing, the code's reading of hip rotation.
+    Thesis,
+    /// The same with the library's reading (projected hip moment, world pelvis rotation).
+    Projected,
+    /// The thesis's set-up with the subject's own events.
+    SubjectTiming,
+    /// The model's own ID torques as the baseline, thesis timing (not in the thesis).
+    IdBaseline,
+}
+
+impl FdMode {
+    fn torque_mode(self) -> TorqueMode {
+        match self {
+            FdMode::IdBaseline => TorqueMode::InverseDynamicsBaseline,
+            _ => TorqueMode::NormalGaitMoments,
+        }
+    }
+    fn timing(self) -> Timing {
+        match self {
+            FdMode::SubjectTiming => Timing::SubjectEvents,
+            _ => Timing::Thesis,
+        }
+    }
+    fn reading(self) -> DataReading {
+        match self {
+            FdMode::Projected => DataReading::default(),
+            _ => DataReading::thesis_code(),
+        }
+    }
+    fn column(self) -> Mode {
+        match self {
+            FdMode::Thesis => Mode::Thesis,
+            FdMode::Projected => Mode::ProjectedHipMoment,
+            FdMode::SubjectTiming => Mode::SubjectTiming,
+            FdMode::IdBaseline => Mode::IdBaseline,
+        }
+    }
+    /// File prefix of the data and suffix of the figures.
+    fn files(self) -> (&'static str, &'static str) {
+        match self {
+            FdMode::Thesis => ("fd", ""),
+            FdMode::Projected => ("fd_projected", "_projected_hip_moment"),
+            FdMode::SubjectTiming => ("fd_subject_timing", "_subject_timing"),
+            FdMode::IdBaseline => ("fdid", "_id_baseline"),
+        }
+    }
+}
+
 /// The summary's name of a forward study.
-pub fn study_name(mode: TorqueMode, timing: Timing) -> &'static str {
-    match (mode, timing) {
-        (TorqueMode::NormalGaitMoments, Timing::Thesis) => {
-            "Forward dynamics, 6 DOF, measured moments (thesis, §4.1), thesis timing"
-        }
-        (TorqueMode::NormalGaitMoments, Timing::SubjectEvents) => {
-            "Forward dynamics, 6 DOF, measured moments (thesis, §4.1), subject's timing"
-        }
-        (TorqueMode::InverseDynamicsBaseline, Timing::Thesis) => {
-            "Forward dynamics, 6 DOF, ID-baseline torques (not in the thesis), thesis timing"
-        }
-        (TorqueMode::InverseDynamicsBaseline, Timing::SubjectEvents) => {
-            "Forward dynamics, 6 DOF, ID-baseline torques (not in the thesis), subject's timing"
-        }
+pub fn study_name(fd: FdMode) -> &'static str {
+    match fd {
+        FdMode::Thesis => "FD 6 DOF, measured moments, thesis timing, code's hip-rotation reading (thesis set-up)",
+        FdMode::Projected => "FD 6 DOF, measured moments, thesis timing, projected hip moment and world pelvis rotation",
+        FdMode::SubjectTiming => "FD 6 DOF, measured moments, subject's timing, code's hip-rotation reading",
+        FdMode::IdBaseline => "FD 6 DOF, ID-baseline torques (not in the thesis), thesis timing",
     }
 }
 
@@ -367,46 +411,35 @@ fn toe_zero_velocity_time(r: &ForwardRun) -> Option<f64> {
         .map(|w| w[1].t)
 }
 
-/// The thesis's study: the measured normal-gait moments drive the model (open loop), with the
-/// thesis's timing.
+/// The thesis's set-up: the measured normal-gait moments drive the model (open loop), with the
+/// thesis's timing and its code's reading of hip rotation.
 pub fn run_thesis(ctx: &Ctx) -> Result<Part, String> {
-    run_mode(ctx, TorqueMode::NormalGaitMoments, Timing::Thesis)
+    run_mode(ctx, FdMode::Thesis)
+}
+
+/// The thesis's set-up with the library's reading of hip rotation (projected hip moment, world
+/// pelvis rotation).
+pub fn run_projected(ctx: &Ctx) -> Result<Part, String> {
+    run_mode(ctx, FdMode::Projected)
+}
+
+/// The thesis's set-up with the subject's own gait events.
+pub fn run_subject_timing(ctx: &Ctx) -> Result<Part, String> {
+    run_mode(ctx, FdMode::SubjectTiming)
 }
 
 /// The same cases with this model's own inverse-dynamics torques as the baseline (not in the
 /// thesis: the unperturbed run is normal gait, so each case shows only its perturbation).
 pub fn run_id_baseline(ctx: &Ctx) -> Result<Part, String> {
-    run_mode(ctx, TorqueMode::InverseDynamicsBaseline, Timing::Thesis)
+    run_mode(ctx, FdMode::IdBaseline)
 }
 
-/// The thesis's study with the subject's own gait events (`Timing::SubjectEvents`, the
-/// library's default).
-pub fn run_thesis_subject_timing(ctx: &Ctx) -> Result<Part, String> {
-    run_mode(ctx, TorqueMode::NormalGaitMoments, Timing::SubjectEvents)
-}
-
-/// The ID-baseline cases with the subject's own gait events.
-pub fn run_id_baseline_subject_timing(ctx: &Ctx) -> Result<Part, String> {
-    run_mode(
-        ctx,
-        TorqueMode::InverseDynamicsBaseline,
-        Timing::SubjectEvents,
-    )
-}
-
-fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String> {
-    let study = study_name(mode, timing);
-    let (pre, suf) = match (mode, timing) {
-        (TorqueMode::NormalGaitMoments, Timing::Thesis) => ("fd", ""),
-        (TorqueMode::InverseDynamicsBaseline, Timing::Thesis) => ("fdid", "_id_baseline"),
-        (TorqueMode::NormalGaitMoments, Timing::SubjectEvents) => {
-            ("fd_subject_timing", "_subject_timing")
-        }
-        (TorqueMode::InverseDynamicsBaseline, Timing::SubjectEvents) => {
-            ("fdid_subject_timing", "_id_baseline_subject_timing")
-        }
-    };
-    let base = |label: String, p: Perturbation| base_study(mode, timing, label, p);
+fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
+    let study = study_name(fd);
+    let (pre, suf) = fd.files();
+    let (mode, timing) = (fd.torque_mode(), fd.timing());
+    let col = fd.column();
+    let base = |label: String, p: Perturbation| base_study(fd, label, p);
 
     let r = &ctx.reference;
     let mut part = Part::default();
@@ -610,6 +643,20 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
             .ok_or_else(|| format!("no group {key}"))
     };
 
+    // The integration error: the headline groups (abductor levels, vertical crutch) rerun at
+    // the library's default tolerances. A difference counts only if it exceeds
+    // ε(v) = 2·max|Δz| + max relative difference·|v|.
+    let mut checked: Vec<ForwardStudy> = Vec::new();
+    let mut checked_runs: Vec<&ForwardRun> = Vec::new();
+    for key in ["abductors", "crutch"] {
+        let (g, rs) = get(key)?;
+        checked.extend(g.studies.iter().cloned());
+        checked_runs.extend(rs.iter().copied());
+    }
+    let (dz, rel) = tolerance_check(&checked, &checked_runs)?;
+    let eps = |v: f64| 2.0 * dz + rel * v.abs();
+    let eps_of = |v: &[f64]| eps(v.iter().fold(0.0_f64, |m, x| m.max(x.abs())));
+
     // Per-case time series CSVs.
     for (g, rs) in &by_group {
         if g.key.ends_with("_sweep") {
@@ -749,40 +796,85 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
         study,
         "full abductors: first local minimum of the swing-toe height (run time)",
     )?;
+    let (v, crit) = monotone(&obl, Dir::Up, eps_of(&obl));
     s.trend(
-        "FD: abductor paralysis → larger pelvic-obliquity range",
+        "abductor paralysis → larger pelvic-obliquity range (×5, fig. 4.2b)",
         "§4.1.1 'increased nearly five times' (abstract and fig. 4.2 caption say the opposite)",
-        Some(obl[2] > obl[0]),
-        format!(
-            "range of ψ3: {:.3} (full) / {:.3} (50 %) / {:.3} rad (paralysed), ratio {ratio:.2}",
-            obl[0], obl[1], obl[2]
-        ),
+        v,
+        format!("ψ3 range over the common window, full → 50 % → 0 %: {crit}"),
+        format!("{} rad, ×{ratio:.2}", fmt3(&obl)),
+        col,
         study,
     );
+    let (v, crit) = monotone(&rot, Dir::Down, eps_of(&rot));
     s.trend(
-        "FD: abductor paralysis → smaller hip-rotation range",
+        "abductor paralysis → smaller hip-rotation range (0.8 → 0.25 rad, fig. 4.2a)",
         "§4.1.4: 0.8 rad (full) → 0.25 rad (paralysed) (abstract says the opposite)",
-        Some(rot[2] < rot[0]),
-        format!(
-            "range of θ3: {:.3} / {:.3} / {:.3} rad",
-            rot[0], rot[1], rot[2]
-        ),
+        v,
+        format!("θ3 range, full → 50 % → 0 %: {crit}"),
+        format!("{} rad", fmt3(&rot)),
+        col,
         study,
     );
-    // Runs stop when the toe reaches the floor: an earlier toe strike is the toe falling lower.
-    let mt: Vec<f64> = ab
+    // The claim is about the height of the toe's zero-vertical-velocity point: a run whose toe
+    // falls until it strikes the floor has none, and the claim cannot be tested on it.
+    let zv: Vec<Option<f64>> = ab
         .iter()
-        .map(|r| min_of(&window(r, r.t_end), |s| s.toe_height))
+        .map(|r| toe_zero_velocity(r).map(|(_, h)| h))
         .collect();
-    let ts: Vec<f64> = ab
-        .iter()
-        .map(|r| r.toe_strike_t.unwrap_or(f64::INFINITY))
-        .collect();
-    let lower = (0..2).all(|i| ts[i + 1] < ts[i] || (ts[i + 1] == ts[i] && mt[i + 1] < mt[i]));
-    s.trend("FD: abductor paralysis → lower swing toe",
+    let (v, crit, ev) = if zv.iter().all(Option::is_some) {
+        let h: Vec<f64> = zv.iter().flatten().copied().collect();
+        let (v, crit) = monotone(&h, Dir::Down, 2.0 * dz + rel);
+        (v, crit, format!("{} m", fmt3(&h)))
+    } else {
+        (
+            Verdict::NotTestable,
+            "height of the toe's first zero-vertical-velocity point, full → 50 % → 0 %: monotonic decrease".to_string(),
+            format!(
+                "no such point in {} of 3 runs (toe falls until strike at {})",
+                zv.iter().filter(|h| h.is_none()).count(),
+                ab.iter().map(|r| format!("{:.3}", r.t_end)).collect::<Vec<_>>().join(" / ")
+            ),
+        )
+    };
+    s.trend(
+        "abductor paralysis → lower swing toe (fig. 4.5)",
         "fig. 4.5: the zero-vertical-velocity point 'becomes lower as the hip abductors are more paralyzed'",
-        Some(lower), format!("toe strike at {} s (full / 50 % / paralysed; inf = none); lowest swing-toe height {:.3} / {:.3} / {:.3} m",
-            ts.iter().map(|t| format!("{t:.3}")).collect::<Vec<_>>().join(" / "), mt[0], mt[1], mt[2]), study);
+        v,
+        crit,
+        ev,
+        col,
+        study,
+    );
+    // Fig. A.1d: after 3/4 of the cycle (the swing side is plotted at run time + 0.6 s of a 1 s
+    // cycle: t ≥ 0.15 s) the swing knee absorbs about 5× the power of any other joint.
+    if timing == Timing::Thesis {
+        let t34 = 0.75 - 0.6;
+        let ratio = swing_knee_absorption_ratio(full, t34);
+        s.compare(
+            r,
+            "appA_swing_knee_power_ratio",
+            ratio,
+            study,
+            format!(
+                "full abductors: largest power absorbed by sw_knee / largest absorbed by any other driven joint, run time {t34:.2}–{:.3} s (cycle 0.75–{:.3})",
+                full.t_end,
+                0.6 + full.t_end
+            ),
+        )?;
+        let thesis = r.value("appA_swing_knee_power_ratio")?;
+        s.trend(
+            "swing knee absorbs ≈ 5× the power of any other joint after 3/4 of the cycle (A.1d)",
+            "App. A: 'the swing-side knee absorbs about 5 times more power than any other joint'",
+            ratio.map_or(Verdict::NotTestable, |x| {
+                Verdict::of((x - thesis).abs() <= 0.5 * thesis)
+            }),
+            "peak absorbed power ratio in the band 2.5–7.5 (5 ± 50 %)",
+            ratio.map_or("run ends before 0.75".into(), |x| format!("ratio {x:.2}")),
+            col,
+            study,
+        );
+    }
 
     // --- Sweeps: figs. 4.3, 4.7, 4.13, 4.15.
     let sweep_rows = |rs: &[&ForwardRun], tc: f64| -> SweepColumns {
@@ -816,48 +908,48 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
     };
     // The thesis code's arithmetic on the sweeps (its quirks on: knee signs, 1.5·m crutch, its
     // work sum over 0.3 s with its rate mix-ups), to see where its minima come from.
-    let quirk_work: Vec<(&str, Vec<f64>)> =
-        if mode == TorqueMode::NormalGaitMoments && timing == Timing::Thesis {
-            let keys = [
-                "abductor_sweep",
-                "torso_sweep",
-                "crutch_sweep",
-                "angle_sweep",
-            ];
-            let mut qs = Vec::new();
-            for k in keys {
-                let (g, _) = get(k)?;
-                qs.extend(g.studies.iter().map(|st| {
-                    let mut st = st.clone();
-                    st.quirks = CodeQuirks::thesis_code();
-                    st
-                }));
-            }
-            let res = run_all(&qs, &|_, _| {});
-            let mut w = Vec::new();
-            for (st, r) in qs.iter().zip(res) {
-                w.push(
-                    r.map_err(|e| format!("forward case '{}' (thesis code): {e}", st.label))?
-                        .metrics
-                        .work_j,
-                );
-            }
-            let mut out = Vec::new();
-            let mut it = w.into_iter();
-            for k in keys {
-                let n = get(k)?.0.studies.len();
-                out.push((k, it.by_ref().take(n).collect()));
-            }
-            out
-        } else {
-            Vec::new()
-        };
+    let quirk_work: Vec<(&str, Vec<f64>)> = if fd == FdMode::Thesis {
+        let keys = [
+            "abductor_sweep",
+            "torso_sweep",
+            "crutch_sweep",
+            "angle_sweep",
+        ];
+        let mut qs = Vec::new();
+        for k in keys {
+            let (g, _) = get(k)?;
+            qs.extend(g.studies.iter().map(|st| {
+                let mut st = st.clone();
+                st.quirks = CodeQuirks::thesis_code();
+                st
+            }));
+        }
+        let res = run_all(&qs, &|_, _| {});
+        let mut w = Vec::new();
+        for (st, r) in qs.iter().zip(res) {
+            w.push(
+                r.map_err(|e| format!("forward case '{}' (thesis code): {e}", st.label))?
+                    .metrics
+                    .work_j,
+            );
+        }
+        let mut out = Vec::new();
+        let mut it = w.into_iter();
+        for k in keys {
+            let n = get(k)?.0.studies.len();
+            out.push((k, it.by_ref().take(n).collect()));
+        }
+        out
+    } else {
+        Vec::new()
+    };
     let qw = |k: &str| {
         quirk_work
             .iter()
             .find(|(n, _)| *n == k)
             .map(|(_, v)| v.as_slice())
     };
+    let slip = r.value("s421_slip_angle_rad")?;
     let (xs, ws, tc3) = sweep("abductor_sweep", "abductor_strength", "fraction")?;
     let (x43, w43) = argmin(&xs, &ws).ok_or("empty abductor sweep")?;
     let thesis43 = r.value("fig4_3_work_minimum_strength")?;
@@ -916,7 +1008,7 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
     )?;
     if let (Some(a), Some(b)) = (qw("abductor_sweep"), qw("torso_sweep")) {
         let code = "Forward dynamics, thesis code's arithmetic (CodeQuirks::thesis_code)";
-        let (qa, qwa) = argmin(&xs, a).ok_or("empty sweep")?;
+        let (qa, _) = argmin(&xs, a).ok_or("empty sweep")?;
         let (qt, _) = argmin(&xt, b).ok_or("empty sweep")?;
         s.compare(
             r,
@@ -932,68 +1024,30 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
             code,
             "argmin of the code's work sum on tilts 0, 2, …, 30°",
         )?;
-        s.trend(
-            "FD: work per step has a minimum near 70 % abductor strength",
-            "fig. 4.3 (with the code's own work sum)",
-            Some(qa > 0.0 && qa < 1.0 && (qa - thesis43).abs() <= 0.15 && a[0] > qwa),
-            format!(
-                "code's work sum: minimum at {qa:.1} ({qwa:.1} J); paralysed {:.1} J",
-                a[0]
-            ),
-            code,
-        );
-        s.trend(
-            "FD: work per step has a minimum near 22° torso tilt",
-            "fig. 4.7 (with the code's own work sum)",
-            Some((qt - thesis47).abs() <= 4.0 && qt > 0.0),
-            format!("code's work sum: minimum at {qt:.0}°"),
-            code,
-        );
         let c = qw("crutch_sweep").ok_or("no crutch sweep")?;
         let g = qw("angle_sweep").ok_or("no angle sweep")?;
-        s.trend(
-            "FD: vertical crutch load → slightly more work",
-            "fig. 4.13 (with the code's own work sum)",
-            Some(c.last().copied().unwrap_or(f64::NAN) > c[0]),
-            format!(
-                "code's work sum {:.1} J at 0 → {:.1} J at 30 % BW",
-                c[0],
-                c.last().copied().unwrap_or(f64::NAN)
-            ),
-            code,
-        );
-        s.trend(
-            "FD: angling the crutch → less work",
-            "fig. 4.15 (with the code's own work sum)",
-            Some(g.last().copied().unwrap_or(f64::NAN) < g[0]),
-            format!(
-                "code's work sum {:.1} J at 0 rad → {:.1} J at 0.9 rad",
-                g[0],
-                g.last().copied().unwrap_or(f64::NAN)
-            ),
+        let sw = WorkSweeps {
+            abductor: (&xs, a),
+            tilt: (&xt, b),
+            load: (&xl, c),
+            angle: (&xa, g),
+        };
+        work_claims(
+            s,
+            &sw,
+            (thesis43, thesis47, slip),
+            &eps,
+            Mode::CodeArithmetic,
             code,
         );
     }
-    let interior = x43 > 0.0 && x43 < 1.0;
-    s.trend("FD: work per step has a minimum near 70 % abductor strength",
-        "fig. 4.3: 'A local minima in the work done per step is found near 70%'; paralysed costs more than the minimum",
-        Some(interior && (x43 - thesis43).abs() <= 0.15 && ws[0] > w43),
-        format!("our minimum at {x43:.1} ({w43:.1} J); paralysed {:.1} J, full {:.1} J", ws[0], ws.get(10).copied().unwrap_or(f64::NAN)), study);
-    s.trend(
-        "FD: work per step has a minimum near 22° torso tilt",
-        "fig. 4.7: 'A local minima is found at 22°'",
-        Some((x47 - thesis47).abs() <= 4.0 && x47 > 0.0),
-        format!("our minimum at {x47:.0}°; work at 0° {:.1} J", wt[0]),
-        study,
-    );
-    let inc = wl.last().copied().unwrap_or(f64::NAN) > wl[0];
-    s.trend("FD: vertical crutch load → slightly more work",
-        "fig. 4.13: 'a slight increase in the work per step as the load ... increases' (App. B's ID ratios fall)",
-        Some(inc), format!("work {:.1} J at 0 → {:.1} J at {:.0} % BW", wl[0], wl.last().copied().unwrap_or(f64::NAN), 100.0 * xl.last().copied().unwrap_or(f64::NAN)), study);
-    let dec = wa.last().copied().unwrap_or(f64::NAN) < wa[0];
-    s.trend("FD: angling the crutch → less work",
-        "fig. 4.15: 'a decrease in work as the crutch angle is increased' (§4.2.1/§4.2.2 say a slight increase)",
-        Some(dec), format!("work {:.1} J at {} rad → {:.1} J at {} rad", wa[0], xa[0], wa.last().copied().unwrap_or(f64::NAN), xa.last().copied().unwrap_or(f64::NAN)), study);
+    let sw = WorkSweeps {
+        abductor: (&xs, &ws),
+        tilt: (&xt, &wt),
+        load: (&xl, &wl),
+        angle: (&xa, &wa),
+    };
+    work_claims(s, &sw, (thesis43, thesis47, slip), &eps, col, study);
 
     // --- Figs. 4.6, 4.9: torso tilt.
     let (_, to) = get("torso")?;
@@ -1013,18 +1067,24 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
         "4.9".into(),
     ));
     let s = &mut part.summary;
+    let (v, crit) = monotone(&ot, Dir::Down, eps_of(&ot));
     s.trend(
-        "FD: torso tilt → smaller pelvic-obliquity range",
+        "torso tilt → smaller pelvic-obliquity range (fig. 4.6b)",
         "fig. 4.6b: 'torso tilting helps to reduce the range of the pelvic obliquity'",
-        Some(ot[2] < ot[0]),
-        format!("range of ψ3 at 0 / 12 / 24°: {}", fmt3(&ot)),
+        v,
+        format!("ψ3 range, 0 → 12 → 24°: {crit}"),
+        format!("{} rad", fmt3(&ot)),
+        col,
         study,
     );
+    let (v, crit) = monotone(&rt, Dir::Up, eps_of(&rt));
     s.trend(
-        "FD: torso tilt → larger hip-rotation range",
+        "torso tilt → larger hip-rotation range (§4.1.2)",
         "§4.1.2 'helps to increase the hip rotation' (§4.1.3: no change; ch. 5: worsens)",
-        Some(rt[2] > rt[0]),
-        format!("range of θ3 at 0 / 12 / 24°: {}", fmt3(&rt)),
+        v,
+        format!("θ3 range, 0 → 12 → 24°: {crit}"),
+        format!("{} rad", fmt3(&rt)),
+        col,
         study,
     );
 
@@ -1055,28 +1115,29 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
         "4.11".into(),
     ));
     let s = &mut part.summary;
+    let (v, crit) = monotone(&clear, Dir::Up, eps_of(&clear));
     s.trend(
-        "FD: hip hiking → more ground clearance",
+        "hip hiking → more ground clearance (fig. 4.11)",
         "fig. 4.11 caption: 'Hiking the hip ... increase[s] the ground clearance'",
-        Some(clear[2] > clear[0]),
-        format!(
-            "lowest swing-toe height over 0–{tch:.3} s at 0 / 12 / 24°: {} m",
-            fmt3(&clear)
-        ),
+        v,
+        format!("lowest swing-toe height over the common window, 0 → 12 → 24°: {crit}"),
+        format!("{} m", fmt3(&clear)),
+        col,
         study,
     );
+    let (vm, crit) = monotone(&steps, Dir::Up, eps_of(&steps));
+    let total = (steps[2] - steps[0]) / steps[0].abs().max(1e-12);
     s.trend(
-        "FD: hip hiking → slightly longer step",
+        "hip hiking → slightly longer step (§4.1.3)",
         "§4.1.3: 'a slight increase in step length as the hip is hiked up'",
-        Some(steps[2] > steps[0]),
-        format!(
-            "step length at the run's end: {} m (runs end at {})",
-            fmt3(&steps),
-            hk.iter()
-                .map(|r| format!("{:.3} s", r.t_end))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
+        if vm == Verdict::NoDifference {
+            vm
+        } else {
+            Verdict::of(vm == Verdict::Holds && total <= 0.10)
+        },
+        format!("step length at the run's end, 0 → 12 → 24°: {crit}, total ≤ +10 % ('slight')"),
+        format!("{} m", fmt3(&steps)),
+        col,
         study,
     );
 
@@ -1097,17 +1158,22 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
         format!("range of ψ3, 25 % BW / no crutch, 0–{tcc:.3} s"),
     )?;
     s.trend(
-        "FD: a 25 % BW vertical crutch halves the obliquity range",
+        "a 25 % BW vertical crutch halves the obliquity range (fig. 4.12)",
         "§4.1.4: 'cutting the range in half'",
-        Some(half <= 0.6),
-        format!("ratio {half:.2} (criterion ≤ 0.6); ranges {}", fmt3(&oc)),
+        Verdict::of((0.4..=0.6).contains(&half)),
+        "ψ3 range 25 % BW / no crutch in the band 0.4–0.6",
+        format!("ratio {half:.2} ({} rad)", fmt3(&oc)),
+        col,
         study,
     );
+    let (v, crit) = monotone(&rc, Dir::Down, eps_of(&rc));
     s.trend(
-        "FD: vertical crutch → smaller hip-rotation range",
+        "vertical crutch → smaller hip-rotation range (fig. 4.12a)",
         "§4.1.4 and fig. 4.12 (§4.1.5 says an increase)",
-        Some(rc[2] < rc[0]),
-        format!("range of θ3 at 0 / 12.5 / 25 % BW: {}", fmt3(&rc)),
+        v,
+        format!("θ3 range, 0 → 12.5 → 25 % BW: {crit}"),
+        format!("{} rad", fmt3(&rc)),
+        col,
         study,
     );
 
@@ -1119,27 +1185,32 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
     part.figures.push((kinematics_figure(&format!("fig4_14_angled_crutch_pelvis{suf}"), "Fig. 4.14 — pelvic kinematics with a 15 % BW crutch at 0.2 and 0.4 rad (paralysed abductors)", an, &labels(an),
         format!("Ranges over 0–{tca:.3} s: obliquity {}, rotation {}. Runs: {}", fmt3(&oa), fmt3(&ra), stops(an))), "4.14".into()));
     let s = &mut part.summary;
+    let (v, crit) = monotone(&ra[1..], Dir::Up, eps_of(&ra));
     s.trend(
-        "FD: angling the crutch → larger hip-rotation range",
+        "angling the crutch → larger hip-rotation range (fig. 4.14a)",
         "fig. 4.14a: 'angling the crutch increases the range of motion of hip rotation'",
-        Some(ra[2] > ra[1]),
+        v,
+        format!("θ3 range, 15 % BW at 0.2 → 0.4 rad: {crit}"),
         format!(
-            "range of θ3: no crutch {:.3}, 0.2 rad {:.3}, 0.4 rad {:.3}",
+            "no crutch {:.3}, 0.2 rad {:.3}, 0.4 rad {:.3} rad",
             ra[0], ra[1], ra[2]
         ),
+        col,
         study,
     );
-    let rel = (oa[2] - oa[1]).abs() / oa[1].abs().max(1e-12);
+    let rel_a = (oa[2] - oa[1]).abs() / oa[1].abs().max(1e-12);
     s.trend(
-        "FD: pelvic obliquity does not depend on the crutch angle",
+        "pelvic obliquity does not depend on the crutch angle (fig. 4.14b)",
         "§4.1.4.1: 'does not appear to depend on the crutch angle'",
-        Some(rel < 0.1),
+        Verdict::of(rel_a < 0.1),
+        "ψ3 ranges at 0.2 and 0.4 rad within 10 % of each other",
         format!(
-            "range of ψ3 at 0.2 / 0.4 rad: {:.3} / {:.3} rad ({:.0} % apart; criterion < 10 %)",
+            "{:.3} / {:.3} rad ({:.1} % apart)",
             oa[1],
             oa[2],
-            100.0 * rel
+            100.0 * rel_a
         ),
+        col,
         study,
     );
     // Why our numbers differ, in general, for this mode (appended to each row's own reason).
@@ -1172,16 +1243,6 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
         c.why = format!("{}. {general}", c.why);
     }
 
-    // The integrator as the studies ran it, checked on the headline groups (abductor levels,
-    // vertical crutch) against a rerun at the library's default tolerances.
-    let mut checked: Vec<ForwardStudy> = Vec::new();
-    let mut checked_runs: Vec<&ForwardRun> = Vec::new();
-    for key in ["abductors", "crutch"] {
-        let (g, rs) = get(key)?;
-        checked.extend(g.studies.iter().cloned());
-        checked_runs.extend(rs.iter().copied());
-    }
-    let (dz, rel) = tolerance_check(&checked, &checked_runs)?;
     let first = all.first().ok_or("no forward cases")?;
     let tol = runs
         .first()
@@ -1214,6 +1275,72 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
         check_max_rel_diff: rel,
     });
 
+    let n_pelvis = runs
+        .iter()
+        .filter(|r| matches!(r.stop, StopReason::PelvisBelow { .. }))
+        .count();
+    let n_toe = runs
+        .iter()
+        .filter(|r| matches!(r.stop, StopReason::ToeStrike))
+        .count();
+    match fd {
+        FdMode::Thesis => {
+            part.summary.caveats.push(format!(
+                "**Thesis set-up (measured moments, open loop): the footless 6-DOF model does not survive single support.** \
+                 Its {} runs end after {lo:.2}–{hi:.2} s of the {ss:.1} s single support ({n_toe} at swing-toe strike, {n_pelvis} with the pelvis below 0.6 m); \
+                 every range and work is over each group's common window (its shortest run), not the thesis's 0.4 s.",
+                runs.len()
+            ));
+            part.summary.caveats.push(format!(
+                "A difference counts only if larger than the integration error ε(v) = 2·{dz:.1e} rad + {rel:.1e}·|v| \
+                 (the headline cases rerun at the library's default tolerances); \"slightly\" = at most +10 %; a claimed minimum must lie inside the sweep."
+            ));
+            // The two readings of hip rotation, switched one at a time on the abductor cases.
+            let (g, _) = get("abductors")?;
+            let pick = [g.studies[0].clone(), g.studies[2].clone()];
+            let mut alt = Vec::new();
+            for reading in [
+                DataReading::thesis_code(),
+                DataReading { hip_rotation_torque: gait_dyn::gait::forward::HipRotationTorque::ProjectedHipMoment, ..DataReading::thesis_code() },
+                DataReading { theta3: gait_dyn::gait::forward::Theta3Reading::PelvisRotation, ..DataReading::thesis_code() },
+            ] {
+                for st in &pick {
+                    let mut st = st.clone();
+                    st.reading = reading;
+                    alt.push(st);
+                }
+            }
+            let res: Vec<ForwardRun> = run_all(&alt, &|_, _| {})
+                .into_iter()
+                .zip(&alt)
+                .map(|(r, st)| r.map_err(|e| format!("forward case '{}' (reading): {e}", st.label)))
+                .collect::<Result<_, _>>()?;
+            let rr = |k: usize| {
+                let (a, b) = (&res[2 * k], &res[2 * k + 1]);
+                let t = a.t_end.min(b.t_end);
+                (range_of(&window(a, t), 2), range_of(&window(b, t), 2), a.samples[0].z[2])
+            };
+            let (c0, c1, c2) = (rr(0), rr(1), rr(2));
+            part.summary.conventions.push(Convention {
+                choice: "torque on θ3 = the measured hip-rotation moment alone (code: M3z = BW·TorqueHRST)".into(),
+                alternative: "OpenSim's whole hip moment projected on the skeleton's st_hip_rot axis (library default; column 'projected hip moment', which also reads θ3 as pelvis rotation)".into(),
+                effect: format!("θ3 range full / paralysed abductors: {:.3} / {:.3} rad → {:.3} / {:.3} rad (thesis 0.8 / 0.25)", c0.0, c0.1, c1.0, c1.1),
+            });
+            part.summary.conventions.push(Convention {
+                choice: "reference θ3 = −(stance hip rotation), relative (code: HRST = −HR)".into(),
+                alternative: "the pelvis's world rotation (after its ≈ 4° tilt; library default)".into(),
+                effect: format!("θ3(0) {:.3} → {:.3} rad; θ3 range full / paralysed {:.3} / {:.3} → {:.3} / {:.3} rad; ψ3 is the pelvic obliquity in both (as the code's PO)", c0.2, c2.2, c0.0, c0.1, c2.0, c2.1),
+            });
+        }
+        FdMode::IdBaseline => part.summary.caveats.push(format!(
+            "ID-baseline column (not in the thesis): the model's own ID torques make the unperturbed run normal gait; runs last {lo:.2}–{hi:.2} s."
+        )),
+        FdMode::SubjectTiming => part.summary.caveats.push(format!(
+            "Subject's timing: the stride's own 1.2317 s cycle and {ss:.3} s single support; the thesis's 1 s cycle plays the same stride 1.23× faster \
+             (faster motion, larger inertial loads: ID crutch loads differ between the two columns for this reason). FD runs last {lo:.2}–{hi:.2} s."
+        )),
+        FdMode::Projected => {}
+    }
     let timing_text = match timing {
         Timing::Thesis => "the thesis's timing (1 s cycle, stance curves at t + 0.1, swing at t + 0.6, single support 0.4 s)".to_string(),
         Timing::SubjectEvents => format!("the subject's own events (Timing::SubjectEvents: cycle 1.2317 s, single support from opposite toe-off to opposite heel strike, {ss:.3} s)"),
@@ -1229,6 +1356,12 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
             t.push_str(" (subject's timing)");
         }
     }
+    if fd == FdMode::Projected {
+        for (f, t) in part.figures.iter_mut() {
+            f.title.push_str(" [projected hip moment]");
+            t.push_str(" (projected hip moment)");
+        }
+    }
     if mode == TorqueMode::InverseDynamicsBaseline {
         for (f, t) in part.figures.iter_mut() {
             f.title
@@ -1241,6 +1374,136 @@ fn run_mode(ctx: &Ctx, mode: TorqueMode, timing: Timing) -> Result<Part, String>
     part.summary.notes.push(format!("{study} ({figs}): corrected physics (gait_dyn::gait::forward CodeQuirks::corrected), the measured normal-gait moments as torques (TorqueMode::NormalGaitMoments), \
         {timing_text}; ranges and work over each group's common window (the shortest run), since runs end at toe strike or when the pelvis falls."));
     Ok(part)
+}
+
+/// The work of the four sweeps: (x, work) per sweep.
+struct WorkSweeps<'a> {
+    abductor: (&'a [f64], &'a [f64]),
+    tilt: (&'a [f64], &'a [f64]),
+    load: (&'a [f64], &'a [f64]),
+    angle: (&'a [f64], &'a [f64]),
+}
+
+/// The thesis's four work claims (figs. 4.3, 4.7, 4.13, 4.15) on the sweeps, with `thesis` =
+/// (minimum strength, minimum tilt in degrees, slip limit in rad).
+fn work_claims(
+    s: &mut crate::summary::Summary,
+    w: &WorkSweeps,
+    thesis: (f64, f64, f64),
+    eps: &dyn Fn(f64) -> f64,
+    col: Mode,
+    study: &str,
+) {
+    let (t43, t47, slip) = thesis;
+    let interior_min = |(x, y): (&[f64], &[f64]), near: f64, tol: f64| -> (Verdict, String) {
+        match argmin(x, y) {
+            None => (Verdict::NotTestable, "empty sweep".into()),
+            Some((xm, ym)) => {
+                let (y0, y1) = (y[0], y[y.len() - 1]);
+                let inside = (xm - near).abs() <= tol;
+                let deep = y0 - ym > eps(y0) && y1 - ym > eps(y1);
+                (
+                    Verdict::of(inside && deep),
+                    format!(
+                        "minimum at {} ({ym:.1} J); ends {y0:.1} / {y1:.1} J",
+                        fmt_thesis(xm)
+                    ),
+                )
+            }
+        }
+    };
+    let (v, ev) = interior_min(w.abductor, t43, 0.15);
+    s.trend(
+        "work per step has a local minimum near 70 % abductor strength (fig. 4.3)",
+        "fig. 4.3: 'A local minima in the work done per step is found near 70%'",
+        v,
+        "argmin of the sweep 0…1.2 within 0.55–0.85, both ends above it by > ε",
+        ev,
+        col,
+        study,
+    );
+    let (v, ev) = interior_min(w.tilt, t47, 4.0);
+    s.trend(
+        "work per step has a local minimum near 22° torso tilt (fig. 4.7)",
+        "fig. 4.7: 'A local minima is found at 22°'",
+        v,
+        "argmin of the sweep 0…30° within 18–26°, both ends above it by > ε",
+        ev,
+        col,
+        study,
+    );
+    let (x, y) = w.load;
+    let (vm, _) = monotone(y, Dir::Up, eps(y[0]));
+    let total = (y[y.len() - 1] - y[0]) / y[0];
+    s.trend(
+        "vertical crutch load → slightly more work (fig. 4.13)",
+        "fig. 4.13: 'a slight increase in the work per step as the load ... increases'",
+        if vm == Verdict::NoDifference {
+            vm
+        } else {
+            Verdict::of(vm == Verdict::Holds && total <= 0.10)
+        },
+        "monotonic increase over 0…30 % BW, every step > ε, total ≤ +10 % ('slightly')",
+        format!(
+            "{:.1} → {:.1} J ({:+.0} %{})",
+            y[0],
+            y[y.len() - 1],
+            100.0 * total,
+            if vm == Verdict::Holds {
+                ""
+            } else {
+                ", not monotonic"
+            }
+        ),
+        col,
+        study,
+    );
+    let _ = x;
+    let (x, y) = w.angle;
+    let keep: Vec<f64> = x
+        .iter()
+        .zip(y)
+        .filter(|(b, _)| **b <= slip + 1e-9)
+        .map(|(_, w)| *w)
+        .collect();
+    let (v, _) = monotone(&keep, Dir::Down, eps(keep.first().copied().unwrap_or(0.0)));
+    s.trend(
+        "angling the crutch → less work (fig. 4.15)",
+        "fig. 4.15: 'a decrease in work as the crutch angle is increased' (§4.2.1/§4.2.2 say a slight increase)",
+        v,
+        format!("monotonic decrease over the angles 0…{slip} rad (the slip limit), every step > ε"),
+        format!("{} J", keep.iter().map(|w| format!("{w:.1}")).collect::<Vec<_>>().join(" / ")),
+        col,
+        study,
+    );
+}
+
+/// The first local minimum of the swing-toe height (zero vertical velocity): (time, height).
+fn toe_zero_velocity(r: &ForwardRun) -> Option<(f64, f64)> {
+    r.samples
+        .windows(3)
+        .find(|w| w[1].toe_height <= w[0].toe_height && w[1].toe_height < w[2].toe_height)
+        .map(|w| (w[1].t, w[1].toe_height))
+}
+
+/// Fig. A.1d: the largest power absorbed (most negative τ·q̇) by `sw_knee` for `t ≥ t0`, over
+/// the largest absorbed by any other driven joint in the same window.
+fn swing_knee_absorption_ratio(r: &ForwardRun, t0: f64) -> Option<f64> {
+    let knee = r.joint_names.iter().position(|n| n == "sw_knee")?;
+    let w: Vec<&Sample> = r.samples.iter().filter(|s| s.t >= t0).collect();
+    if w.len() < 2 {
+        return None;
+    }
+    let absorbed = |j: usize| {
+        w.iter()
+            .map(|s| -(s.tau[j] * s.qd[j]))
+            .fold(0.0_f64, f64::max)
+    };
+    let others = (0..r.joint_names.len())
+        .filter(|&j| j != knee)
+        .map(absorbed)
+        .fold(0.0_f64, f64::max);
+    (others > 0.0).then(|| absorbed(knee) / others)
 }
 
 fn fmt_thesis(v: f64) -> String {

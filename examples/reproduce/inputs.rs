@@ -2,6 +2,7 @@
 //! (Appendix C `CurveParams`), against the data.
 
 use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
+use crate::summary::{Mode, Verdict};
 use crate::{Ctx, Part};
 use gait_dyn::gait::data::THESIS_HARMONICS;
 use gait_dyn::gait::data::{NormalGait, OpenSimToSkeleton};
@@ -374,13 +375,15 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
     s.trend(
         "inputs: >99 % of the kinematic power below 6 Hz",
         "§4.1.1 (Winter): 'more than 99% of the power is contained in frequencies below 6 Hz', the reason for the five-term fit",
-        Some(min7 >= winter),
+        Verdict::of(min7 >= winter),
+        format!("smallest variance fraction in harmonics 1–7 over the angles ≥ {winter}"),
         format!(
             "variance captured below 6 Hz (harmonics 1–7): min {min7:.4} over the angles; by the 5-harmonic fit: min {min5:.4} ({worst5}) over the angles, {min5_all:.4} over angles and moments; \
              {} of {} angles reach {winter} with 5 harmonics",
             kin.iter().filter(|f| f.variance_fraction_5 >= winter).count(),
             kin.len()
         ),
+        Mode::Thesis,
         STUDY,
     );
     s.notes.push(format!(

@@ -4,6 +4,7 @@
 use crate::plot::{
     Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, CASE_COLORS, GREEN_C, GREY_C, RED_C,
 };
+use crate::summary::{monotone, Dir, Mode, Verdict};
 use crate::{Ctx, Part};
 use gait_dyn::gait::inverse::{
     CrutchLoad, InverseOptions, InverseStudy, Timing, TorqueSeries, THESIS_CRUTCH_COEFFICIENT,
@@ -265,17 +266,44 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
 
     // ---- trends
     let f_add: Vec<f64> = fixed.iter().map(|a| a.mean_nm_per_kg).collect();
-    s.trend("ID: more crutch load → smaller stance abductor moment", "App. B.2: 'As the crutch load increases, the hip abductor moment predicted decreases'",
-        Some(f_add[0] < add_mean && f_add[1] < f_add[0]),
-        format!("mean stance abductor {add_mean:.3} / {:.3} / {:.3} N·m/kg at 0 / 12.5 / 25 % BW (vertical)", f_add[0], f_add[1]), study_name);
-    s.trend("ID: an angled crutch needs less load", "fig. 4.18, abstract: less load 'if the crutch is used at an angle' (50 %→30 %; ch. 5: 40 %→30 % BW)",
-        Some(cf_code.mean_percent_bw < cf_v.mean_percent_bw && cf_12.mean_percent_bw < cf_v.mean_percent_bw),
-        format!("mean CF {:.1} % BW vertical, {:.1} % BW at {beta_code} rad, {:.1} % BW at 12°; ratio angled/vertical {:.2} (thesis ch. 5: {:.2})",
+    let mode = if figures {
+        Mode::SubjectTiming
+    } else {
+        Mode::Thesis
+    };
+    // ID is deterministic: values equal to rounding (1e-9 relative) are "no difference".
+    let eps = |v: f64| 1e-9 * v.abs().max(1e-9);
+    let (v, crit) = monotone(&[add_mean, f_add[0], f_add[1]], Dir::Down, eps(add_mean));
+    s.trend(
+        "more crutch load → smaller stance abductor moment (ID)",
+        "App. B.2: 'As the crutch load increases, the hip abductor moment predicted decreases'",
+        v,
+        format!("mean stance abductor moment: {crit}"),
+        format!(
+            "{add_mean:.3} / {:.3} / {:.3} N·m/kg at 0 / 12.5 / 25 % BW",
+            f_add[0], f_add[1]
+        ),
+        mode,
+        study_name,
+    );
+    s.trend("an angled crutch needs less load (ID, fig. 4.18)", "fig. 4.18, abstract: less load 'if the crutch is used at an angle' (50 %→30 %; ch. 5: 40 %→30 % BW)",
+        Verdict::of(cf_code.mean_percent_bw < cf_v.mean_percent_bw && cf_12.mean_percent_bw < cf_v.mean_percent_bw),
+        "mean CF for zero abductor moment lower at 0.2 rad and at 12° than vertical",
+        format!("{:.1} / {:.1} / {:.1} % BW (vertical / {beta_code} rad / 12°), ratio {:.2} (thesis ch. 5: {:.2})",
             cf_v.mean_percent_bw, cf_code.mean_percent_bw, cf_12.mean_percent_bw, cf_12.mean_percent_bw / cf_v.mean_percent_bw,
-            r.value("ch5_crutch_load_12deg")? / r.value("ch5_crutch_load_vertical")?), study_name);
-    s.trend("ID: 12.5 % and 25 % BW are not enough to compensate fully", "§4.2.1: 'not enough of a load to fully compensate for paralyzed hip abductors'",
-        Some(f_add[1] > 0.0 && fixed.iter().all(|a| a.peak_nm_per_kg > 0.0)),
-        format!("mean stance abductor moment left with 12.5 / 25 % BW vertical: {:.3} / {:.3} N·m/kg (peaks {:.3} / {:.3}); > 0 = the abductors are still needed", f_add[0], f_add[1], fixed[0].peak_nm_per_kg, fixed[1].peak_nm_per_kg), study_name);
+            r.value("ch5_crutch_load_12deg")? / r.value("ch5_crutch_load_vertical")?), mode, study_name);
+    s.trend(
+        "12.5 % and 25 % BW are not enough to compensate fully (ID)",
+        "§4.2.1: 'not enough of a load to fully compensate for paralyzed hip abductors'",
+        Verdict::of(f_add[1] > eps(add_mean)),
+        "mean stance abductor moment left with 25 % BW > 0",
+        format!(
+            "{:.3} / {:.3} N·m/kg left (12.5 / 25 % BW)",
+            f_add[0], f_add[1]
+        ),
+        mode,
+        study_name,
+    );
     let rot0 = &normal.torque_nm_per_kg[i_rot];
     let rot25 = &fixed[1].torques.torque_nm_per_kg[i_rot];
     let peak = rot0.iter().fold(0.0_f64, |p, v| p.max(v.abs()));
@@ -283,16 +311,37 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
         .iter()
         .zip(rot25)
         .fold(0.0_f64, |p, (a, b)| p.max((a - b).abs()));
-    s.trend("ID: the crutch does not change the hip rotation torque", "App. B.3: 'The crutch also has no effect on the predicted hip rotation torque'",
-        Some(dmax <= 0.1 * peak), format!("largest change with 25 % BW: {dmax:.4} N·m/kg against a peak of {peak:.4} N·m/kg (criterion ≤ 10 %)"), study_name);
+    s.trend(
+        "the crutch does not change the hip rotation torque (ID)",
+        "App. B.3: 'The crutch also has no effect on the predicted hip rotation torque'",
+        Verdict::of(dmax <= 0.1 * peak),
+        "largest change with 25 % BW ≤ 10 % of the torque's peak",
+        format!("{dmax:.4} vs peak {peak:.4} N·m/kg"),
+        mode,
+        study_name,
+    );
     let w0 = work_none.model_total_j;
     let w25 = work_fixed[1].model_total_j;
-    s.trend("ID: vertical crutch load → slight increase of work", "§4.2.2: 'slight, nearly negligible, increase' (App. B prints ratios that fall: 3.00 → 2.99 → 2.96)",
-        Some(w25 > w0), format!("model work {w0:.1} / {:.1} / {w25:.1} J at 0 / 12.5 / 25 % BW (the arms' work on the crutch is not modelled)", work_fixed[0].model_total_j), study_name);
-    s.trend("ID: normal-gait abductor moment within the normal range", "fig. 4.17: 'within the range of what is considered normal'",
-        Some((add_mean - add_data).abs() <= 0.3 * add_data.abs()),
-        format!("mean stance abductor moment: model {add_mean:.3}, data {add_data:.3} N·m/kg (criterion: within ±30 % of the data's mean); correlation of the shapes {:.2}",
-            normal.comparison().get(i_add).map_or(f64::NAN, |c| c.correlation)), study_name);
+    let w125 = work_fixed[0].model_total_j;
+    let (vm, _) = monotone(&[w0, w125, w25], Dir::Up, eps(w0));
+    let slight = vm == Verdict::Holds && (w25 - w0) / w0 <= 0.10;
+    s.trend("vertical crutch load → slight increase of work (ID)", "§4.2.2: 'slight, nearly negligible, increase' (App. B prints ratios that fall: 3.00 → 2.99 → 2.96)",
+        if vm == Verdict::NoDifference { vm } else { Verdict::of(slight) },
+        "monotonic increase 0 → 12.5 → 25 % BW, total ≤ +10 % ('slight')",
+        format!("{w0:.1} / {w125:.1} / {w25:.1} J ({:+.1} %)", 100.0 * (w25 - w0) / w0), mode, study_name);
+    let corr = normal
+        .comparison()
+        .get(i_add)
+        .map_or(f64::NAN, |c| c.correlation);
+    s.trend(
+        "normal-gait abductor moment within the normal range (ID, fig. 4.17)",
+        "fig. 4.17: 'within the range of what is considered normal'",
+        Verdict::of((add_mean - add_data).abs() <= 0.3 * add_data.abs() && corr >= 0.7),
+        "stance mean within ±30 % of the data's and shape correlation ≥ 0.7",
+        format!("mean {add_mean:.3} vs data {add_data:.3} N·m/kg, correlation {corr:.2}"),
+        mode,
+        study_name,
+    );
 
     if !figures {
         part.summary.notes.push("Inverse dynamics with the thesis's timing (1 s cycle, stance at t + 0.1, swing at t + 0.6 from the right leg): numbers only; the ID figures use the subject's own events.".into());

@@ -16,7 +16,6 @@ mod plot;
 mod statics_study;
 mod summary;
 
-use gait_dyn::gait::forward::{Timing, TorqueMode};
 use plot::Figure;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -109,21 +108,18 @@ fn run() -> Result<(), String> {
     let studies: Vec<Study> = vec![
         ("static planar model", statics_study::run),
         ("normal-gait inputs and Fourier fits", inputs::run),
+        ("forward dynamics, thesis set-up", forward_study::run_thesis),
         (
-            "forward dynamics, measured moments (thesis)",
-            forward_study::run_thesis,
+            "forward dynamics, projected hip moment",
+            forward_study::run_projected,
+        ),
+        (
+            "forward dynamics, subject's timing",
+            forward_study::run_subject_timing,
         ),
         (
             "forward dynamics, ID-baseline torques",
             forward_study::run_id_baseline,
-        ),
-        (
-            "forward dynamics, measured moments, subject's timing",
-            forward_study::run_thesis_subject_timing,
-        ),
-        (
-            "forward dynamics, ID-baseline torques, subject's timing",
-            forward_study::run_id_baseline_subject_timing,
         ),
         (
             "inverse dynamics, subject's timing",
@@ -160,16 +156,6 @@ fn run() -> Result<(), String> {
     for p in parts {
         all.absorb(p?);
     }
-    for (label, mode) in [
-        ("measured moments", TorqueMode::NormalGaitMoments),
-        ("ID baseline", TorqueMode::InverseDynamicsBaseline),
-    ] {
-        all.summary.compare_timings(
-            label,
-            forward_study::study_name(mode, Timing::Thesis),
-            forward_study::study_name(mode, Timing::SubjectEvents),
-        );
-    }
     fill_uncomputed(&ctx.reference, &mut all.summary)?;
     all.summary.missing(
         "drawings",
@@ -182,11 +168,6 @@ fn run() -> Result<(), String> {
         "the studies use corrected physics; the code's own arithmetic (gait::forward::CodeQuirks::thesis_code) is run only for the \
          four FD work sweeps (figs. 4.3, 4.7, 4.13, 4.15, second curve) and the code's 1.5·m N crutch load only for the ID dots of \
          fig. 4.20. The ID code's work-sum quirks (Q7, Q9–Q11) are not offered by the library",
-    );
-    all.summary.missing(
-        "swing-knee power after 3/4 of the cycle",
-        "A.1d",
-        "single support ends at 0.4 s of the 1 s cycle (0.5 of the cycle): the claim is about the swing phase after 0.75, outside every run",
     );
     let t_fig = Instant::now();
     let figures = std::mem::take(&mut all.figures);
@@ -232,7 +213,6 @@ fn fill_uncomputed(reference: &Reference, s: &mut Summary) -> Result<(), String>
     let reasons: &[(&str, &str)] = &[
         ("s411_energy_cost_average", "the thesis's 'average' energy cost uses its CalcWork with code quirks Q7–Q10 and a step length; our stride is treadmill walking with no step length in the data"),
         ("s411_step_length_average", "the stride is treadmill walking: no step length in the data (data/README.md)"),
-        ("appA_swing_knee_power_ratio", "fig. A.1 (FD sagittal joint powers) is not reproduced in this run"),
         ("appB_model_regen_start", "a timing read off a power curve (no number to compute); see figB_1 (hip and ankle power)"),
         ("appB_model_regen_end", "a timing read off a power curve; see figB_1"),
     ];

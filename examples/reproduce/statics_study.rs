@@ -3,6 +3,7 @@
 //! chapter-1 cane number.
 
 use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
+use crate::summary::{Mode, Verdict};
 use crate::{Ctx, Part};
 use gait_dyn::gait::statics::{figure_4_20_angles, slip_limit, CrutchLoad, StaticPlanarModel};
 
@@ -183,10 +184,12 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
     ));
 
     // Trends, computed on the lines.
-    let dec_load = (0..angles.len()).all(|i| {
-        lines[0].moment_per_kg[i] > lines[1].moment_per_kg[i]
-            && lines[1].moment_per_kg[i] > lines[2].moment_per_kg[i]
-    });
+    let dec_load = (0..angles.len())
+        .filter(|&i| angles[i] <= beta_max)
+        .all(|i| {
+            lines[0].moment_per_kg[i] > lines[1].moment_per_kg[i]
+                && lines[1].moment_per_kg[i] > lines[2].moment_per_kg[i]
+        });
     let within_slip: Vec<usize> = (0..angles.len())
         .filter(|&i| angles[i] <= beta_max)
         .collect();
@@ -198,7 +201,8 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
     part.summary.trend(
         "static: more crutch load → less abductor moment",
         "fig. 4.20: the 12.5 % and 25 % BW lines lie below the no-crutch line",
-        Some(dec_load),
+        Verdict::of(dec_load),
+        "at every angle up to the slip limit: no crutch > 12.5 % > 25 % BW",
         format!(
             "at β = 0: {:.3} / {:.3} / {:.3} N·m/kg for 0 / {:.1} / {:.0} % BW",
             lines[0].moment_per_kg[0],
@@ -207,6 +211,7 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
             100.0 * l125,
             100.0 * l250
         ),
+        Mode::Thesis,
         STUDY,
     );
     let i12 = angles
@@ -216,32 +221,32 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
     part.summary.trend(
         "static: angling the crutch → less abductor moment",
         "fig. 4.20: the crutch lines fall with the angle (wide stance helps)",
-        Some(dec_angle),
+        Verdict::of(dec_angle),
+        format!("both crutch lines fall at every step of the angle grid up to the slip limit {beta_max:.3} rad"),
         format!(
-            "12.5 % BW: {:.3} N·m/kg at 0 rad → {:.3} at 0.2 rad; the moment falls monotonically up to the slip limit {:.3} rad",
-            lines[1].moment_per_kg[0], lines[1].moment_per_kg[i12], beta_max
+            "12.5 % BW: {:.3} N·m/kg at 0 rad → {:.3} at 0.2 rad",
+            lines[1].moment_per_kg[0], lines[1].moment_per_kg[i12]
         ),
+        Mode::Thesis,
         STUDY,
     );
     let half = (0.45..=0.55).contains(&reduction);
     part.summary.trend(
         "static: 10 % BW cane ≈ halves the abductor moment",
         "§1.1.2: 'almost a 50% reduction'",
-        Some(half),
-        format!("reduction {:.1} % (criterion: 45–55 %)", 100.0 * reduction),
+        Verdict::of(half),
+        "reduction in the band 45–55 %",
+        format!("reduction {:.1} %", 100.0 * reduction),
+        Mode::Thesis,
         STUDY,
     );
-    let over = lines[2].moment_per_kg[0] < 0.0;
-    part.summary.trend(
-        "static: 12.5 % and 25 % BW are not enough to compensate fully",
-        "§4.2.1 (said of the ID model): 'not enough of a load to fully compensate'",
-        Some(!over && lines[1].moment_per_kg[0] > 0.0),
-        format!(
-            "static model: 12.5 % BW leaves {:.3} N·m/kg, 25 % BW gives {:.3} N·m/kg (negative = over-compensation), vertical crutch. The ID answer is in the inverse study",
-            lines[1].moment_per_kg[0], lines[2].moment_per_kg[0]
-        ),
-        STUDY,
-    );
+    // The thesis says "not enough to compensate fully" of the ID model (§4.2.1): the static
+    // model's answer is a number in details.md, not a verdict on that claim.
+    part.summary.notes.push(format!(
+        "Static model, vertical crutch: 12.5 % BW leaves {:.3} N·m/kg of abductor moment, 25 % BW gives {:.3} N·m/kg (negative = over-compensation); \
+         the thesis's \"not enough to compensate fully\" is said of the ID model and judged there.",
+        lines[1].moment_per_kg[0], lines[2].moment_per_kg[0]
+    ));
     part.summary.notes.push(
         "Static model: the thesis's \"D2 + D3 is 53.9 cm\" is read as D4 = 53.9 cm (D2 + D3 = 35.0 cm); \
          with it 25 % BW over-compensates (gait_dyn::gait::statics docs)."

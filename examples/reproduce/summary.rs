@@ -98,19 +98,131 @@ pub struct Comparison {
     pub study: String,
 }
 
-/// A claimed trend and whether it holds in our runs.
+/// A verdict on a claim, on a stated numeric criterion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Verdict {
+    /// The evidence meets the criterion.
+    Holds,
+    /// It does not (opposite, not monotonic, outside the band).
+    DoesNotHold,
+    /// The values are equal within the stated error: no difference.
+    NoDifference,
+    /// The quantity the claim is about does not exist in the runs (e.g. no such point).
+    NotTestable,
+}
+
+impl Verdict {
+    /// Table text.
+    pub fn text(self) -> &'static str {
+        match self {
+            Verdict::Holds => "**yes**",
+            Verdict::DoesNotHold => "**no**",
+            Verdict::NoDifference => "no diff.",
+            Verdict::NotTestable => "n/t",
+        }
+    }
+
+    /// `Holds` if `b`, else `DoesNotHold`.
+    pub fn of(b: bool) -> Self {
+        if b {
+            Verdict::Holds
+        } else {
+            Verdict::DoesNotHold
+        }
+    }
+}
+
+/// The set-up a verdict was obtained in: a column of the summary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+pub enum Mode {
+    /// The thesis's own set-up: 6-DOF FD with the measured moments, the thesis's timing and its
+    /// code's reading of hip rotation; ID with the thesis's timing; the static model; the inputs.
+    Thesis,
+    /// FD as the thesis, but the hip-rotation torque projected from the whole hip moment and θ3
+    /// read as the world pelvis rotation (the library's defaults).
+    ProjectedHipMoment,
+    /// The subject's own gait events (FD and ID).
+    SubjectTiming,
+    /// FD driven by the model's own ID torques along normal gait (not in the thesis).
+    IdBaseline,
+    /// FD with the thesis code's arithmetic (its quirks; the work sums only).
+    CodeArithmetic,
+}
+
+impl Mode {
+    /// Every mode, in column order.
+    pub const ALL: [Mode; 5] = [
+        Mode::Thesis,
+        Mode::ProjectedHipMoment,
+        Mode::SubjectTiming,
+        Mode::IdBaseline,
+        Mode::CodeArithmetic,
+    ];
+
+    /// Column header.
+    pub fn header(self) -> &'static str {
+        match self {
+            Mode::Thesis => "thesis set-up",
+            Mode::ProjectedHipMoment => "projected hip moment",
+            Mode::SubjectTiming => "subject's timing",
+            Mode::IdBaseline => "ID baseline",
+            Mode::CodeArithmetic => "code's arithmetic",
+        }
+    }
+}
+
+/// A claimed trend and the verdict of one mode on it.
 #[derive(Debug, Clone, Serialize)]
 pub struct Trend {
-    /// Short name.
+    /// The claim, once per distinct claim (the row of the summary).
     pub claim: String,
     /// What the thesis says (and where).
     pub thesis_says: String,
-    /// Holds (true), does not hold (false), not computed (None).
-    pub holds: Option<bool>,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// The numeric criterion the evidence had to meet.
+    pub criterion: String,
     /// The computed numbers behind the verdict.
     pub evidence: String,
+    /// The column.
+    pub mode: Mode,
     /// Which study.
     pub study: String,
+}
+
+/// Direction of a claimed trend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dir {
+    /// Increasing along the cases.
+    Up,
+    /// Decreasing along the cases.
+    Down,
+}
+
+/// The verdict on "the quantity moves in direction `dir` along the ordered cases `v`": holds if
+/// every step moves that way by more than `eps` (monotonic, larger than the error); no
+/// difference if no step and the total change exceed `eps`; otherwise does not hold. Returns the
+/// verdict and the criterion in words.
+pub fn monotone(v: &[f64], dir: Dir, eps: f64) -> (Verdict, String) {
+    let word = if dir == Dir::Up {
+        "increase"
+    } else {
+        "decrease"
+    };
+    let crit = format!(
+        "monotonic {word} over the {} cases, every step > ε = {eps:.1e}",
+        v.len()
+    );
+    if v.len() < 2 || v.iter().any(|x| !x.is_finite()) {
+        return (Verdict::NotTestable, crit);
+    }
+    let sgn = if dir == Dir::Up { 1.0 } else { -1.0 };
+    let steps: Vec<f64> = v.windows(2).map(|w| sgn * (w[1] - w[0])).collect();
+    let total = v[v.len() - 1] - v[0];
+    if total.abs() <= eps && steps.iter().all(|d| d.abs() <= eps) {
+        return (Verdict::NoDifference, crit);
+    }
+    (Verdict::of(steps.iter().all(|&d| d > eps)), crit)
 }
 
 /// A study (or figure) that this run does not reproduce, and why.
@@ -162,31 +274,6 @@ pub struct IntegratorInfo {
     pub check_max_rel_diff: f64,
 }
 
-/// One trend or number of the forward studies under both timings.
-#[derive(Debug, Clone, Serialize)]
-pub struct TimingRow {
-    /// Torque mode.
-    pub mode: String,
-    /// The two studies compared: thesis timing, subject's timing.
-    pub studies: [String; 2],
-    /// "trend" or "number".
-    pub kind: String,
-    /// The claim, or the thesis id and quantity.
-    pub item: String,
-    /// The thesis's value (numbers).
-    pub thesis: Option<f64>,
-    /// Verdict (trends: "yes"/"no"/"not computed") or value, thesis timing.
-    pub thesis_timing: String,
-    /// The same with the subject's timing.
-    pub subject_timing: String,
-    /// Evidence, thesis timing (trends).
-    pub thesis_timing_evidence: String,
-    /// Evidence, subject's timing (trends).
-    pub subject_timing_evidence: String,
-    /// Trends: the two verdicts differ.
-    pub verdicts_differ: bool,
-}
-
 /// Everything the summary reports.
 #[derive(Debug, Default, Serialize)]
 pub struct Summary {
@@ -206,8 +293,21 @@ pub struct Summary {
     pub notes: Vec<String>,
     /// Integrator settings of each forward study.
     pub integrator: Vec<IntegratorInfo>,
-    /// The forward studies' trends and numbers under both timings.
-    pub timing_comparison: Vec<TimingRow>,
+    /// The main caveats, shown first.
+    pub caveats: Vec<String>,
+    /// Convention choices that change numbers, with their effect.
+    pub conventions: Vec<Convention>,
+}
+
+/// A convention choice that changes a number, and by how much.
+#[derive(Debug, Clone, Serialize)]
+pub struct Convention {
+    /// What is chosen.
+    pub choice: String,
+    /// The alternative.
+    pub alternative: String,
+    /// The effect on the numbers (measured in this run).
+    pub effect: String,
 }
 
 impl Summary {
@@ -246,20 +346,25 @@ impl Summary {
         Ok(())
     }
 
-    /// Record a trend.
+    /// Record the verdict of one mode on a claim.
+    #[allow(clippy::too_many_arguments)]
     pub fn trend(
         &mut self,
         claim: impl Into<String>,
         thesis_says: impl Into<String>,
-        holds: Option<bool>,
+        verdict: Verdict,
+        criterion: impl Into<String>,
         evidence: impl Into<String>,
+        mode: Mode,
         study: &str,
     ) {
         self.trends.push(Trend {
             claim: claim.into(),
             thesis_says: thesis_says.into(),
-            holds,
+            verdict,
+            criterion: criterion.into(),
             evidence: evidence.into(),
+            mode,
             study: study.into(),
         });
     }
@@ -282,66 +387,15 @@ impl Summary {
         });
     }
 
-    /// Pair the trends and numbers of study `thesis_timing` with those of `subject_timing`
-    /// (same claims and ids) into `timing_comparison`.
-    pub fn compare_timings(&mut self, mode: &str, thesis_timing: &str, subject_timing: &str) {
-        let verdict = |t: &Trend| match t.holds {
-            Some(true) => "yes",
-            Some(false) => "no",
-            None => "not computed",
-        };
-        let mut rows = Vec::new();
-        for a in self.trends.iter().filter(|t| t.study == thesis_timing) {
-            let b = self
-                .trends
-                .iter()
-                .find(|b| b.study == subject_timing && b.claim == a.claim);
-            rows.push(TimingRow {
-                mode: mode.into(),
-                studies: [thesis_timing.into(), subject_timing.into()],
-                kind: "trend".into(),
-                item: a.claim.clone(),
-                thesis: None,
-                thesis_timing: verdict(a).into(),
-                subject_timing: b.map_or("not run", verdict).into(),
-                thesis_timing_evidence: a.evidence.clone(),
-                subject_timing_evidence: b.map(|b| b.evidence.clone()).unwrap_or_default(),
-                verdicts_differ: b.is_some_and(|b| b.holds != a.holds),
-            });
-        }
-        let num = |c: Option<&Comparison>| {
-            c.and_then(|c| c.ours)
-                .map(fmt_num)
-                .unwrap_or_else(|| "–".into())
-        };
-        for a in self.comparisons.iter().filter(|c| c.study == thesis_timing) {
-            let b = self
-                .comparisons
-                .iter()
-                .find(|b| b.study == subject_timing && b.id == a.id);
-            rows.push(TimingRow {
-                mode: mode.into(),
-                studies: [thesis_timing.into(), subject_timing.into()],
-                kind: "number".into(),
-                item: format!("{} (`{}`, {})", a.quantity, a.id, a.unit),
-                thesis: Some(a.thesis),
-                thesis_timing: num(Some(a)),
-                subject_timing: num(b),
-                thesis_timing_evidence: String::new(),
-                subject_timing_evidence: String::new(),
-                verdicts_differ: false,
-            });
-        }
-        self.timing_comparison.extend(rows);
-    }
-
     /// Write `summary.md` and `summary.json` into `dir`.
     pub fn write(&self, dir: &Path) -> Result<(), String> {
         let json = serde_json::to_string_pretty(self).map_err(|e| format!("summary.json: {e}"))?;
         std::fs::write(dir.join("summary.json"), json)
             .map_err(|e| format!("{}: {e}", dir.join("summary.json").display()))?;
-        std::fs::write(dir.join("summary.md"), self.markdown())
+        std::fs::write(dir.join("summary.md"), self.summary_markdown())
             .map_err(|e| format!("{}: {e}", dir.join("summary.md").display()))?;
+        std::fs::write(dir.join("details.md"), self.markdown())
+            .map_err(|e| format!("{}: {e}", dir.join("details.md").display()))?;
         Ok(())
     }
 
@@ -349,96 +403,11 @@ impl Summary {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "# Reproduction of the thesis's studies with gait_dyn\n\n\
-             Generated by `cargo run --release --example reproduce`. Every number in the \
-             \"ours\" column is computed by this run; every thesis number comes from \
-             `data/thesis_reference.json`. See `docs/reproduce.md` for the files.\n"
+            "# Reproduction of the thesis's studies with gait_dyn: details\n\n\
+             Generated by `cargo run --release --example reproduce`; `summary.md` has the verdicts. \
+             Every number in the \"ours\" column is computed by this run; every thesis number comes \
+             from `data/thesis_reference.json`. See `docs/reproduce.md` for the files.\n"
         );
-        // Verdict counts.
-        let holds = self.trends.iter().filter(|t| t.holds == Some(true)).count();
-        let fails = self
-            .trends
-            .iter()
-            .filter(|t| t.holds == Some(false))
-            .count();
-        let open = self.trends.iter().filter(|t| t.holds.is_none()).count();
-        let _ = writeln!(
-            s,
-            "**Trends:** {holds} hold, {fails} do not hold, {open} not computed. \
-             **Numbers:** {} compared, {} not computed. **Studies not reproduced:** {}.\n",
-            self.comparisons.iter().filter(|c| c.ours.is_some()).count(),
-            self.comparisons.iter().filter(|c| c.ours.is_none()).count(),
-            self.missing.len()
-        );
-        // The trends the project singles out (issue 4), in every model that tests them.
-        let headline = [
-            "larger pelvic-obliquity range",
-            "halves the obliquity range",
-            "angled crutch needs less load",
-            "work per step has a minimum",
-            "cane ≈ halves",
-        ];
-        let _ = writeln!(s, "## Headline trends\n");
-        let _ = writeln!(
-            s,
-            "| claim | holds? | evidence | model |\n|---|---|---|---|"
-        );
-        let is_headline = |claim: &str| headline.iter().any(|h| claim.contains(h));
-        // The FD studies run in both timings are shown below, one column per timing.
-        let paired = |study: &str| {
-            self.timing_comparison
-                .iter()
-                .any(|r| r.studies.iter().any(|s| s == study))
-        };
-        for t in self
-            .trends
-            .iter()
-            .filter(|t| is_headline(&t.claim) && !paired(&t.study))
-        {
-            let v = match t.holds {
-                Some(true) => "**yes**",
-                Some(false) => "**no**",
-                None => "not computed",
-            };
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} | {} |",
-                cell(&t.claim),
-                v,
-                cell(&t.evidence),
-                t.study
-            );
-        }
-        s.push('\n');
-        let fd: Vec<&TimingRow> = self
-            .timing_comparison
-            .iter()
-            .filter(|r| r.kind == "trend" && is_headline(&r.item))
-            .collect();
-        if !fd.is_empty() {
-            let _ = writeln!(
-                s,
-                "Forward dynamics (corrected physics), in the thesis's timing and in the subject's own \
-                 (see the next section):\n\n\
-                 | claim | torques | thesis timing | subject's timing |\n|---|---|---|---|"
-            );
-            for r in fd {
-                let v = |verdict: &str, evidence: &str| {
-                    let d = if r.verdicts_differ { ", differs" } else { "" };
-                    format!("**{verdict}**{d}: {}", cell(evidence))
-                };
-                let _ = writeln!(
-                    s,
-                    "| {} | {} | {} | {} |",
-                    cell(&r.item),
-                    r.mode,
-                    v(&r.thesis_timing, &r.thesis_timing_evidence),
-                    v(&r.subject_timing, &r.subject_timing_evidence)
-                );
-            }
-            s.push('\n');
-        }
-        self.timing_markdown(&mut s);
         if !self.missing.is_empty() {
             let _ = writeln!(s, "## Not reproduced in this run\n");
             let _ = writeln!(s, "| study | thesis figures | why |\n|---|---|---|");
@@ -447,28 +416,39 @@ impl Summary {
             }
             s.push('\n');
         }
-        let _ = writeln!(s, "## Claimed trends\n");
+        let _ = writeln!(s, "## Claimed trends, every mode\n");
         let _ = writeln!(
             s,
-            "| claim | thesis says | holds? | evidence (computed) | study |\n|---|---|---|---|---|"
+            "| claim | thesis says | mode | verdict | criterion | evidence (computed) | study |\n|---|---|---|---|---|---|---|"
         );
         for t in &self.trends {
-            let v = match t.holds {
-                Some(true) => "**yes**",
-                Some(false) => "**no**",
-                None => "not computed",
-            };
             let _ = writeln!(
                 s,
-                "| {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} |",
                 cell(&t.claim),
                 cell(&t.thesis_says),
-                v,
+                t.mode.header(),
+                t.verdict.text(),
+                cell(&t.criterion),
                 cell(&t.evidence),
                 t.study
             );
         }
         s.push('\n');
+        if !self.conventions.is_empty() {
+            let _ = writeln!(s, "## Conventions that change numbers\n");
+            let _ = writeln!(s, "| choice | alternative | effect |\n|---|---|---|");
+            for c in &self.conventions {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {} |",
+                    cell(&c.choice),
+                    cell(&c.alternative),
+                    cell(&c.effect)
+                );
+            }
+            s.push('\n');
+        }
         let _ = writeln!(s, "## Numbers: ours beside the thesis's\n");
         let _ = writeln!(
             s,
@@ -547,96 +527,6 @@ impl Summary {
 }
 
 impl Summary {
-    /// The forward studies under the thesis's and the subject's timing, side by side.
-    fn timing_markdown(&self, s: &mut String) {
-        if self.timing_comparison.is_empty() {
-            return;
-        }
-        let _ = writeln!(
-            s,
-            "## Forward dynamics: thesis timing vs the subject's timing\n"
-        );
-        let _ = writeln!(
-            s,
-            "Issue 4: the thesis normalises the cycle to 1 s (stance curves at t + 0.1 s, swing at \
-             t + 0.6 s, single support 0.4 s); the subject's own events are a 1.2317 s cycle with \
-             single support from opposite toe-off (0.176) to opposite heel strike (0.509), 0.410 s \
-             (`Timing::SubjectEvents`, the library's default). Every forward case runs in both \
-             timings; the thesis code's own arithmetic (`CodeQuirks::thesis_code`) is run with the \
-             thesis timing only, its 0.3 s work sum being tied to the 1 s cycle.\n"
-        );
-        let differ: Vec<&TimingRow> = self
-            .timing_comparison
-            .iter()
-            .filter(|r| r.verdicts_differ)
-            .collect();
-        let trends = self
-            .timing_comparison
-            .iter()
-            .filter(|r| r.kind == "trend")
-            .count();
-        if differ.is_empty() {
-            let _ = writeln!(
-                s,
-                "**The two timings give the same verdict on all {trends} trends.**\n"
-            );
-        } else {
-            let _ = writeln!(
-                s,
-                "**The timings give different verdicts on {} of {trends} trends:** {}.\n",
-                differ.len(),
-                differ
-                    .iter()
-                    .map(|r| format!(
-                        "{} ({}: thesis timing {}, subject's timing {})",
-                        r.item, r.mode, r.thesis_timing, r.subject_timing
-                    ))
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            );
-        }
-        let _ = writeln!(
-            s,
-            "| claim | torques | thesis timing | subject's timing | evidence, thesis timing | evidence, subject's timing |\n|---|---|---|---|---|---|"
-        );
-        for r in self.timing_comparison.iter().filter(|r| r.kind == "trend") {
-            let mark = |v: &str| {
-                if r.verdicts_differ {
-                    format!("**{v}** (differs)")
-                } else {
-                    v.to_string()
-                }
-            };
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} | {} | {} | {} |",
-                cell(&r.item),
-                r.mode,
-                mark(&r.thesis_timing),
-                mark(&r.subject_timing),
-                cell(&r.thesis_timing_evidence),
-                cell(&r.subject_timing_evidence)
-            );
-        }
-        s.push('\n');
-        let _ = writeln!(
-            s,
-            "| number (thesis id, unit) | torques | thesis | ours, thesis timing | ours, subject's timing |\n|---|---|---|---|---|"
-        );
-        for r in self.timing_comparison.iter().filter(|r| r.kind == "number") {
-            let _ = writeln!(
-                s,
-                "| {} | {} | {} | {} | {} |",
-                cell(&r.item),
-                r.mode,
-                r.thesis.map(fmt_num).unwrap_or_default(),
-                r.thesis_timing,
-                r.subject_timing
-            );
-        }
-        s.push('\n');
-    }
-
     /// The forward studies' integrator and tolerances.
     fn integrator_markdown(&self, s: &mut String) {
         if self.integrator.is_empty() {
@@ -671,6 +561,113 @@ impl Summary {
             );
         }
         s.push('\n');
+    }
+}
+
+impl Summary {
+    /// `summary.md`: caveats, one row per distinct claim with a column per mode, counts per mode,
+    /// the conventions that change numbers. At most 80 lines.
+    fn summary_markdown(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "# Reproduction of the thesis with gait_dyn: verdicts\n\n\
+             `cargo run --release --example reproduce`. Full tables: `details.md`, `summary.json`; \
+             criteria and modes: `docs/reproduce.md`.\n"
+        );
+        let _ = writeln!(s, "## Caveats\n");
+        for c in &self.caveats {
+            let _ = writeln!(s, "- {c}");
+        }
+        s.push('\n');
+        let mut claims: Vec<&str> = Vec::new();
+        for t in &self.trends {
+            if !claims.contains(&t.claim.as_str()) {
+                claims.push(&t.claim);
+            }
+        }
+        let modes: Vec<Mode> = Mode::ALL
+            .into_iter()
+            .filter(|m| self.trends.iter().any(|t| t.mode == *m))
+            .collect();
+        let _ = writeln!(
+            s,
+            "## Verdicts (yes / no / no diff. = equal within ε / n/t = not testable)\n"
+        );
+        let mut head = String::from("| claim (thesis) | criterion |");
+        let mut rule = String::from("|---|---|");
+        for m in &modes {
+            let _ = write!(head, " {} |", m.header());
+            rule.push_str("---|");
+        }
+        let _ = writeln!(s, "{head}\n{rule}");
+        for c in &claims {
+            let first = self.trends.iter().find(|t| t.claim == *c);
+            let crit = first.map(|t| t.criterion.as_str()).unwrap_or_default();
+            let mut row = format!("| {} | {} |", cell(c), cell(crit));
+            for m in &modes {
+                let v = self.trends.iter().find(|t| t.claim == *c && t.mode == *m);
+                let _ = write!(
+                    row,
+                    " {} |",
+                    v.map(|t| format!("{} {}", t.verdict.text(), cell(&t.evidence)))
+                        .unwrap_or_else(|| "–".into())
+                );
+            }
+            let _ = writeln!(s, "{row}");
+        }
+        s.push('\n');
+        let _ = writeln!(
+            s,
+            "## Count per mode (never pooled)\n\n| mode | yes | no | no diff. | n/t |\n|---|---|---|---|---|"
+        );
+        for m in &modes {
+            let n = |v: Verdict| {
+                self.trends
+                    .iter()
+                    .filter(|t| t.mode == *m && t.verdict == v)
+                    .count()
+            };
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} |",
+                m.header(),
+                n(Verdict::Holds),
+                n(Verdict::DoesNotHold),
+                n(Verdict::NoDifference),
+                n(Verdict::NotTestable)
+            );
+        }
+        s.push('\n');
+        if !self.conventions.is_empty() {
+            let _ = writeln!(
+                s,
+                "## Conventions that change numbers\n\n| choice (thesis set-up) | alternative | effect |\n|---|---|---|"
+            );
+            for c in &self.conventions {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | {} |",
+                    cell(&c.choice),
+                    cell(&c.alternative),
+                    cell(&c.effect)
+                );
+            }
+            s.push('\n');
+        }
+        let total = self
+            .timing_s
+            .iter()
+            .find(|(k, _)| k.starts_with("total"))
+            .map_or(f64::NAN, |(_, v)| *v);
+        let _ = writeln!(
+            s,
+            "{} numbers compared, {} thesis results not computed, {} studies not reproduced (details.md). Run: {total:.2} s wall.",
+            self.comparisons.iter().filter(|c| c.ours.is_some()).count(),
+            self.comparisons.iter().filter(|c| c.ours.is_none()).count(),
+            self.missing.len()
+        );
+        s
     }
 }
 
