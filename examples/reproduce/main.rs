@@ -80,6 +80,8 @@ impl Part {
         self.summary.notes.extend(s.notes);
         self.summary.timing_s.extend(s.timing_s);
         self.summary.integrator.extend(s.integrator);
+        self.summary.caveats.extend(s.caveats);
+        self.summary.conventions.extend(s.conventions);
         self.figures.extend(other.figures);
     }
 }

@@ -383,8 +383,9 @@ impl Figure {
             2 => 1400,
             _ => 480 * cols,
         };
-        let h = 60
-            + rows * if cols == 1 { 560 } else { 470 }
+        let h = 30 * wrap(&self.title, ((w as f64 - 30.0) / (0.58 * 22.0)).max(20.0) as usize).len() as u32
+            + 40
+            + rows * if cols == 1 { 600 } else { 520 }
             + 22 * self.note_lines(w).len() as u32
             + 12;
         (w, h)
@@ -395,7 +396,14 @@ impl Figure {
         let Some(note) = &self.note else {
             return Vec::new();
         };
-        let max = ((width as f64 - 40.0) / 7.1).max(40.0) as usize;
+        wrap(note, ((width as f64 - 40.0) / 7.1).max(40.0) as usize)
+    }
+}
+
+/// Words of `text` in lines of at most `max` characters.
+fn wrap(text: &str, max: usize) -> Vec<String> {
+    {
+        let note = text;
         let mut lines = Vec::new();
         let mut cur = String::new();
         for word in note.split_whitespace() {
@@ -412,7 +420,9 @@ impl Figure {
         }
         lines
     }
+}
 
+impl Figure {
     /// Write `<name>.svg` and `<name>.png` into `dir`.
     pub fn render(&self, dir: &Path) -> Result<(), String> {
         let size = self.size();
@@ -443,14 +453,19 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(err)?;
-    // Shrink a long title to the width (DejaVu Sans averages ≈ 0.58 em per character).
-    let fs = 24f64.min((size.0 as f64 - 20.0) / (0.58 * fig.title.chars().count().max(1) as f64));
-    let titled = root
-        .titled(
-            &fig.title,
-            ("sans-serif", fs.max(11.0)).into_font().color(&BLACK),
+    // The title keeps its size (never below the panels' 16 px captions) and wraps instead.
+    let per_line = ((size.0 as f64 - 30.0) / (0.58 * 22.0)).max(20.0) as usize;
+    let title_lines = wrap(&fig.title, per_line);
+    let th = 30 * title_lines.len() as u32 + 10;
+    let (head, titled) = root.split_vertically(th);
+    for (i, l) in title_lines.iter().enumerate() {
+        head.draw_text(
+            l,
+            &("sans-serif", 22).into_font().color(&BLACK),
+            (15, 8 + 30 * i as i32),
         )
         .map_err(err)?;
+    }
     let lines = fig.note_lines(size.0);
     let body = if !lines.is_empty() {
         let h = 22 * lines.len() as u32 + 12;
@@ -529,8 +544,15 @@ where
     DB::ErrorType: 'static,
 {
     let ((x0, x1), (y0, y1)) = p.ranges();
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", 18))
+    // The legend goes in a strip under the chart, never over the data.
+    let entries = legend_entries(p);
+    let legend_cols = if px.0 >= 600 { 2 } else { 1 };
+    let legend_h = 20 * entries.len().div_ceil(legend_cols) as u32 + 8;
+    let (chart_area, legend_area) = area.split_vertically(px.1.saturating_sub(legend_h));
+    draw_legend(&legend_area, &entries, legend_cols, px.0)?;
+    let px = (px.0, px.1.saturating_sub(legend_h));
+    let mut chart = ChartBuilder::on(&chart_area)
+        .caption(&p.title, ("sans-serif", 16))
         .margin(12)
         .x_label_area_size(48)
         .y_label_area_size(78)
@@ -601,9 +623,18 @@ where
             }
         }
     }
-    for s in &p.series {
+    for (si, s) in p.series.iter().enumerate() {
         let c = s.color;
         let wd = s.width;
+        if s.dash != Dash::Points {
+            // Markers, offset per series so that coinciding curves still show every marker.
+            let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+            let stride = (pts.len() / 7).max(1);
+            let off = (si * stride / 3) % stride;
+            for &pt in pts.iter().skip(off).step_by(stride) {
+                draw_marker(chart.plotting_area(), pt, si, c)?;
+            }
+        }
         if s.dash == Dash::Points {
             chart
                 .draw_series(
@@ -650,39 +681,12 @@ where
             }
         }
     }
-    for m in &p.marks {
-        chart
-            .draw_series(std::iter::once(Cross::new(
-                (m.x, m.y),
-                7,
-                BLACK.stroke_width(3),
-            )))
-            .map_err(err)?
-            .label(m.label.as_str())
-            .legend(|(x, y)| Cross::new((x + 10, y), 6, BLACK.stroke_width(3)));
-        chart
-            .draw_series(std::iter::once(Circle::new(
-                (m.x, m.y),
-                9,
-                BLACK.stroke_width(1),
-            )))
-            .map_err(err)?;
+    for (mi, m) in p.marks.iter().enumerate() {
+        let px = chart.backend_coord(&(m.x, m.y));
+        let root = chart.plotting_area().strip_coord_spec();
+        let (ox, oy) = chart.plotting_area().get_base_pixel();
+        mark_symbol_at(&root, (px.0 - ox, px.1 - oy), mi)?;
     }
-    let pos = match p.legend {
-        Legend::UpperRight => SeriesLabelPosition::UpperRight,
-        Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-        Legend::LowerRight => SeriesLabelPosition::LowerRight,
-        Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
-        Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
-    };
-    chart
-        .configure_series_labels()
-        .position(pos)
-        .label_font(("sans-serif", 13))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(150, 150, 150))
-        .draw()
-        .map_err(err)?;
     Ok(())
 }
 
@@ -694,4 +698,125 @@ fn legend_segments(pattern: &[f64]) -> [(i32, i32); 3] {
         2 => [(0, 2), (10, 12), (20, 22)],
         _ => [(0, 8), (11, 13), (16, 24)],
     }
+}
+
+type Area<DB> = DrawingArea<DB, plotters::coord::cartesian::Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+
+/// A series marker at data point `pt`: circle, triangle, square, diamond, cross by `i`.
+fn draw_marker<DB: DrawingBackend>(a: &Area<DB>, pt: (f64, f64), i: usize, c: RGBColor) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let st = c.stroke_width(2);
+    let e = EmptyElement::at(pt);
+    match i % 5 {
+        0 => a.draw(&(e + Circle::new((0, 0), 4, st))),
+        1 => a.draw(&(e + TriangleMarker::new((0, 0), 5, st))),
+        2 => a.draw(&(e + Rectangle::new([(-4, -4), (4, 4)], st))),
+        3 => a.draw(&(e + PathElement::new(vec![(0, -5), (5, 0), (0, 5), (-5, 0), (0, -5)], st))),
+        _ => a.draw(&(e + Cross::new((0, 0), 4, st))),
+    }
+    .map_err(err)
+}
+
+/// Pixel version of [`draw_marker`] for the legend.
+fn draw_marker_px<DB: DrawingBackend>(a: &DrawingArea<DB, Shift>, pt: (i32, i32), i: usize, c: RGBColor) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let st = c.stroke_width(2);
+    let e = EmptyElement::at(pt);
+    match i % 5 {
+        0 => a.draw(&(e + Circle::new((0, 0), 4, st))),
+        1 => a.draw(&(e + TriangleMarker::new((0, 0), 5, st))),
+        2 => a.draw(&(e + Rectangle::new([(-4, -4), (4, 4)], st))),
+        3 => a.draw(&(e + PathElement::new(vec![(0, -5), (5, 0), (0, 5), (-5, 0), (0, -5)], st))),
+        _ => a.draw(&(e + Cross::new((0, 0), 4, st))),
+    }
+    .map_err(err)
+}
+
+/// The thesis's values: ✕ in a circle, then a filled triangle, a filled square, … by index.
+fn mark_symbol_at<DB: DrawingBackend>(a: &DrawingArea<DB, Shift>, pt: (i32, i32), i: usize) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = EmptyElement::at(pt);
+    match i % 3 {
+        0 => a.draw(&(e + Cross::new((0, 0), 6, BLACK.stroke_width(3)) + Circle::new((0, 0), 9, BLACK.stroke_width(1)))),
+        1 => a.draw(&(e + TriangleMarker::new((0, 0), 8, BLACK.filled()))),
+        _ => a.draw(&(e + Rectangle::new([(-6, -6), (6, 6)], BLACK.filled()))),
+    }
+    .map_err(err)
+}
+
+/// One legend line.
+enum Entry {
+    Band(String),
+    Line(String, RGBColor, Vec<f64>, u32, Option<usize>),
+    Points(String, RGBColor),
+    Mark(String, usize),
+}
+
+fn legend_entries(p: &Panel) -> Vec<Entry> {
+    let mut v = Vec::new();
+    for b in &p.bands {
+        v.push(Entry::Band(b.label.clone()));
+    }
+    for r in p.hlines.iter().chain(&p.vlines) {
+        v.push(Entry::Line(r.label.clone(), r.color, vec![6.0, 5.0], 1, None));
+    }
+    for (i, s) in p.series.iter().enumerate() {
+        v.push(if s.dash == Dash::Points {
+            Entry::Points(s.name.clone(), s.color)
+        } else {
+            Entry::Line(s.name.clone(), s.color, s.dash.pattern().to_vec(), s.width, Some(i))
+        });
+    }
+    for (i, m) in p.marks.iter().enumerate() {
+        v.push(Entry::Mark(m.label.clone(), i));
+    }
+    v
+}
+
+fn draw_legend<DB: DrawingBackend>(a: &DrawingArea<DB, Shift>, entries: &[Entry], cols: usize, width: u32) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let colw = (width as i32 - 90) / cols as i32;
+    let font = ("sans-serif", 13).into_font().color(&BLACK);
+    let max_chars = ((colw - 50) as f64 / 6.6).max(10.0) as usize;
+    for (k, e) in entries.iter().enumerate() {
+        let x = 80 + colw * (k % cols) as i32;
+        let y = 10 + 20 * (k / cols) as i32;
+        let label = match e {
+            Entry::Band(l) | Entry::Line(l, ..) | Entry::Points(l, _) | Entry::Mark(l, _) => l,
+        };
+        match e {
+            Entry::Band(_) => {
+                a.draw(&Rectangle::new([(x, y - 6), (x + 30, y + 6)], RGBColor(200, 200, 200).filled())).map_err(err)?;
+            }
+            Entry::Line(_, c, pat, w, m) => {
+                let pieces = dash_pieces(&[(0.0, 0.0), (34.0, 0.0)], pat, 1.0, 1.0);
+                for piece in pieces {
+                    let pts: Vec<(i32, i32)> = piece.iter().map(|p| (x + p.0 as i32, y)).collect();
+                    a.draw(&PathElement::new(pts, c.stroke_width(*w))).map_err(err)?;
+                }
+                if let Some(i) = m {
+                    draw_marker_px(a, (x + 17, y), *i, *c)?;
+                }
+            }
+            Entry::Points(_, c) => {
+                a.draw(&Circle::new((x + 17, y), 3, c.filled())).map_err(err)?;
+            }
+            Entry::Mark(_, i) => mark_symbol_at(a, (x + 17, y), *i)?,
+        }
+        let text: String = if label.chars().count() > max_chars {
+            label.chars().take(max_chars.saturating_sub(1)).collect::<String>() + "…"
+        } else {
+            label.clone()
+        };
+        a.draw_text(&text, &font, (x + 42, y - 7)).map_err(err)?;
+    }
+    Ok(())
 }
