@@ -255,31 +255,34 @@ fn heights_figure(
     labels: &[String],
     note: String,
 ) -> Figure {
-    let mut p = Panel::new(
-        "swing-toe height (lower) and pelvis COM height (upper)",
+    let mut a = Panel::new(
+        "(a) pelvis COM height",
         "time from start of single support (s)",
-        "height above the floor (m)",
+        "pelvis COM height (m)",
+    );
+    let mut b = Panel::new(
+        "(b) swing-toe height",
+        "time from start of single support (s)",
+        "swing-toe height (m)",
     )
-    .hline("floor", 0.0, GREY_C)
-    .legend(Legend::MiddleRight);
+    .hline("floor", 0.0, GREY_C);
     for (i, (r, l)) in runs.iter().zip(labels).enumerate() {
         let dash = [Dash::Dashed, Dash::Chain, Dash::Dotted, Dash::Solid][i % 4];
         let c = CASE_COLORS[i % CASE_COLORS.len()];
-        p = p
-            .with(Series::from_points(
-                format!("{l}: pelvis"),
-                r.samples.iter().map(|s| (s.t, s.pelvis_height)).collect(),
-                c,
-                dash,
-            ))
-            .with(Series::from_points(
-                format!("{l}: swing toe"),
-                r.samples.iter().map(|s| (s.t, s.toe_height)).collect(),
-                c,
-                dash,
-            ));
+        a = a.with(Series::from_points(
+            l.clone(),
+            r.samples.iter().map(|s| (s.t, s.pelvis_height)).collect(),
+            c,
+            dash,
+        ));
+        b = b.with(Series::from_points(
+            l.clone(),
+            r.samples.iter().map(|s| (s.t, s.toe_height)).collect(),
+            c,
+            dash,
+        ));
     }
-    Figure::new(name, title, vec![p]).note(note)
+    Figure::new(name, title, vec![a, b]).note(note)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -291,96 +294,100 @@ fn sweep_figure(
     ws: &[f64],
     thesis_min: Option<(String, f64)>,
     extra: Option<&[f64]>,
+    slip: Option<f64>,
     note: String,
 ) -> Figure {
-    let mut p = Panel::new("work per step", x_label, "work per step (J)")
-        .with(Series::new(
-            "6-DOF model: Σ joints ∫|τ·dq/dt| dt, common window",
-            xs,
-            ws,
-            CASE_COLORS[0],
-            Dash::Solid,
-        ))
-        .with(Series::new("cases", xs, ws, CASE_COLORS[0], Dash::Points));
+    let mut p = Panel::new(
+        "(a) corrected physics",
+        x_label,
+        "Σ joints ∫|τ·dq/dt| dt, common window (J)",
+    )
+    .with(Series::new(
+        "6-DOF model, common window",
+        xs,
+        ws,
+        CASE_COLORS[0],
+        Dash::Solid,
+    ));
+    if let Some((label, x)) = &thesis_min {
+        p = p.vline(label.clone(), *x, CASE_COLORS[1]);
+    }
+    if let Some(sl) = slip {
+        let hi = xs.iter().copied().fold(sl, f64::max);
+        p = p.band(
+            format!("beyond the slip limit {sl} rad: physically invalid"),
+            sl,
+            hi,
+        );
+    }
+    let mut panels = vec![p];
     if let Some(w) = extra {
-        p = p
-            .with(Series::new(
-                "thesis code's arithmetic (CodeQuirks::thesis_code, its work sum)",
-                xs,
-                w,
-                CASE_COLORS[2],
-                Dash::Chain,
-            ))
-            .with(Series::new(
-                "cases (code's arithmetic)",
-                xs,
-                w,
-                CASE_COLORS[2],
-                Dash::Points,
-            ));
+        let mut q = Panel::new(
+            "(b) the thesis code's arithmetic",
+            x_label,
+            "the code's work sum CalcWork (J)",
+        )
+        .with(Series::new(
+            "CodeQuirks::thesis_code, its 0.3 s work sum",
+            xs,
+            w,
+            CASE_COLORS[2],
+            Dash::Chain,
+        ));
+        if let Some((label, x)) = &thesis_min {
+            q = q.vline(label.clone(), *x, CASE_COLORS[1]);
+        }
+        if let Some(sl) = slip {
+            let hi = xs.iter().copied().fold(sl, f64::max);
+            q = q.band(
+                format!("beyond the slip limit {sl} rad: physically invalid"),
+                sl,
+                hi,
+            );
+        }
+        panels.push(q);
     }
-    if let Some((label, x)) = thesis_min {
-        p = p.vline(label, x, CASE_COLORS[1]);
-    }
-    Figure::new(name, title, vec![p]).note(note)
+    Figure::new(name, title, panels).note(note)
 }
 
-/// Fig. A.1: sagittal angles and joint powers (stance ankle, knee, hip) of the abductor cases.
-fn sagittal_figure(name: &str, runs: &[&ForwardRun]) -> Result<Figure, String> {
-    let xl = "time from start of single support (s)";
-    let idx = |r: &ForwardRun, n: &str| {
-        r.joint_names
-            .iter()
-            .position(|j| j == n)
-            .ok_or_else(|| format!("no joint {n}"))
-    };
+/// One panel per (angle from z, joint power) of figs. A.1/A.2: the abductor cases against the
+/// cycle (stance side at run time + 0.1 s, swing side at + 0.6 s of the thesis's 1 s cycle),
+/// normal gait (the reference z) in black on the angle panels.
+fn appendix_panels(
+    runs: &[&ForwardRun],
+    specs: &[(&str, &str, f64, &dyn Fn(&[f64; 6]) -> f64, Option<&str>)],
+) -> Result<Vec<Panel>, String> {
+    let xl = "cycle (thesis's 1 s cycle: stance side t + 0.1, swing side t + 0.6)";
     let mut panels = Vec::new();
-    for (title, y, joint, sign) in [
-        (
-            "(a) stance ankle: shank angle φ1 (+ forward)",
-            "angle (rad)",
-            "st_ankle_flex",
-            1.0,
-        ),
-        (
-            "(b) stance ankle power",
-            "power (W/kg)",
-            "st_ankle_flex",
-            1.0,
-        ),
-        (
-            "(c) stance knee flexion φ1 − φ2",
-            "angle (rad)",
-            "st_knee",
-            -1.0,
-        ),
-        ("(d) stance knee power", "power (W/kg)", "st_knee", 1.0),
-        (
-            "(e) stance hip flexion st_hip_flex = −φ2 (pelvic tilt held at 0)",
-            "angle (rad)",
-            "st_hip_flex",
-            1.0,
-        ),
-        ("(f) stance hip power", "power (W/kg)", "st_hip_flex", 1.0),
-    ] {
-        let power = y.starts_with("power");
-        let mut p = Panel::new(title, xl, y).legend(Legend::UpperLeft);
+    for (title, y, c0, angle, power) in specs {
+        let mut p = Panel::new(*title, xl, *y);
+        if power.is_none() {
+            p = p.with(Series::from_points(
+                "normal gait (data, 5-harmonic fit)",
+                runs[0]
+                    .samples
+                    .iter()
+                    .map(|s| (c0 + s.t, angle(&s.z_ref)))
+                    .collect(),
+                BLACK_C,
+                Dash::Solid,
+            ));
+        }
         for (i, r) in runs.iter().enumerate() {
-            let j = idx(r, joint)?;
-            let pts: Vec<(f64, f64)> = r
-                .samples
-                .iter()
-                .map(|s| {
-                    (
-                        s.t,
-                        if power {
-                            s.tau[j] * s.qd[j] / r.body_mass_kg
-                        } else {
-                            sign * s.q[j]
-                        },
-                    )
-                })
-                .collect();
+            let pts: Vec<(f64, f64)> = match power {
+                None => r.samples.iter().map(|s| (c0 + s.t, angle(&s.z))).collect(),
+                Some(joint) => {
+                    let j = r
+                        .joint_names
+                        .iter()
+                        .position(|n| n == joint)
+                        .ok_or_else(|| format!("no joint {joint}"))?;
+                    r.samples
+                        .iter()
+                        .map(|s| (c0 + s.t, s.tau[j] * s.qd[j] / r.body_mass_kg))
+                        .collect()
+                }
+            };
             p = p.with(Series::from_points(
                 r.label.clone(),
                 pts,
@@ -390,9 +397,127 @@ fn sagittal_figure(name: &str, runs: &[&ForwardRun]) -> Result<Figure, String> {
         }
         panels.push(p.hline("zero", 0.0, GREY_C));
     }
-    Ok(Figure::new(name, "Fig. A.1 — sagittal angles and joint powers of the stance leg, full / 50 % / no hip abductors", panels)
-        .columns(2)
-        .note("Powers τ·dq/dt of the applied joint torques per kg of body mass (the thesis plots some with the opposite sign, quirk Q18)."))
+    Ok(panels)
+}
+
+/// Fig. A.1: sagittal angles and joint powers of both legs for the abductor cases.
+fn sagittal_figure(name: &str, runs: &[&ForwardRun]) -> Result<Figure, String> {
+    let specs: [(&str, &str, f64, &dyn Fn(&[f64; 6]) -> f64, Option<&str>); 10] = [
+        (
+            "(a) stance ankle: shank angle φ1",
+            "angle (rad)",
+            0.1,
+            &|z| z[0],
+            None,
+        ),
+        (
+            "(b) stance ankle power",
+            "power (W/kg)",
+            0.1,
+            &|_| 0.0,
+            Some("st_ankle_flex"),
+        ),
+        (
+            "(c) stance knee flexion φ1 − φ2",
+            "angle (rad)",
+            0.1,
+            &|z| z[0] - z[1],
+            None,
+        ),
+        (
+            "(c') swing knee flexion φ5 − φ4",
+            "angle (rad)",
+            0.6,
+            &|z| z[5] - z[4],
+            None,
+        ),
+        (
+            "(d) stance knee power",
+            "power (W/kg)",
+            0.1,
+            &|_| 0.0,
+            Some("st_knee"),
+        ),
+        (
+            "(d') swing knee power",
+            "power (W/kg)",
+            0.6,
+            &|_| 0.0,
+            Some("sw_knee"),
+        ),
+        (
+            "(e) stance hip flexion −φ2",
+            "angle (rad)",
+            0.1,
+            &|z| -z[1],
+            None,
+        ),
+        (
+            "(e') swing hip flexion −φ4",
+            "angle (rad)",
+            0.6,
+            &|z| -z[4],
+            None,
+        ),
+        (
+            "(f) stance hip power",
+            "power (W/kg)",
+            0.1,
+            &|_| 0.0,
+            Some("st_hip_flex"),
+        ),
+        (
+            "(f') swing hip power",
+            "power (W/kg)",
+            0.6,
+            &|_| 0.0,
+            Some("sw_hip_flex"),
+        ),
+    ];
+    Ok(Figure::new(
+        name,
+        "Fig. A.1 — sagittal angles and joint powers, stance and swing side, full / 50 % / no hip abductors",
+        appendix_panels(runs, &specs)?,
+    )
+    .columns(2)
+    .note("Powers τ·dq/dt of the applied joint torques per kg (the thesis plots the swing knee's and hip rotation's with the opposite sign, quirk Q18). \
+           The thesis shows the swing side 0.6–1.0 and the stance side 0.1–0.5 of the cycle; runs end at toe strike, so both sides stop early. \
+           Normal gait (black) on the angle panels; the data's joint powers are in figB_1."))
+}
+
+/// Fig. A.2: hip rotation, obliquity and their powers for the abductor cases.
+fn frontal_figure(name: &str, runs: &[&ForwardRun]) -> Result<Figure, String> {
+    let specs: [(&str, &str, f64, &dyn Fn(&[f64; 6]) -> f64, Option<&str>); 4] = [
+        ("(a) hip rotation θ3", "angle (rad)", 0.1, &|z| z[2], None),
+        (
+            "(b) hip-rotation power",
+            "power (W/kg)",
+            0.1,
+            &|_| 0.0,
+            Some("st_hip_rot"),
+        ),
+        (
+            "(c) pelvic obliquity ψ3",
+            "angle (rad)",
+            0.1,
+            &|z| z[3],
+            None,
+        ),
+        (
+            "(d) frontal hip (abductor) power",
+            "power (W/kg)",
+            0.1,
+            &|_| 0.0,
+            Some("st_hip_add"),
+        ),
+    ];
+    Ok(Figure::new(
+        name,
+        "Fig. A.2 — hip rotation, pelvic obliquity and their powers, full / 50 % / no hip abductors",
+        appendix_panels(runs, &specs)?,
+    )
+    .columns(2)
+    .note("Powers τ·dq/dt of the stance hip's rotation and abduction torques per kg; the paralysed case has no abductor torque, so no abductor power."))
 }
 
 fn argmin(xs: &[f64], ys: &[f64]) -> Option<(f64, f64)> {
@@ -736,6 +861,10 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
         sagittal_figure(&format!("figA_1_abductor_levels_sagittal{suf}"), ab)?,
         "A.1".into(),
     ));
+    part.figures.push((
+        frontal_figure(&format!("figA_2_abductor_levels_frontal{suf}"), ab)?,
+        "A.2".into(),
+    ));
     let s = &mut part.summary;
     let ratio = obl[2] / obl[0];
     s.compare(
@@ -959,7 +1088,7 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
     let (xl, wl, tc13) = sweep("crutch_sweep", "crutch_load", "fraction of BW")?;
     let (xa, wa, tc15) = sweep("angle_sweep", "crutch_angle", "rad")?;
     part.figures.push((sweep_figure(&format!("fig4_3_work_vs_abductor_strength{suf}"), "Fig. 4.3 — work per step vs hip abductor strength (no crutch)",
-        "hip abductor torque (fraction of average; 0 = paralysed)", &xs, &ws, Some((format!("thesis: minimum at {thesis43}"), thesis43)), qw("abductor_sweep"),
+        "hip abductor torque (fraction of average; 0 = paralysed)", &xs, &ws, Some((format!("thesis: minimum at {thesis43}"), thesis43)), qw("abductor_sweep"), None,
         format!("Work over the common window 0–{tc3:.3} s (the shortest run). Our minimum: {x43:.1} ({w43:.1} J).")), "4.3".into()));
     part.figures.push((
         sweep_figure(
@@ -970,6 +1099,7 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
             &wt,
             Some((format!("thesis: minimum at {thesis47}°"), thesis47)),
             qw("torso_sweep"),
+            None,
             format!("Work over the common window 0–{tc7:.3} s. Our minimum: {x47:.0}°."),
         ),
         "4.7".into(),
@@ -984,12 +1114,13 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
             &wl,
             None,
             qw("crutch_sweep"),
+            None,
             format!("Work over the common window 0–{tc13:.3} s."),
         ),
         "4.13".into(),
     ));
     part.figures.push((sweep_figure(&format!("fig4_15_work_vs_crutch_angle{suf}"), "Fig. 4.15 — work per step vs crutch angle, 15 % BW (paralysed abductors)",
-        "crutch angle β from vertical (rad)", &xa, &wa, None, qw("angle_sweep"),
+        "crutch angle β from vertical (rad)", &xa, &wa, None, qw("angle_sweep"), Some(slip),
         format!("Work over the common window 0–{tc15:.3} s; angles as the code's C-2 (0.1 … 0.9 rad).")), "4.15".into()));
     let s = &mut part.summary;
     s.compare(

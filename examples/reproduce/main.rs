@@ -9,6 +9,7 @@
 //! `summary.json` setting every computed number beside the thesis's (from
 //! `data/thesis_reference.json`). Progress goes to stderr. See `docs/reproduce.md`.
 
+mod animate;
 mod forward_study;
 mod inputs;
 mod inverse_study;

@@ -383,7 +383,12 @@ impl Figure {
             2 => 1400,
             _ => 480 * cols,
         };
-        let h = 30 * wrap(&self.title, ((w as f64 - 30.0) / (0.58 * 22.0)).max(20.0) as usize).len() as u32
+        let h = 30
+            * wrap(
+                &self.title,
+                ((w as f64 - 30.0) / (0.58 * 22.0)).max(20.0) as usize,
+            )
+            .len() as u32
             + 40
             + rows * if cols == 1 { 600 } else { 520 }
             + 22 * self.note_lines(w).len() as u32
@@ -628,7 +633,12 @@ where
         let wd = s.width;
         if s.dash != Dash::Points {
             // Markers, offset per series so that coinciding curves still show every marker.
-            let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect();
             let stride = (pts.len() / 7).max(1);
             let off = (si * stride / 3) % stride;
             for &pt in pts.iter().skip(off).step_by(stride) {
@@ -700,10 +710,21 @@ fn legend_segments(pattern: &[f64]) -> [(i32, i32); 3] {
     }
 }
 
-type Area<DB> = DrawingArea<DB, plotters::coord::cartesian::Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+type Area<DB> = DrawingArea<
+    DB,
+    plotters::coord::cartesian::Cartesian2d<
+        plotters::coord::types::RangedCoordf64,
+        plotters::coord::types::RangedCoordf64,
+    >,
+>;
 
 /// A series marker at data point `pt`: circle, triangle, square, diamond, cross by `i`.
-fn draw_marker<DB: DrawingBackend>(a: &Area<DB>, pt: (f64, f64), i: usize, c: RGBColor) -> Result<(), String>
+fn draw_marker<DB: DrawingBackend>(
+    a: &Area<DB>,
+    pt: (f64, f64),
+    i: usize,
+    c: RGBColor,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -720,7 +741,12 @@ where
 }
 
 /// Pixel version of [`draw_marker`] for the legend.
-fn draw_marker_px<DB: DrawingBackend>(a: &DrawingArea<DB, Shift>, pt: (i32, i32), i: usize, c: RGBColor) -> Result<(), String>
+fn draw_marker_px<DB: DrawingBackend>(
+    a: &DrawingArea<DB, Shift>,
+    pt: (i32, i32),
+    i: usize,
+    c: RGBColor,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -737,13 +763,20 @@ where
 }
 
 /// The thesis's values: ✕ in a circle, then a filled triangle, a filled square, … by index.
-fn mark_symbol_at<DB: DrawingBackend>(a: &DrawingArea<DB, Shift>, pt: (i32, i32), i: usize) -> Result<(), String>
+fn mark_symbol_at<DB: DrawingBackend>(
+    a: &DrawingArea<DB, Shift>,
+    pt: (i32, i32),
+    i: usize,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
     let e = EmptyElement::at(pt);
     match i % 3 {
-        0 => a.draw(&(e + Cross::new((0, 0), 6, BLACK.stroke_width(3)) + Circle::new((0, 0), 9, BLACK.stroke_width(1)))),
+        0 => a.draw(
+            &(e + Cross::new((0, 0), 6, BLACK.stroke_width(3))
+                + Circle::new((0, 0), 9, BLACK.stroke_width(1))),
+        ),
         1 => a.draw(&(e + TriangleMarker::new((0, 0), 8, BLACK.filled()))),
         _ => a.draw(&(e + Rectangle::new([(-6, -6), (6, 6)], BLACK.filled()))),
     }
@@ -764,13 +797,25 @@ fn legend_entries(p: &Panel) -> Vec<Entry> {
         v.push(Entry::Band(b.label.clone()));
     }
     for r in p.hlines.iter().chain(&p.vlines) {
-        v.push(Entry::Line(r.label.clone(), r.color, vec![6.0, 5.0], 1, None));
+        v.push(Entry::Line(
+            r.label.clone(),
+            r.color,
+            vec![6.0, 5.0],
+            1,
+            None,
+        ));
     }
     for (i, s) in p.series.iter().enumerate() {
         v.push(if s.dash == Dash::Points {
             Entry::Points(s.name.clone(), s.color)
         } else {
-            Entry::Line(s.name.clone(), s.color, s.dash.pattern().to_vec(), s.width, Some(i))
+            Entry::Line(
+                s.name.clone(),
+                s.color,
+                s.dash.pattern().to_vec(),
+                s.width,
+                Some(i),
+            )
         });
     }
     for (i, m) in p.marks.iter().enumerate() {
@@ -779,7 +824,12 @@ fn legend_entries(p: &Panel) -> Vec<Entry> {
     v
 }
 
-fn draw_legend<DB: DrawingBackend>(a: &DrawingArea<DB, Shift>, entries: &[Entry], cols: usize, width: u32) -> Result<(), String>
+fn draw_legend<DB: DrawingBackend>(
+    a: &DrawingArea<DB, Shift>,
+    entries: &[Entry],
+    cols: usize,
+    width: u32,
+) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -794,25 +844,35 @@ where
         };
         match e {
             Entry::Band(_) => {
-                a.draw(&Rectangle::new([(x, y - 6), (x + 30, y + 6)], RGBColor(200, 200, 200).filled())).map_err(err)?;
+                a.draw(&Rectangle::new(
+                    [(x, y - 6), (x + 30, y + 6)],
+                    RGBColor(200, 200, 200).filled(),
+                ))
+                .map_err(err)?;
             }
             Entry::Line(_, c, pat, w, m) => {
                 let pieces = dash_pieces(&[(0.0, 0.0), (34.0, 0.0)], pat, 1.0, 1.0);
                 for piece in pieces {
                     let pts: Vec<(i32, i32)> = piece.iter().map(|p| (x + p.0 as i32, y)).collect();
-                    a.draw(&PathElement::new(pts, c.stroke_width(*w))).map_err(err)?;
+                    a.draw(&PathElement::new(pts, c.stroke_width(*w)))
+                        .map_err(err)?;
                 }
                 if let Some(i) = m {
                     draw_marker_px(a, (x + 17, y), *i, *c)?;
                 }
             }
             Entry::Points(_, c) => {
-                a.draw(&Circle::new((x + 17, y), 3, c.filled())).map_err(err)?;
+                a.draw(&Circle::new((x + 17, y), 3, c.filled()))
+                    .map_err(err)?;
             }
             Entry::Mark(_, i) => mark_symbol_at(a, (x + 17, y), *i)?,
         }
         let text: String = if label.chars().count() > max_chars {
-            label.chars().take(max_chars.saturating_sub(1)).collect::<String>() + "…"
+            label
+                .chars()
+                .take(max_chars.saturating_sub(1))
+                .collect::<String>()
+                + "…"
         } else {
             label.clone()
         };

@@ -1,0 +1,162 @@
+//! The skeleton in motion: animated GIFs of the headline runs, frontal and sagittal views side
+//! by side, the crutch force as an arrow at the shoulder, the pelvis line against the level.
+
+use gait_dyn::algorithms::forward_kinematics;
+use gait_dyn::gait::coordinates::SwingLegReading;
+use gait_dyn::gait::forward::{ForwardRun, ThesisMap};
+use gait_dyn::gait::skeleton::SkeletonParameters;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Landmarks drawn, in chain order: stance ankle, knee, hip; swing hip, knee, toe; shoulder.
+const FRAMES: [&str; 7] = [
+    "stance_shank",
+    "stance_thigh",
+    "pelvis",
+    "swing_thigh",
+    "swing_shank",
+    "swing_toe",
+    "shoulder",
+];
+
+/// One animation: a title and, per frame, the joint coordinates and the crutch force (N).
+pub struct Clip {
+    /// File stem under `animations/`.
+    pub name: String,
+    /// Caption.
+    pub title: String,
+    /// Per frame: time (s), q, obliquity ψ3 (rad).
+    pub frames: Vec<(f64, Vec<f64>, f64)>,
+    /// Crutch force at the shoulder (world), N.
+    pub crutch: Option<[f64; 3]>,
+}
+
+impl Clip {
+    /// Every `step`-th sample of a run.
+    pub fn from_run(name: &str, title: &str, r: &ForwardRun, step: usize) -> Self {
+        Self {
+            name: name.into(),
+            title: title.into(),
+            frames: r
+                .samples
+                .iter()
+                .step_by(step.max(1))
+                .map(|s| (s.t, s.q.clone(), s.z[3]))
+                .collect(),
+            crutch: r.crutch_force_n,
+        }
+    }
+}
+
+/// Writes `dir/animations/<name>.gif` for each clip (frames 120 ms apart).
+pub fn write(dir: &Path, clips: &[Clip]) -> Result<Vec<String>, String> {
+    let out = dir.join("animations");
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let map = ThesisMap::new(
+        &SkeletonParameters::thesis(),
+        SwingLegReading::SagittalSwingLeg,
+    )
+    .map_err(|e| e.to_string())?;
+    let model = map.model();
+    let ids = FRAMES
+        .iter()
+        .map(|n| model.frame_id(n).map_err(|e| e.to_string()))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut data = model.data();
+    let mut files = Vec::new();
+    for c in clips {
+        let path = out.join(format!("{}.gif", c.name));
+        let e = |x: String| format!("{}: {x}", path.display());
+        let root = BitMapBackend::gif(&path, (560, 300), 120)
+            .map_err(|x| e(x.to_string()))?
+            .into_drawing_area();
+        for (t, q, psi3) in &c.frames {
+            forward_kinematics(model, &mut data, q).map_err(|x| e(x.to_string()))?;
+            let p: Vec<[f64; 3]> = ids
+                .iter()
+                .map(|&f| {
+                    let v = data.frame_position(f);
+                    [v.x, v.y, v.z]
+                })
+                .collect();
+            root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
+            root.draw_text(
+                &format!(
+                    "{} — t = {t:.2} s, pelvic obliquity ψ3 = {:+.1}°",
+                    c.title,
+                    psi3.to_degrees()
+                ),
+                &("sans-serif", 13).into_font().color(&BLACK),
+                (8, 6),
+            )
+            .map_err(|x| e(x.to_string()))?;
+            let body = root.margin(22, 0, 0, 0);
+            let (l, r) = body.split_horizontally(280);
+            for (area, view, xr) in [
+                (&l, "frontal (y)", (-0.45, 0.65)),
+                (&r, "sagittal (x)", (-0.55, 0.55)),
+            ] {
+                let frontal = view.starts_with("frontal");
+                let mut ch = ChartBuilder::on(area)
+                    .caption(view, ("sans-serif", 12))
+                    .margin(6)
+                    .build_cartesian_2d(xr.0..xr.1, -0.05..1.55)
+                    .map_err(|x| e(x.to_string()))?;
+                let h = |k: usize| (if frontal { p[k][1] } else { p[k][0] }, p[k][2]);
+                ch.draw_series(std::iter::once(PathElement::new(
+                    vec![(xr.0, 0.0), (xr.1, 0.0)],
+                    RGBColor(120, 120, 120),
+                )))
+                .map_err(|x| e(x.to_string()))?;
+                // Level line through the stance hip: the pelvis dropping below it is the drop.
+                ch.draw_series(std::iter::once(PathElement::new(
+                    vec![(h(2).0 - 0.25, h(2).1), (h(2).0 + 0.35, h(2).1)],
+                    RGBColor(170, 170, 170),
+                )))
+                .map_err(|x| e(x.to_string()))?;
+                let torso_top = [
+                    p[6][0] - (p[3][0] - p[2][0]) * 0.5,
+                    p[6][1] - (p[3][1] - p[2][1]) * 0.5,
+                    p[6][2] - (p[3][2] - p[2][2]) * 0.5,
+                ];
+                let mid = [
+                    (p[2][0] + p[3][0]) * 0.5,
+                    (p[2][1] + p[3][1]) * 0.5,
+                    (p[2][2] + p[3][2]) * 0.5,
+                ];
+                let pt = |v: [f64; 3]| (if frontal { v[1] } else { v[0] }, v[2]);
+                let blue = RGBColor(0, 114, 178);
+                let red = RGBColor(213, 94, 0);
+                for (pts, col, w) in [
+                    (vec![h(0), h(1), h(2)], blue, 3),
+                    (vec![h(3), h(4), h(5)], red, 3),
+                    (vec![h(2), h(3)], BLACK, 4),
+                    (vec![pt(mid), pt(torso_top)], RGBColor(90, 90, 90), 3),
+                    (vec![pt(torso_top), h(6)], RGBColor(90, 90, 90), 2),
+                ] {
+                    ch.draw_series(std::iter::once(PathElement::new(pts, col.stroke_width(w))))
+                        .map_err(|x| e(x.to_string()))?;
+                }
+                ch.draw_series((0..6).map(|k| Circle::new(h(k), 3, BLACK.filled())))
+                    .map_err(|x| e(x.to_string()))?;
+                if let Some(f) = c.crutch {
+                    // The crutch pushes on the shoulder: arrow from below, 1 mm per N.
+                    let k = 1e-3;
+                    let s = h(6);
+                    let from = (s.0 - k * if frontal { f[1] } else { f[0] }, s.1 - k * f[2]);
+                    let green = RGBColor(0, 158, 115);
+                    ch.draw_series(std::iter::once(PathElement::new(
+                        vec![from, s],
+                        green.stroke_width(3),
+                    )))
+                    .map_err(|x| e(x.to_string()))?;
+                    ch.draw_series(std::iter::once(TriangleMarker::new(s, 6, green.filled())))
+                        .map_err(|x| e(x.to_string()))?;
+                }
+            }
+            root.present().map_err(|x| e(x.to_string()))?;
+        }
+        files.push(format!("animations/{}.gif", c.name));
+    }
+    Ok(files)
+}
