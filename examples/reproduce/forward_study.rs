@@ -1406,6 +1406,49 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
         check_max_rel_diff: rel,
     });
 
+    if fd == FdMode::Thesis {
+        // The skeleton in motion: normal gait (the data's own motion on the 6 DOF) and the
+        // three paralysed cases of the thesis set-up.
+        let (_, ab) = get("abductors")?;
+        let (_, cr) = get("crutch")?;
+        let (_, to) = get("torso")?;
+        let map = gait_dyn::gait::forward::ThesisMap::new(
+            &gait_dyn::gait::skeleton::SkeletonParameters::thesis(),
+            gait_dyn::gait::coordinates::SwingLegReading::SagittalSwingLeg,
+        )
+        .map_err(|e| e.to_string())?;
+        let q0 = map.q0(0.0);
+        let normal = crate::animate::Clip {
+            name: "normal_gait".into(),
+            title: "normal gait (data)".into(),
+            frames: ab[0]
+                .samples
+                .iter()
+                .step_by(8)
+                .map(|s| (s.t, map.q(&s.z_ref, &q0).as_slice().to_vec(), s.z_ref[3]))
+                .collect(),
+            crutch: None,
+        };
+        let clips = vec![
+            normal,
+            crate::animate::Clip::from_run("paralysed_abductors", "paralysed abductors", ab[2], 8),
+            crate::animate::Clip::from_run(
+                "paralysed_crutch_25pct",
+                "paralysed, 25 % BW crutch",
+                cr[2],
+                8,
+            ),
+            crate::animate::Clip::from_run(
+                "paralysed_torso_tilt_24deg",
+                "paralysed, torso tilt 24°",
+                to[2],
+                8,
+            ),
+        ];
+        for f in crate::animate::write(&ctx.out, &clips)? {
+            part.summary.data_files.push(f);
+        }
+    }
     let n_pelvis = runs
         .iter()
         .filter(|r| matches!(r.stop, StopReason::PelvisBelow { .. }))
