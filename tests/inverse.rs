@@ -5,10 +5,11 @@
 use gait_dyn::algorithms::{aba_ext, forward_kinematics, rnea, rnea_ext, ExternalForce};
 use gait_dyn::gait::data::NormalGait;
 use gait_dyn::gait::inverse::{
-    CrutchLoad, InverseError, InverseOptions, InverseStudy, Timing, THESIS_ANGLED_BETA,
+    CrutchMagnitude, InverseError, InverseOptions, InverseStudy, Timing, THESIS_ANGLED_BETA,
 };
 use gait_dyn::gait::statics::{self, StaticPlanarModel};
 use gait_dyn::model::Model;
+use gait_dyn::model::STANDARD_GRAVITY;
 use nalgebra::{DVector, Vector3};
 
 type R = Result<(), Box<dyn std::error::Error>>;
@@ -59,15 +60,14 @@ fn replay(
                      v: &DVector<f64>|
      -> Result<DVector<f64>, Box<dyn std::error::Error>> {
         let (tau, f) = drive(t)?;
-        Ok(aba_ext(
+        Ok(DVector::from_column_slice(aba_ext(
             model,
             &mut data,
             q.as_slice(),
             v.as_slice(),
             tau.as_slice(),
             &f,
-        )?
-        .clone())
+        )?))
     };
     let mut t = t0;
     for _ in 0..n {
@@ -162,16 +162,15 @@ fn crutch_contribution_is_j_transpose_f_by_finite_differences() -> R {
     let force = InverseStudy::crutch_direction(beta) * cf;
     for t in [0.0, 0.13, 0.41] {
         let s = study.kinematics_at(t)?;
-        let tau0 = rnea(model, &mut data, &s.q, &s.v, &s.a)?.clone();
-        let tau1 = rnea_ext(
+        let tau0 = DVector::from_column_slice(rnea(model, &mut data, &s.q, &s.v, &s.a)?);
+        let tau1 = DVector::from_column_slice(rnea_ext(
             model,
             &mut data,
             &s.q,
             &s.v,
             &s.a,
             &[study.crutch_force(cf, beta)],
-        )?
-        .clone();
+        )?);
         let jtd = study.crutch_torque_per_newton(&s.q, beta)?;
         for k in 0..model.nv() {
             // ∂p/∂q_k by central differences of the shoulder's world position.
@@ -208,7 +207,7 @@ fn static_limit_matches_the_lever_arms_and_the_static_model() -> R {
     // Standing on the stance leg, all segments vertical: the stance abductor holds the pelvis
     // (5 kg) and torso (39.953 kg) at a3 = L3/2 and the swing leg (13.5 kg) at L3 (Appendix C).
     let (l3, l6) = (0.171, 0.5319);
-    let expected = 9.81 * ((5.0 + 39.953) * l3 / 2.0 + (10.34 + 3.16) * l3);
+    let expected = STANDARD_GRAVITY * ((5.0 + 39.953) * l3 / 2.0 + (10.34 + 3.16) * l3);
     assert!((tau - expected).abs() < 1e-9, "{tau} vs {expected}");
     // The static planar model (eq. 4.1): 0.706 N·m/kg; ours 0.84 N·m/kg. Same order.
     let sp = StaticPlanarModel::thesis().abductor_moment_per_kg(statics::CrutchLoad::none())?;
@@ -257,9 +256,10 @@ fn outputs_are_finite_and_trends_are_physical() -> R {
         // A wider crutch has a longer arm (L3 cos β + L6 sin β > L3): less force needed.
         assert!(angled.mean_percent_bw < vertical.mean_percent_bw);
         // A heavier crutch load leaves less for the abductor, by exactly the crutch's moment.
-        let a0 = study.abductor_moment_with_crutch(CrutchLoad::Newtons(0.0), 0.0)?;
-        let a1 = study.abductor_moment_with_crutch(CrutchLoad::FractionOfWeight(0.125), 0.0)?;
-        let a2 = study.abductor_moment_with_crutch(CrutchLoad::FractionOfWeight(0.25), 0.0)?;
+        let a0 = study.abductor_moment_with_crutch(CrutchMagnitude::Newtons(0.0), 0.0)?;
+        let a1 =
+            study.abductor_moment_with_crutch(CrutchMagnitude::FractionOfWeight(0.125), 0.0)?;
+        let a2 = study.abductor_moment_with_crutch(CrutchMagnitude::FractionOfWeight(0.25), 0.0)?;
         assert!(a2.mean_nm_per_kg < a1.mean_nm_per_kg && a1.mean_nm_per_kg < a0.mean_nm_per_kg);
         // Affine in the load: equal steps.
         let (d1, d2) = (
@@ -297,7 +297,7 @@ fn bad_options_are_errors() -> R {
     assert!(study.crutch_force_needed(f64::NAN).is_err());
     assert!(study.crutch_force_needed(2.0).is_err());
     assert!(study
-        .abductor_moment_with_crutch(CrutchLoad::Newtons(-1.0), 0.0)
+        .abductor_moment_with_crutch(CrutchMagnitude::Newtons(-1.0), 0.0)
         .is_err());
     assert!(InverseStudy::with_options(InverseOptions {
         samples: 1,

@@ -97,7 +97,7 @@ impl FdMode {
     }
     fn timing(self) -> Timing {
         match self {
-            FdMode::SubjectTiming => Timing::SubjectEvents,
+            FdMode::SubjectTiming => Timing::DataEvents,
             _ => Timing::Thesis,
         }
     }
@@ -1417,7 +1417,6 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
             gait_dyn::gait::coordinates::SwingLegReading::SagittalSwingLeg,
         )
         .map_err(|e| e.to_string())?;
-        let q0 = map.q0(0.0);
         let normal = crate::animate::Clip {
             name: "normal_gait".into(),
             title: "normal gait (data)".into(),
@@ -1425,7 +1424,11 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
                 .samples
                 .iter()
                 .step_by(8)
-                .map(|s| (s.t, map.q(&s.z_ref, &q0).as_slice().to_vec(), s.z_ref[3]))
+                .map(|s| {
+                    // q = G z (no torso tilt: q0 = 0).
+                    let q = map.g() * gait_dyn::nalgebra::DVector::from_column_slice(&s.z_ref);
+                    (s.t, q.as_slice().to_vec(), s.z_ref[3])
+                })
                 .collect(),
             crutch: None,
         };
@@ -1517,14 +1520,14 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
     }
     let timing_text = match timing {
         Timing::Thesis => "the thesis's timing (1 s cycle, stance curves at t + 0.1, swing at t + 0.6, single support 0.4 s)".to_string(),
-        Timing::SubjectEvents => format!("the subject's own events (Timing::SubjectEvents: cycle 1.2317 s, single support from opposite toe-off to opposite heel strike, {ss:.3} s)"),
+        Timing::DataEvents => format!("the subject's own events (Timing::DataEvents: cycle 1.2317 s, single support from opposite toe-off to opposite heel strike, {ss:.3} s)"),
     };
     let figs = if suf.is_empty() {
         "figures without suffix".to_string()
     } else {
         format!("figures *{suf}")
     };
-    if timing == Timing::SubjectEvents {
+    if timing == Timing::DataEvents {
         for (f, t) in part.figures.iter_mut() {
             f.title.push_str(" [subject's timing]");
             t.push_str(" (subject's timing)");
