@@ -85,3 +85,102 @@ fn every_thesis_id_used_by_the_example_exists() {
     // not computed by main.rs's fill_uncomputed).
     assert!(used.len() >= 40, "only {} ids used", used.len());
 }
+
+// The example's summary writer and animation writer, compiled here so that their output
+// structure is checked without a full run.
+#[allow(dead_code)]
+#[path = "../examples/reproduce/summary.rs"]
+mod summary;
+
+#[allow(dead_code)]
+#[path = "../examples/reproduce/animate.rs"]
+mod animate;
+
+use summary::{monotone, Dir, Mode, Summary, Verdict};
+
+fn tempdir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("gait_dyn_smoke_{name}_{}", std::process::id()));
+    std::fs::create_dir_all(&d).expect("temp dir");
+    d
+}
+
+#[test]
+fn monotone_verdicts_follow_their_criterion() {
+    assert_eq!(monotone(&[1.0, 2.0, 3.0], Dir::Up, 0.1).0, Verdict::Holds);
+    // Larger overall but not monotonic: does not hold.
+    assert_eq!(monotone(&[1.0, 3.0, 2.0], Dir::Up, 0.1).0, Verdict::DoesNotHold);
+    // Equal within ε: no difference, in either direction.
+    assert_eq!(monotone(&[1.0, 1.05, 1.0], Dir::Down, 0.1).0, Verdict::NoDifference);
+    assert_eq!(monotone(&[3.0, 2.0, 1.0], Dir::Up, 0.1).0, Verdict::DoesNotHold);
+    assert_eq!(monotone(&[1.0, f64::NAN], Dir::Up, 0.1).0, Verdict::NotTestable);
+}
+
+#[test]
+fn summary_has_one_row_per_claim_and_counts_per_mode() {
+    let mut s = Summary::default();
+    s.caveats.push("first caveat".into());
+    let claims = 30;
+    for c in 0..claims {
+        for (k, m) in Mode::ALL.into_iter().enumerate() {
+            let v = [Verdict::Holds, Verdict::DoesNotHold, Verdict::NoDifference][(c + k) % 3];
+            s.trend(format!("claim {c}"), "says", v, "criterion", "evidence", m, "study");
+        }
+    }
+    let dir = tempdir("summary");
+    s.write(&dir).expect("write");
+    let md = std::fs::read_to_string(dir.join("summary.md")).expect("summary.md");
+    assert!(md.lines().count() <= 80, "{} lines", md.lines().count());
+    for c in 0..claims {
+        let rows = md.lines().filter(|l| l.starts_with(&format!("| claim {c} |"))).count();
+        assert_eq!(rows, 1, "claim {c} appears in {rows} rows");
+    }
+    // Caveats come before the verdicts.
+    assert!(md.find("first caveat").expect("caveat") < md.find("## Verdicts").expect("table"));
+    // One count row per mode, each counting only its own verdicts (30 claims each).
+    for m in Mode::ALL {
+        let row = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| {} | ", m.header())) && l.matches('|').count() == 6)
+            .unwrap_or_else(|| panic!("no count row for {}", m.header()));
+        let n: usize = row
+            .split('|')
+            .skip(2)
+            .filter_map(|x| x.trim().parse::<usize>().ok())
+            .sum();
+        assert_eq!(n, claims, "{row}");
+    }
+    assert!(dir.join("details.md").is_file());
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("json"))
+            .expect("valid JSON");
+    assert_eq!(json["trends"].as_array().map(Vec::len), Some(claims * Mode::ALL.len()));
+}
+
+#[test]
+fn animations_are_written_as_gifs() {
+    plotters::style::register_font(
+        "sans-serif",
+        plotters::style::FontStyle::Normal,
+        include_bytes!("../assets/fonts/DejaVuSans.ttf"),
+    )
+    .map_err(|_| "font")
+    .expect("font");
+    let nq = gait_dyn::gait::forward::ThesisMap::new(
+        &gait_dyn::gait::skeleton::SkeletonParameters::thesis(),
+        gait_dyn::gait::coordinates::SwingLegReading::SagittalSwingLeg,
+    )
+    .expect("map")
+    .model()
+    .nq();
+    let clip = animate::Clip {
+        name: "still".into(),
+        title: "test".into(),
+        frames: (0..3).map(|k| (0.1 * k as f64, vec![0.05 * k as f64; nq], 0.0)).collect(),
+        crutch: Some([0.0, -20.0, 170.0]),
+    };
+    let dir = tempdir("gif");
+    let files = animate::write(&dir, &[clip]).expect("write");
+    assert_eq!(files, vec!["animations/still.gif".to_string()]);
+    let bytes = std::fs::read(dir.join("animations/still.gif")).expect("gif");
+    assert!(bytes.starts_with(b"GIF89a") && bytes.len() > 1000);
+}
