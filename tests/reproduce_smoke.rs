@@ -108,11 +108,23 @@ fn tempdir(name: &str) -> std::path::PathBuf {
 fn monotone_verdicts_follow_their_criterion() {
     assert_eq!(monotone(&[1.0, 2.0, 3.0], Dir::Up, 0.1).0, Verdict::Holds);
     // Larger overall but not monotonic: does not hold.
-    assert_eq!(monotone(&[1.0, 3.0, 2.0], Dir::Up, 0.1).0, Verdict::DoesNotHold);
+    assert_eq!(
+        monotone(&[1.0, 3.0, 2.0], Dir::Up, 0.1).0,
+        Verdict::DoesNotHold
+    );
     // Equal within ε: no difference, in either direction.
-    assert_eq!(monotone(&[1.0, 1.05, 1.0], Dir::Down, 0.1).0, Verdict::NoDifference);
-    assert_eq!(monotone(&[3.0, 2.0, 1.0], Dir::Up, 0.1).0, Verdict::DoesNotHold);
-    assert_eq!(monotone(&[1.0, f64::NAN], Dir::Up, 0.1).0, Verdict::NotTestable);
+    assert_eq!(
+        monotone(&[1.0, 1.05, 1.0], Dir::Down, 0.1).0,
+        Verdict::NoDifference
+    );
+    assert_eq!(
+        monotone(&[3.0, 2.0, 1.0], Dir::Up, 0.1).0,
+        Verdict::DoesNotHold
+    );
+    assert_eq!(
+        monotone(&[1.0, f64::NAN], Dir::Up, 0.1).0,
+        Verdict::NotTestable
+    );
 }
 
 #[test]
@@ -123,7 +135,15 @@ fn summary_has_one_row_per_claim_and_counts_per_mode() {
     for c in 0..claims {
         for (k, m) in Mode::ALL.into_iter().enumerate() {
             let v = [Verdict::Holds, Verdict::DoesNotHold, Verdict::NoDifference][(c + k) % 3];
-            s.trend(format!("claim {c}"), "says", v, "criterion", "evidence", m, "study");
+            s.trend(
+                format!("claim {c}"),
+                "says",
+                v,
+                "criterion",
+                "evidence",
+                m,
+                "study",
+            );
         }
     }
     let dir = tempdir("summary");
@@ -131,7 +151,10 @@ fn summary_has_one_row_per_claim_and_counts_per_mode() {
     let md = std::fs::read_to_string(dir.join("summary.md")).expect("summary.md");
     assert!(md.lines().count() <= 80, "{} lines", md.lines().count());
     for c in 0..claims {
-        let rows = md.lines().filter(|l| l.starts_with(&format!("| claim {c} |"))).count();
+        let rows = md
+            .lines()
+            .filter(|l| l.starts_with(&format!("| claim {c} |")))
+            .count();
         assert_eq!(rows, 1, "claim {c} appears in {rows} rows");
     }
     // Caveats come before the verdicts.
@@ -153,7 +176,10 @@ fn summary_has_one_row_per_claim_and_counts_per_mode() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("json"))
             .expect("valid JSON");
-    assert_eq!(json["trends"].as_array().map(Vec::len), Some(claims * Mode::ALL.len()));
+    assert_eq!(
+        json["trends"].as_array().map(Vec::len),
+        Some(claims * Mode::ALL.len())
+    );
 }
 
 #[test]
@@ -175,7 +201,9 @@ fn animations_are_written_as_gifs() {
     let clip = animate::Clip {
         name: "still".into(),
         title: "test".into(),
-        frames: (0..3).map(|k| (0.1 * k as f64, vec![0.05 * k as f64; nq], 0.0)).collect(),
+        frames: (0..3)
+            .map(|k| (0.1 * k as f64, vec![0.05 * k as f64; nq], 0.0))
+            .collect(),
         crutch: Some([0.0, -20.0, 170.0]),
     };
     let dir = tempdir("gif");

@@ -350,13 +350,19 @@ fn sweep_figure(
     Figure::new(name, title, panels).note(note)
 }
 
+/// A panel of figs. A.1/A.2: title, y label, cycle offset, angle from z, joint whose power.
+type PanelSpec<'a> = (
+    &'a str,
+    &'a str,
+    f64,
+    &'a dyn Fn(&[f64; 6]) -> f64,
+    Option<&'a str>,
+);
+
 /// One panel per (angle from z, joint power) of figs. A.1/A.2: the abductor cases against the
 /// cycle (stance side at run time + 0.1 s, swing side at + 0.6 s of the thesis's 1 s cycle),
 /// normal gait (the reference z) in black on the angle panels.
-fn appendix_panels(
-    runs: &[&ForwardRun],
-    specs: &[(&str, &str, f64, &dyn Fn(&[f64; 6]) -> f64, Option<&str>)],
-) -> Result<Vec<Panel>, String> {
+fn appendix_panels(runs: &[&ForwardRun], specs: &[PanelSpec]) -> Result<Vec<Panel>, String> {
     let xl = "cycle (thesis's 1 s cycle: stance side t + 0.1, swing side t + 0.6)";
     let mut panels = Vec::new();
     for (title, y, c0, angle, power) in specs {
@@ -402,7 +408,7 @@ fn appendix_panels(
 
 /// Fig. A.1: sagittal angles and joint powers of both legs for the abductor cases.
 fn sagittal_figure(name: &str, runs: &[&ForwardRun]) -> Result<Figure, String> {
-    let specs: [(&str, &str, f64, &dyn Fn(&[f64; 6]) -> f64, Option<&str>); 10] = [
+    let specs: [PanelSpec; 10] = [
         (
             "(a) stance ankle: shank angle φ1",
             "angle (rad)",
@@ -487,7 +493,7 @@ fn sagittal_figure(name: &str, runs: &[&ForwardRun]) -> Result<Figure, String> {
 
 /// Fig. A.2: hip rotation, obliquity and their powers for the abductor cases.
 fn frontal_figure(name: &str, runs: &[&ForwardRun]) -> Result<Figure, String> {
-    let specs: [(&str, &str, f64, &dyn Fn(&[f64; 6]) -> f64, Option<&str>); 4] = [
+    let specs: [PanelSpec; 4] = [
         ("(a) hip rotation θ3", "angle (rad)", 0.1, &|z| z[2], None),
         (
             "(b) hip-rotation power",
