@@ -24,7 +24,7 @@ use crate::algorithms::{
 use crate::error::{Error, Result};
 use crate::model::{check_out, check_shape, check_vector, Data, FrameId, Model};
 use nalgebra::{
-    DMatrix, DMatrixView, DMatrixViewMut, DVector, Dim, Dyn, Matrix3xX, MatrixView, MatrixViewMut,
+    DMatrix, DMatrixView, DMatrixViewMut, DVector, Dyn, Matrix3xX, MatrixView, MatrixViewMut, U1,
     U3,
 };
 use std::path::Path;
@@ -901,17 +901,17 @@ impl LinearCoordinates {
         Ok(ld.jac_z.as_view())
     }
 
-    /// [`LinearCoordinates::point_jacobian`] writing into `out` (3 × nz, any strides).
+    /// [`LinearCoordinates::point_jacobian`] writing into `out` (3 × nz).
     ///
     /// # Errors
     /// As [`LinearCoordinates::point_jacobian`], plus [`Error::Shape`] naming `out`.
-    pub fn point_jacobian_into<RS: Dim, CS: Dim>(
+    pub fn point_jacobian_into(
         &self,
         ld: &mut LinearData,
         z: &[f64],
         frame: FrameId,
         point: &nalgebra::Vector3<f64>,
-        mut out: MatrixViewMut<'_, f64, U3, Dyn, RS, CS>,
+        mut out: MatrixViewMut<'_, f64, U3, Dyn, U1, Dyn>,
     ) -> Result<()> {
         self.check(ld)?;
         check_shape("out", out.shape(), (3, self.nz()))?;

@@ -1,10 +1,11 @@
 //! The hot paths allocate nothing: a counting global allocator shows zero allocations per call
-//! of rnea, aba, crba, nonlinear_effects, forward_kinematics and frame_jacobian after the
-//! first call (collapsed and uncollapsed models, with and without external forces).
+//! of rnea, aba, crba, nonlinear_effects, gravity_torques, forward_kinematics and the
+//! Jacobians, in their borrowing and `_into` forms, after the first call (collapsed and
+//! uncollapsed models, with and without external forces).
 
 use gait_dyn::algorithms::*;
 use gait_dyn::model::Model;
-use nalgebra::Vector3;
+use nalgebra::{DMatrix, Matrix3xX, Matrix6xX, Vector3};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -71,6 +72,19 @@ fn check(model: &Model) {
         ExternalForce::new(toe, Vector3::zeros(), Vector3::new(0.0, 5.0, 30.0)),
     ];
     let point = Vector3::new(0.0, 0.01, 0.0);
+    // The callers' buffers of the `_into` forms, allocated once here.
+    let mut out = vec![0.0; n];
+    let mut m = DMatrix::zeros(n, n);
+    let mut big = DMatrix::zeros(n + 2, n + 1);
+    let mut j6 = Matrix6xX::zeros(n);
+    let mut j3 = Matrix3xX::zeros(n);
+    let (out, m, big, j6, j3) = (
+        std::cell::RefCell::new(&mut out),
+        std::cell::RefCell::new(&mut m),
+        std::cell::RefCell::new(&mut big),
+        std::cell::RefCell::new(&mut j6),
+        std::cell::RefCell::new(&mut j3),
+    );
     let mut calls: Vec<Call> = vec![
         (
             "rnea",
@@ -132,6 +146,63 @@ fn check(model: &Model) {
                 frame_point_jacobian(model, d, &q, frame, &point).unwrap();
             }),
         ),
+        (
+            "rnea_into",
+            Box::new(|d| {
+                rnea_into(model, d, &q, &v, &a, &forces, &mut out.borrow_mut()).unwrap();
+            }),
+        ),
+        (
+            "aba_into",
+            Box::new(|d| {
+                aba_into(model, d, &q, &v, &a, &forces, &mut out.borrow_mut()).unwrap();
+            }),
+        ),
+        (
+            "crba_into",
+            Box::new(|d| {
+                crba_into(model, d, &q, m.borrow_mut().as_view_mut()).unwrap();
+            }),
+        ),
+        (
+            "crba_into (block of a larger matrix)",
+            Box::new(|d| {
+                crba_into(model, d, &q, big.borrow_mut().view_mut((1, 0), (n, n))).unwrap();
+            }),
+        ),
+        (
+            "nonlinear_effects_into",
+            Box::new(|d| {
+                nonlinear_effects_into(model, d, &q, &v, &mut out.borrow_mut()).unwrap();
+            }),
+        ),
+        (
+            "gravity_torques_into",
+            Box::new(|d| {
+                gravity_torques_into(model, d, &q, &mut out.borrow_mut()).unwrap();
+            }),
+        ),
+        (
+            "frame_jacobian_into",
+            Box::new(|d| {
+                frame_jacobian_into(model, d, &q, frame, &point, j6.borrow_mut().as_view_mut())
+                    .unwrap();
+            }),
+        ),
+        (
+            "frame_point_jacobian_into",
+            Box::new(|d| {
+                frame_point_jacobian_into(
+                    model,
+                    d,
+                    &q,
+                    frame,
+                    &point,
+                    j3.borrow_mut().as_view_mut(),
+                )
+                .unwrap();
+            }),
+        ),
     ];
     for (name, call) in calls.iter_mut() {
         call(&mut data); // the first call may allocate (it does not today)
@@ -144,6 +215,49 @@ fn check(model: &Model) {
     }
 }
 
+/// The linear-coordinates evaluations, borrowing and `_into`, allocate nothing either.
+fn check_linear(model: &Model) {
+    let lc = gait_dyn::linear::LinearCoordinates::locking(model, &[("st_knee", 0.1)]).unwrap();
+    let nz = lc.nz();
+    let mut ld = lc.data();
+    let z: Vec<f64> = (0..nz).map(|i| 0.3 * (i as f64 + 1.0).sin()).collect();
+    let zd: Vec<f64> = (0..nz).map(|i| 0.5 * (i as f64 + 2.0).cos()).collect();
+    let frame = model.frame_id("shoulder").unwrap();
+    let f = [ExternalForce::new(
+        frame,
+        Vector3::zeros(),
+        Vector3::new(0.0, 0.0, 100.0),
+    )];
+    let mut out = vec![0.0; nz];
+    let mut tq = vec![0.0; model.nq()];
+    let mut m = DMatrix::zeros(nz, nz);
+    let mut j = Matrix3xX::zeros(nz);
+    let mut run = || {
+        lc.inverse_dynamics(&mut ld, &z, &zd, &zd).unwrap();
+        lc.inverse_dynamics_into(&mut ld, &z, &zd, &zd, &f, &mut out)
+            .unwrap();
+        lc.mass_matrix(&mut ld, &z).unwrap();
+        lc.mass_matrix_into(&mut ld, &z, m.as_view_mut()).unwrap();
+        lc.bias_into(&mut ld, &z, &zd, &mut out).unwrap();
+        lc.gravity_forces_into(&mut ld, &z, &mut out).unwrap();
+        lc.forward_dynamics(&mut ld, &z, &zd, &zd).unwrap();
+        lc.forward_dynamics_into(&mut ld, &z, &zd, &zd, &f, &mut out)
+            .unwrap();
+        lc.point_jacobian_into(&mut ld, &z, frame, &Vector3::zeros(), j.as_view_mut())
+            .unwrap();
+        lc.joint_torques_into(&mut ld, &z, &zd, &zd, &mut tq)
+            .unwrap();
+        lc.kinetic_energy(&mut ld, &z, &zd).unwrap();
+    };
+    run();
+    let n = count(|| {
+        for _ in 0..10 {
+            run();
+        }
+    });
+    assert_eq!(n, 0, "linear coordinates allocated {n} times in 10 rounds");
+}
+
 #[test]
 fn hot_paths_do_not_allocate() {
     let path = format!(
@@ -153,6 +267,7 @@ fn hot_paths_do_not_allocate() {
     let model = Model::from_urdf(&path).expect("skeleton loads");
     check(&model);
     check(&model.uncollapsed());
+    check_linear(&model);
     // The counter counts: a Vec allocation is seen.
     let n = count(|| {
         let v: Vec<u8> = Vec::with_capacity(16);

@@ -3,7 +3,7 @@
 use super::kinematics::forward_kinematics;
 use crate::error::Result;
 use crate::model::{check_shape, Data, FrameId, JointKind, Model};
-use nalgebra::{Dim, Dyn, MatrixView, MatrixViewMut, Vector3, U3, U6};
+use nalgebra::{Dyn, MatrixView, MatrixViewMut, Vector3, U1, U3, U6};
 
 /// The 6 × nv Jacobian of a point fixed on `frame` (given in the frame's coordinates):
 /// `(ω; ṗ) = J(q)·v`, with rows 0–2 the frame's angular velocity and rows 3–5 the point's
@@ -31,24 +31,25 @@ pub fn frame_jacobian<'a>(
         q,
         frame,
         point,
-        MatrixViewMut::<f64, U6, Dyn>::from_slice(&mut j, nv),
+        MatrixViewMut::from_slice_with_strides_generic(&mut j, U6, Dyn(nv), U1, Dyn(6)),
     );
     data.jacobian = j;
     r.map(|()| data.jacobian())
 }
 
-/// [`frame_jacobian`] writing into `out` (6 × nv, any strides), every entry. Allocates nothing.
+/// [`frame_jacobian`] writing into `out` (6 × nv: `Matrix6xX::as_view_mut()`, or a block of a
+/// larger matrix, `view_mut`), every entry. Allocates nothing.
 ///
 /// # Errors
 /// As [`frame_jacobian`], plus [`Error::Shape`](crate::error::Error::Shape) naming `out` when
 /// it is not 6 × nv.
-pub fn frame_jacobian_into<RS: Dim, CS: Dim>(
+pub fn frame_jacobian_into(
     model: &Model,
     data: &mut Data,
     q: &[f64],
     frame: FrameId,
     point: &Vector3<f64>,
-    mut out: MatrixViewMut<'_, f64, U6, Dyn, RS, CS>,
+    mut out: MatrixViewMut<'_, f64, U6, Dyn, U1, Dyn>,
 ) -> Result<()> {
     data.check(model)?;
     check_shape("out", out.shape(), (6, model.nv()))?;
@@ -83,25 +84,25 @@ pub fn frame_point_jacobian<'a>(
         q,
         frame,
         point,
-        MatrixViewMut::<f64, U3, Dyn>::from_slice(&mut j, nv),
+        MatrixViewMut::from_slice_with_strides_generic(&mut j, U3, Dyn(nv), U1, Dyn(3)),
     );
     data.point_jacobian = j;
     r.map(|()| data.point_jacobian())
 }
 
-/// [`frame_point_jacobian`] writing into `out` (3 × nv, any strides), every entry. Allocates
-/// nothing.
+/// [`frame_point_jacobian`] writing into `out` (3 × nv: `Matrix3xX::as_view_mut()`, or a block
+/// of a larger matrix), every entry. Allocates nothing.
 ///
 /// # Errors
 /// As [`frame_jacobian`], plus [`Error::Shape`](crate::error::Error::Shape) naming `out` when
 /// it is not 3 × nv.
-pub fn frame_point_jacobian_into<RS: Dim, CS: Dim>(
+pub fn frame_point_jacobian_into(
     model: &Model,
     data: &mut Data,
     q: &[f64],
     frame: FrameId,
     point: &Vector3<f64>,
-    mut out: MatrixViewMut<'_, f64, U3, Dyn, RS, CS>,
+    mut out: MatrixViewMut<'_, f64, U3, Dyn, U1, Dyn>,
 ) -> Result<()> {
     data.check(model)?;
     check_shape("out", out.shape(), (3, model.nv()))?;
