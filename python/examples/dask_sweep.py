@@ -15,8 +15,11 @@ from gait_dyn import gait
 
 def run_case(strength, load):
     """One forward run; returns the measures (the full result dict would pickle as well)."""
+    # The model's own inverse dynamics as the baseline, over the whole single support (no stop
+    # at toe strike): each weakness and crutch load is a deviation from normal gait.
     r = gait.forward_run(abductor_strength=strength, crutch_load=load, crutch_angle=0.0,
-                         label=f"{strength:.2f} strength, {load:.2f} BW")
+                         torque_mode="inverse_dynamics", stop_at_toe_strike=False,
+                         pelvis_min_height=None, label=f"{strength:.2f} strength, {load:.2f} BW")
     m = r["metrics"]
     return strength, load, r["stop"], r["t_end"], m["obliquity_range_rad"], m["work_j"]
 

@@ -123,7 +123,12 @@ impl PyExternalForce {
             })
         };
         let frame = self.frame(py)?.into_bound(py);
-        let args = (frame, arr(&self.point)?, arr(&self.force)?, arr(&self.couple)?)
+        let args = (
+            frame,
+            arr(&self.point)?,
+            arr(&self.force)?,
+            arr(&self.couple)?,
+        )
             .into_pyobject(py)?
             .into_any();
         Ok((cls, args))
@@ -132,7 +137,12 @@ impl PyExternalForce {
 
 /// External forces resolved against a model: per-row data.
 struct Forces {
-    list: Vec<(FrameId, (Vec<f64>, usize), (Vec<f64>, usize), (Vec<f64>, usize))>,
+    list: Vec<(
+        FrameId,
+        (Vec<f64>, usize),
+        (Vec<f64>, usize),
+        (Vec<f64>, usize),
+    )>,
 }
 
 impl Forces {
@@ -148,9 +158,7 @@ impl Forces {
                 vec![obj.clone()]
             } else {
                 obj.try_iter()
-                    .map_err(|_| {
-                        Failure::input("fext must be an ExternalForce or a list of them")
-                    })?
+                    .map_err(|_| Failure::input("fext must be an ExternalForce or a list of them"))?
                     .collect::<PyResult<_>>()
                     .map_err(|e| Failure::input(format!("fext: {e}")))?
             };
@@ -276,46 +284,47 @@ impl<'a, 'py> Call<'a, 'py> {
         let arr = unsafe { PyArray::<f64, _>::new(py, shape, false) };
         let out = unsafe { arr.as_slice_mut() }.map_err(|e| Failure::input(e.to_string()))?;
         let two_d: Vec<bool> = self.args.iter().map(|a| a.rows.is_some()).collect();
-        let result: Result<(), (usize, gait_dyn::error::Error)> = if n <= SEQUENTIAL_ROWS || out_len == 0 {
-            let mut ws = self.model.workspace();
-            let mut buf = Vec::with_capacity(slices.len());
-            let mut fx = Vec::with_capacity(forces.list.len());
-            let mut r = Ok(());
-            for (i, o) in out.chunks_mut(out_len.max(1)).enumerate().take(n) {
-                row_slices(&slices, &two_d, &widths, i, &mut buf);
-                forces.fill(i, &mut fx);
-                if let Err(e) = kernel(model, &mut ws, &buf, &fx, o) {
-                    r = Err((i, e));
-                    break;
+        let result: Result<(), (usize, gait_dyn::error::Error)> =
+            if n <= SEQUENTIAL_ROWS || out_len == 0 {
+                let mut ws = self.model.workspace();
+                let mut buf = Vec::with_capacity(slices.len());
+                let mut fx = Vec::with_capacity(forces.list.len());
+                let mut r = Ok(());
+                for (i, o) in out.chunks_mut(out_len.max(1)).enumerate().take(n) {
+                    row_slices(&slices, &two_d, &widths, i, &mut buf);
+                    forces.fill(i, &mut fx);
+                    if let Err(e) = kernel(model, &mut ws, &buf, &fx, o) {
+                        r = Err((i, e));
+                        break;
+                    }
                 }
-            }
-            r
-        } else {
-            let threads = rayon::current_num_threads().max(1);
-            let chunk_rows = n.div_ceil(4 * threads).max(SEQUENTIAL_ROWS);
-            py.detach(|| {
-                guard_plain(|| {
-                    out.par_chunks_mut(chunk_rows * out_len)
-                        .enumerate()
-                        .map(|(c, block)| {
-                            // One workspace per task (a few per worker thread per call).
-                            let mut data = model.data();
-                            let mut buf = Vec::with_capacity(slices.len());
-                            let mut fx = Vec::with_capacity(forces.list.len());
-                            for (j, o) in block.chunks_mut(out_len).enumerate() {
-                                let i = c * chunk_rows + j;
-                                row_slices(&slices, &two_d, &widths, i, &mut buf);
-                                forces.fill(i, &mut fx);
-                                kernel(model, &mut data, &buf, &fx, o).map_err(|e| (i, e))?;
-                            }
-                            Ok(())
-                        })
-                        .filter_map(|r| r.err())
-                        .min_by_key(|(i, _)| *i)
-                        .map_or(Ok(()), Err)
-                })
-            })?
-        };
+                r
+            } else {
+                let threads = rayon::current_num_threads().max(1);
+                let chunk_rows = n.div_ceil(4 * threads).max(SEQUENTIAL_ROWS);
+                py.detach(|| {
+                    guard_plain(|| {
+                        out.par_chunks_mut(chunk_rows * out_len)
+                            .enumerate()
+                            .map(|(c, block)| {
+                                // One workspace per task (a few per worker thread per call).
+                                let mut data = model.data();
+                                let mut buf = Vec::with_capacity(slices.len());
+                                let mut fx = Vec::with_capacity(forces.list.len());
+                                for (j, o) in block.chunks_mut(out_len).enumerate() {
+                                    let i = c * chunk_rows + j;
+                                    row_slices(&slices, &two_d, &widths, i, &mut buf);
+                                    forces.fill(i, &mut fx);
+                                    kernel(model, &mut data, &buf, &fx, o).map_err(|e| (i, e))?;
+                                }
+                                Ok(())
+                            })
+                            .filter_map(|r| r.err())
+                            .min_by_key(|(i, _)| *i)
+                            .map_or(Ok(()), Err)
+                    })
+                })?
+            };
         match result {
             Ok(()) => Ok(arr.into_any()),
             Err((i, e)) => Err(Failure::from(e).context(&format!("row {i}")).into()),
@@ -389,14 +398,16 @@ pub fn rnea<'py>(
     guard(|| {
         let m = model.get();
         let nv = m.model.nv();
-        Call::new(m, &[(q, "q", nv), (v, "v", nv), (a, "a", nv)], fext, vec![nv])?.run(
-            py,
-            &["q", "v", "a"],
-            |model, data, x, f, out| {
-                alg::rnea_into(model, data, x[0], x[1], x[2], f, out)?;
-                Ok(())
-            },
-        )
+        Call::new(
+            m,
+            &[(q, "q", nv), (v, "v", nv), (a, "a", nv)],
+            fext,
+            vec![nv],
+        )?
+        .run(py, &["q", "v", "a"], |model, data, x, f, out| {
+            alg::rnea_into(model, data, x[0], x[1], x[2], f, out)?;
+            Ok(())
+        })
     })
 }
 
@@ -418,14 +429,16 @@ pub fn aba<'py>(
     guard(|| {
         let m = model.get();
         let nv = m.model.nv();
-        Call::new(m, &[(q, "q", nv), (v, "v", nv), (tau, "tau", nv)], fext, vec![nv])?.run(
-            py,
-            &["q", "v", "tau"],
-            |model, data, x, f, out| {
-                alg::aba_into(model, data, x[0], x[1], x[2], f, out)?;
-                Ok(())
-            },
-        )
+        Call::new(
+            m,
+            &[(q, "q", nv), (v, "v", nv), (tau, "tau", nv)],
+            fext,
+            vec![nv],
+        )?
+        .run(py, &["q", "v", "tau"], |model, data, x, f, out| {
+            alg::aba_into(model, data, x[0], x[1], x[2], f, out)?;
+            Ok(())
+        })
     })
 }
 
@@ -489,14 +502,10 @@ pub fn gravity_torques<'py>(
     guard(|| {
         let m = model.get();
         let nv = m.model.nv();
-        Call::new(m, &[(q, "q", nv)], None, vec![nv])?.run(
-            py,
-            &["q"],
-            |model, data, x, _, out| {
-                alg::gravity_torques_into(model, data, x[0], out)?;
-                Ok(())
-            },
-        )
+        Call::new(m, &[(q, "q", nv)], None, vec![nv])?.run(py, &["q"], |model, data, x, _, out| {
+            alg::gravity_torques_into(model, data, x[0], out)?;
+            Ok(())
+        })
     })
 }
 
@@ -617,15 +626,11 @@ pub fn center_of_mass<'py>(
     guard(|| {
         let m = model.get();
         let nv = m.model.nv();
-        Call::new(m, &[(q, "q", nv)], None, vec![3])?.run(
-            py,
-            &["q"],
-            |model, data, x, _, out| {
-                let c = alg::center_of_mass(model, data, x[0])?;
-                out.copy_from_slice(c.as_slice());
-                Ok(())
-            },
-        )
+        Call::new(m, &[(q, "q", nv)], None, vec![3])?.run(py, &["q"], |model, data, x, _, out| {
+            let c = alg::center_of_mass(model, data, x[0])?;
+            out.copy_from_slice(c.as_slice());
+            Ok(())
+        })
     })
 }
 
@@ -666,13 +671,9 @@ pub fn potential_energy<'py>(
     guard(|| {
         let m = model.get();
         let nv = m.model.nv();
-        Call::new(m, &[(q, "q", nv)], None, vec![])?.run(
-            py,
-            &["q"],
-            |model, data, x, _, out| {
-                out[0] = alg::potential_energy(model, data, x[0])?;
-                Ok(())
-            },
-        )
+        Call::new(m, &[(q, "q", nv)], None, vec![])?.run(py, &["q"], |model, data, x, _, out| {
+            out[0] = alg::potential_energy(model, data, x[0])?;
+            Ok(())
+        })
     })
 }

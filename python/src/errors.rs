@@ -89,7 +89,10 @@ pub fn engine_kind(e: &EngineError) -> Kind {
         Io { .. } => Kind::File,
         // Python never sees a Data: each Model owns its workspaces, so a mismatch is a bug.
         DataMismatch { .. } => Kind::Internal,
-        UnknownName { .. } | NotMoving { .. } | Dimension { .. } | NonFiniteInput { .. }
+        UnknownName { .. }
+        | NotMoving { .. }
+        | Dimension { .. }
+        | NonFiniteInput { .. }
         | Invalid { .. } => Kind::Input,
         _ => Kind::Model,
     }

@@ -4,11 +4,10 @@
 use std::collections::BTreeMap;
 
 use gait_dyn::gait::data::NormalGait;
-use gait_dyn::gait::forward::{
-    self as fwd, CodeQuirks, ForwardRun, ForwardStudy, Perturbation, StopReason,
-    TorqueMode,
-};
 use gait_dyn::gait::forward::metrics::RunMetrics;
+use gait_dyn::gait::forward::{
+    self as fwd, CodeQuirks, ForwardRun, ForwardStudy, Perturbation, StopReason, TorqueMode,
+};
 use gait_dyn::gait::inverse::{
     self as inv, AbductorSeries, CrutchForceSeries, CrutchMagnitude, InverseOptions, InverseStudy,
     TorqueSeries, WorkPerStep, WorkRule,
@@ -299,7 +298,8 @@ impl PyInverseStudy {
                 work_rule,
             };
             let m = model.get().model.clone();
-            let gait = NormalGait::embedded().map_err(|e| Failure::from(gait_dyn::gait::GaitError::from(e)))?;
+            let gait = NormalGait::embedded()
+                .map_err(|e| Failure::from(gait_dyn::gait::GaitError::from(e)))?;
             let study = InverseStudy::new(m, gait, options).map_err(Failure::from)?;
             Ok(PyInverseStudy { study, model })
         })
@@ -600,7 +600,10 @@ fn metrics_dict<'py>(py: Python<'py>, m: &RunMetrics) -> PyResult<Bound<'py, PyD
         m.energy_cost_per_advance_j_per_kg_m,
     )?;
     d.set_item("min_toe_height_m", m.min_toe_height_m)?;
-    d.set_item("min_swing_ground_clearance_m", m.min_swing_ground_clearance_m)?;
+    d.set_item(
+        "min_swing_ground_clearance_m",
+        m.min_swing_ground_clearance_m,
+    )?;
     d.set_item("min_leg_distance_m", m.min_leg_distance_m)?;
     d.set_item("min_leg_axis_distance_m", m.min_leg_axis_distance_m)?;
     d.set_item("min_pelvis_height_m", m.min_pelvis_height_m)?;
@@ -627,7 +630,10 @@ fn run_dict<'py>(py: Python<'py>, r: &ForwardRun) -> PyResult<Bound<'py, PyDict>
     d.set_item("toe_strike_t", r.toe_strike_t)?;
     d.set_item("single_support_s", r.single_support_s)?;
     d.set_item("joint_names", r.joint_names.clone())?;
-    d.set_item("coordinate_names", gait_dyn::gait::coordinates::COORDINATE_NAMES.to_vec())?;
+    d.set_item(
+        "coordinate_names",
+        gait_dyn::gait::coordinates::COORDINATE_NAMES.to_vec(),
+    )?;
     d.set_item("body_mass_kg", r.body_mass_kg)?;
     d.set_item("crutch_force_n", r.crutch_force_n.map(|f| f.to_vec()))?;
     let col = |f: &dyn Fn(&fwd::Sample) -> f64| -> Vec<f64> { r.samples.iter().map(f).collect() };
@@ -648,13 +654,19 @@ fn run_dict<'py>(py: Python<'py>, r: &ForwardRun) -> PyResult<Bound<'py, PyDict>
     d.set_item("tau_base", rows2(py, mat(nv, &|s| &s.tau_base), n, nv))?;
     d.set_item("pelvis", rows2(py, mat(3, &|s| &s.pelvis), n, 3))?;
     d.set_item("toe", rows2(py, mat(3, &|s| &s.toe), n, 3))?;
-    d.set_item("pelvis_height", PyArray1::from_vec(py, col(&|s| s.pelvis_height)))?;
+    d.set_item(
+        "pelvis_height",
+        PyArray1::from_vec(py, col(&|s| s.pelvis_height)),
+    )?;
     d.set_item("toe_height", PyArray1::from_vec(py, col(&|s| s.toe_height)))?;
     d.set_item(
         "swing_ground_clearance",
         PyArray1::from_vec(py, col(&|s| s.swing_ground_clearance)),
     )?;
-    d.set_item("leg_distance", PyArray1::from_vec(py, col(&|s| s.leg_distance)))?;
+    d.set_item(
+        "leg_distance",
+        PyArray1::from_vec(py, col(&|s| s.leg_distance)),
+    )?;
     d.set_item(
         "leg_axis_distance",
         PyArray1::from_vec(py, col(&|s| s.leg_axis_distance)),
@@ -680,16 +692,17 @@ fn run_dict<'py>(py: Python<'py>, r: &ForwardRun) -> PyResult<Bound<'py, PyDict>
     d.set_item("initial_obliquity", r.perturbation.initial_obliquity_rad)?;
     d.set_item(
         "crutch",
-        r.perturbation
-            .crutch
-            .map(|c| (c.load_fraction, c.angle)),
+        r.perturbation.crutch.map(|c| (c.load_fraction, c.angle)),
     )?;
     Ok(d)
 }
 
 /// Runs forward cases (dicts) in parallel, the GIL released; one result dict per case.
 #[pyfunction]
-fn _forward_runs<'py>(py: Python<'py>, cases: Vec<Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyList>> {
+fn _forward_runs<'py>(
+    py: Python<'py>,
+    cases: Vec<Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyList>> {
     guard(|| {
         let studies = cases
             .iter()

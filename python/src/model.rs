@@ -337,7 +337,10 @@ impl PyModel {
     }
 
     /// Pickle support: the URDF text and the edits, replayed by `gait_dyn._native._rebuild`.
-    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let rebuild = py.import("gait_dyn._native")?.getattr("_rebuild_model")?;
         let Source::Urdf(xml) = &self.recipe.source;
         let edits = PyList::empty(py);
@@ -349,14 +352,26 @@ impl PyModel {
                     mass,
                     com,
                     inertia,
-                } => ("inertial", link.clone(), *mass, com.to_vec(), inertia.to_vec())
+                } => (
+                    "inertial",
+                    link.clone(),
+                    *mass,
+                    com.to_vec(),
+                    inertia.to_vec(),
+                )
                     .into_pyobject(py)?
                     .into_any(),
                 Edit::Gravity(g) => ("gravity", g.to_vec()).into_pyobject(py)?.into_any(),
             };
             edits.append(item)?;
         }
-        let args = PyTuple::new(py, [("urdf", xml.clone()).into_pyobject(py)?.into_any(), edits.into_any()])?;
+        let args = PyTuple::new(
+            py,
+            [
+                ("urdf", xml.clone()).into_pyobject(py)?.into_any(),
+                edits.into_any(),
+            ],
+        )?;
         Ok((rebuild, args))
     }
 }

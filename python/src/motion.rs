@@ -26,7 +26,11 @@ fn read_motion<'py>(
     py: Python<'py>,
     path: std::path::PathBuf,
     time_column: Option<String>,
-) -> PyResult<(Vec<String>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>)> {
+) -> PyResult<(
+    Vec<String>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray2<f64>>,
+)> {
     guard(|| {
         let t = io::read_motion(&path, &ReadOptions { time_column }).map_err(Failure::from)?;
         let n = t.time.len();
@@ -74,7 +78,10 @@ fn write_motion(
             ))
             .into());
         }
-        let time = t.as_slice().map_err(|e| Failure::input(e.to_string()))?.to_vec();
+        let time = t
+            .as_slice()
+            .map_err(|e| Failure::input(e.to_string()))?
+            .to_vec();
         for (i, w2) in time.windows(2).enumerate() {
             if !(w2[1] > w2[0]) {
                 return Err(Failure::input(format!(
