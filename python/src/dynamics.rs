@@ -135,14 +135,13 @@ impl PyExternalForce {
     }
 }
 
+/// A vector per row: the flat entries (3 per row) and the number of rows (1: every row).
+type Rows3 = (Vec<f64>, usize);
+
 /// External forces resolved against a model: per-row data.
 struct Forces {
-    list: Vec<(
-        FrameId,
-        (Vec<f64>, usize),
-        (Vec<f64>, usize),
-        (Vec<f64>, usize),
-    )>,
+    /// Frame, point, force, couple of each force.
+    list: Vec<(FrameId, Rows3, Rows3, Rows3)>,
 }
 
 impl Forces {

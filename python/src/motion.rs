@@ -83,7 +83,8 @@ fn write_motion(
             .map_err(|e| Failure::input(e.to_string()))?
             .to_vec();
         for (i, w2) in time.windows(2).enumerate() {
-            if !(w2[1] > w2[0]) {
+            // NaN fails this comparison too.
+            if w2[1].partial_cmp(&w2[0]) != Some(std::cmp::Ordering::Greater) {
                 return Err(Failure::input(format!(
                     "times must be strictly increasing: times[{}] = {} after {}",
                     i + 1,
