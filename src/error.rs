@@ -272,6 +272,10 @@ pub enum Error {
         /// 1-based column.
         column: usize,
     },
+    /// An OpenSim model file that cannot be read, or holds something the engine cannot
+    /// represent exactly (the component is named, with file, line and column).
+    #[error(transparent)]
+    Osim(#[from] crate::io::osim::OsimError),
     /// An argument that is invalid for another reason.
     #[error("invalid {what}: {reason}")]
     Invalid {

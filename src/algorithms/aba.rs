@@ -71,13 +71,17 @@ pub fn aba_ext<'a>(
     let tol = SINGULAR_PIVOT_TOLERANCE * model.inertia_scale;
     for k in (0..ns).rev() {
         let seg = &model.segs[k];
+        if let Some(c) = seg.custom {
+            super::custom::custom_aba_backward(model, data, k, c, tau, tol)?;
+            continue;
+        }
         let n = seg.n;
         let cols = data.seg_s[k];
         let ia = &data.seg_ia[k];
         let pa = data.seg_f[k];
         let off = match seg.kind {
-            JointKind::Revolute => 0,
             JointKind::Prismatic => 3,
+            _ => 0,
         };
         let mut u_cols = [Vector6::zeros(); 3];
         let mut d = Matrix3::zeros();
@@ -151,6 +155,10 @@ pub fn aba_ext<'a>(
             Some(p) => x_apply_motion(&e, r, &data.seg_a[p]),
             None => x_apply_motion(&e, r, &a0),
         } + data.seg_c[k];
+        if let Some(c) = seg.custom {
+            data.seg_a[k] = super::custom::custom_aba_forward(model, data, k, c, &ap);
+            continue;
+        }
         let apv = ap.to_vector();
         let n = seg.n;
         let u_cols = &data.seg_u[k];
@@ -178,7 +186,7 @@ pub fn aba_ext<'a>(
 #[inline(always)]
 fn invert_pivots(
     model: &Model,
-    coords: [usize; 3],
+    coords: [usize; 6],
     n: usize,
     d: &Matrix3<f64>,
     tol: f64,

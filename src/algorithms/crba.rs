@@ -23,6 +23,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
         seg_orot,
         seg_opos,
         coord_os,
+        custom,
         ..
     } = data;
     // World placement, world subspace columns and world inertia of every segment.
@@ -36,13 +37,22 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat
             ),
             None => (x.rot.transpose(), x.trans),
         };
-        for j in 0..seg.n {
-            let w = orot * seg_s[k][j];
-            coord_os[seg.coords[j]] = match seg.kind {
-                // An axis through the segment origin p, seen at the world origin: (ω; p × ω).
-                JointKind::Revolute => Motion::new(w, opos.cross(&w)),
-                JointKind::Prismatic => Motion::new(Vector3::zeros(), w),
-            };
+        if let Some(c) = seg.custom {
+            // A general column (ω; v) at the segment origin p, seen at the world origin.
+            for j in 0..seg.n {
+                let s = &custom[c].s[j];
+                let w = orot * s.ang;
+                coord_os[seg.coords[j]] = Motion::new(w, orot * s.lin + opos.cross(&w));
+            }
+        } else {
+            for j in 0..seg.n {
+                let w = orot * seg_s[k][j];
+                coord_os[seg.coords[j]] = match seg.kind {
+                    // An axis through the segment origin p, seen at the world origin: (ω; p × ω).
+                    JointKind::Prismatic => Motion::new(Vector3::zeros(), w),
+                    _ => Motion::new(w, opos.cross(&w)),
+                };
+            }
         }
         let et: Matrix3<f64> = orot.transpose();
         seg_ic[k] = x_inertia_to_parent(&Rot::dense(&et), &opos, &seg.inertia);

@@ -2,6 +2,7 @@
 
 use super::kinematics::{forward_kinematics, update_link_transforms};
 use crate::error::Result;
+use crate::model::custom_joint::CustomKinematics;
 use crate::model::{check_vector, Data, Model};
 
 /// Kinetic energy `T = ½ Σ vᵢ · Iᵢ vᵢ` (J) at `(q, v)`.
@@ -11,7 +12,16 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
     update_link_transforms(model, data, q);
     let mut t = 0.0;
     for i in 0..model.nbodies() {
-        let vj = model.joints[i].motion_subspace() * v[i];
+        let mut vj = model.joints[i].motion_subspace() * v[i];
+        if let Some(c) = model.custom_of[i] {
+            let mc = &model.customs[c];
+            let n = mc.joint.ncoords();
+            if i == mc.first + n - 1 {
+                let mut kin = CustomKinematics::default();
+                mc.joint.kinematics(&q[mc.first..=i], &mut kin);
+                vj = mc.joint.velocity(&kin, &v[mc.first..=i]).0;
+            }
+        }
         let vi = match model.parent[i] {
             Some(p) => data.x_up[i].apply_motion(&data.v[p]) + vj,
             None => vj,

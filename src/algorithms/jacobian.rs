@@ -2,6 +2,7 @@
 
 use super::kinematics::forward_kinematics;
 use crate::error::Result;
+use crate::model::custom_joint::CustomKinematics;
 use crate::model::{Data, FrameId, JointKind, Model};
 use nalgebra::{Matrix3xX, Matrix6xX, Vector3};
 
@@ -53,11 +54,30 @@ fn fill(
     let p_world = data.frame_rot[frame.0] * point + data.frame_pos[frame.0];
     let mut body = f.body;
     while let Some(b) = body {
+        if let Some(c) = model.custom_of[b] {
+            // The joint's columns at its last body (the others are massless bodies at F).
+            let mc = &model.customs[c];
+            let n = mc.joint.ncoords();
+            let last = mc.first + n - 1;
+            let mut kin = CustomKinematics::default();
+            mc.joint.kinematics(&q[mc.first..=last], &mut kin);
+            for j in 0..n {
+                let w = data.o_rot[last] * kin.s[j].ang;
+                let v = data.o_rot[last] * kin.s[j].lin + w.cross(&(p_world - data.o_pos[last]));
+                for r in 0..3 {
+                    data.jacobian[(r, mc.first + j)] = w[r];
+                    data.jacobian[(r + 3, mc.first + j)] = v[r];
+                }
+            }
+            body = model.parent[mc.first];
+            continue;
+        }
         let joint = &model.joints[b];
         let axis = data.o_rot[b] * joint.axis;
         let (w, v) = match joint.kind {
             JointKind::Revolute => (axis, axis.cross(&(p_world - data.o_pos[b]))),
             JointKind::Prismatic => (Vector3::zeros(), axis),
+            JointKind::Custom(_) => (Vector3::zeros(), Vector3::zeros()),
         };
         for r in 0..3 {
             data.jacobian[(r, b)] = w[r];

@@ -292,6 +292,10 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 #[inline]
 pub(crate) fn update_segment_transforms(model: &Model, data: &mut Data, q: &[f64]) {
     for (k, seg) in model.segs.iter().enumerate() {
+        if let Some(c) = seg.custom {
+            super::custom::custom_segment_transform(model, data, k, c, q);
+            continue;
+        }
         let n = seg.n;
         let mut sc = [(0.0, 1.0); 3];
         for j in 0..n {
@@ -342,6 +346,17 @@ pub(crate) fn fill_body_velocities(seg: &Segment, data: &mut Data, vi: &Motion, 
     if n == 1 {
         return;
     }
+    if seg.custom.is_some() {
+        // The massless bodies of a custom joint sit at its parent frame F.
+        let vf = match seg.parent {
+            Some(p) => seg.tree.apply_motion(&data.seg_v[p]),
+            None => Motion::ZERO,
+        };
+        for j in 0..n - 1 {
+            data.v[seg.coords[j]] = vf;
+        }
+        return;
+    }
     let (mut ang, mut lin) = (vi.ang, vi.lin);
     for j in (0..n - 1).rev() {
         let i = j + 1;
@@ -363,6 +378,12 @@ pub(crate) fn fill_body_velocities(seg: &Segment, data: &mut Data, vi: &Motion, 
 pub(crate) fn update_link_transforms(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, joint) in model.joints.iter().enumerate() {
         data.x_up[i] = joint.transform(q[i]).compose(&model.x_tree[i]);
+    }
+    // A custom joint moves its last body; the others keep X_T (identity joint transforms).
+    for mc in &model.customs {
+        let n = mc.joint.ncoords();
+        let b = mc.first + n - 1;
+        data.x_up[b] = mc.joint.transform(&q[mc.first..mc.first + n]).compose(&model.x_tree[b]);
     }
 }
 

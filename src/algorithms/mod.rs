@@ -18,6 +18,7 @@
 mod aba;
 mod com;
 mod crba;
+mod custom;
 mod energy;
 mod external;
 mod jacobian;

@@ -65,6 +65,10 @@ pub(crate) fn segment_velocity(
         ),
         None => Motion::ZERO,
     };
+    if let Some(c) = seg.custom {
+        let (vj, cj) = super::custom::custom_velocity(model, data, k, c, qd);
+        return (vp, vp + vj, vp.cross_motion(&vj) + cj);
+    }
     let cols = &data.seg_s[k];
     if seg.kind == JointKind::Prismatic {
         let vj = Motion::new(Vector3::zeros(), cols[0] * qd[seg.coords[0]]);
@@ -92,6 +96,9 @@ pub(crate) fn segment_velocity(
 #[inline(always)]
 pub(crate) fn segment_subspace_motion(model: &Model, data: &Data, k: usize, qdd: &[f64]) -> Motion {
     let seg = &model.segs[k];
+    if let Some(c) = seg.custom {
+        return super::custom::custom_subspace_motion(model, data, k, c, qdd);
+    }
     let cols = &data.seg_s[k];
     let mut w = cols[0] * qdd[seg.coords[0]];
     if seg.n == 1 && seg.kind == JointKind::Revolute {
@@ -101,8 +108,8 @@ pub(crate) fn segment_subspace_motion(model: &Model, data: &Data, k: usize, qdd:
         w += cols[j] * qdd[seg.coords[j]];
     }
     match seg.kind {
-        JointKind::Revolute => Motion::new(w, Vector3::zeros()),
         JointKind::Prismatic => Motion::new(Vector3::zeros(), w),
+        _ => Motion::new(w, Vector3::zeros()),
     }
 }
 
@@ -133,15 +140,19 @@ pub(crate) fn rnea_passes(model: &Model, data: &mut Data, v: &[f64], a: &[f64], 
     for k in (0..ns).rev() {
         let seg = &model.segs[k];
         let f = data.seg_f[k];
-        let cols = &data.seg_s[k];
-        let part = match seg.kind {
-            JointKind::Revolute => &f.ang,
-            JointKind::Prismatic => &f.lin,
-        };
-        for j in 0..seg.n {
-            data.tau[seg.coords[j]] = cols[j].dot(part);
+        if let Some(c) = seg.custom {
+            super::custom::custom_tau(model, data, k, c, &f);
+        } else {
+            let cols = &data.seg_s[k];
+            let part = match seg.kind {
+                JointKind::Prismatic => &f.lin,
+                _ => &f.ang,
+            };
+            for j in 0..seg.n {
+                data.tau[seg.coords[j]] = cols[j].dot(part);
+            }
         }
-        if with_fext && seg.n > 1 {
+        if with_fext && seg.n > 1 && seg.custom.is_none() {
             for j in 1..seg.n {
                 data.tau[seg.coords[j]] += data.seg_fdelta[k][j];
             }

@@ -5,9 +5,11 @@
 //! | [`urdf`](crate::model::Model::from_urdf) | URDF → the model description that `model::build` turns into a [`Model`](crate::model::Model) |
 //! | [`motion`] | motion tables: CSV, OpenSim `.mot`/`.sto` (read and write) |
 //! | [`osim`] | OpenSim model files (`.osim`) → [`osim::OsimModel`] |
+//! | [`osim_model`](crate::model::Model::from_osim) | [`osim::OsimModel`] → the model description → [`Model`](crate::model::Model) |
 
 mod motion;
 pub mod osim;
+mod osim_model;
 pub(crate) mod urdf;
 
 pub use motion::*;

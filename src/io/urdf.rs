@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
+use crate::model::{CustomCoordinate, CustomJoint};
 use crate::model::{JointKind, Model};
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Matrix3, Rotation3, Vector3};
@@ -32,8 +33,11 @@ impl Model {
 
     /// Loads a model from a URDF file.
     ///
-    /// Joint types revolute, continuous, prismatic and fixed are supported; floating, planar and
-    /// spherical joints give [`Error::Unsupported`], `<mimic>` gives [`Error::Mimic`].
+    /// Joint types revolute, continuous, prismatic and fixed are supported, and floating and
+    /// planar joints as [`CustomJoint`]s of 6 (3) coordinates named `<joint>_tx`, `_ty`, `_tz`,
+    /// `_rx`, `_ry`, `_rz` (planar: `_tx`, `_ty`, `_rz`), translations first, then body-fixed
+    /// rotations (OpenSim's FreeJoint/PlanarJoint motion, with `u = q̇`); spherical joints give
+    /// [`Error::Unsupported`], `<mimic>` gives [`Error::Mimic`].
     pub fn from_urdf(path: impl AsRef<Path>) -> Result<Model> {
         let path = path.as_ref();
         let meta = std::fs::metadata(path).map_err(|source| Error::Io {
@@ -156,6 +160,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
     }
     let mut joint_names: HashMap<&str, ()> = HashMap::new();
     let mut joints = Vec::with_capacity(robot.joints.len());
+    let mut customs = Vec::new();
     for j in &robot.joints {
         if joint_names.insert(j.name.as_str(), ()).is_some() {
             return Err(Error::DuplicateName {
@@ -213,6 +218,10 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
             }
             urdf_rs::JointType::Prismatic => DescKind::Moving(JointKind::Prismatic),
             urdf_rs::JointType::Fixed => DescKind::Fixed,
+            // Placeholders: replaced by the custom joint once the axis is checked.
+            urdf_rs::JointType::Floating | urdf_rs::JointType::Planar => {
+                DescKind::Custom(usize::MAX)
+            }
             ref other => {
                 return Err(Error::Unsupported {
                     joint: j.name.clone(),
@@ -228,7 +237,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
         );
         let mut axis = Vector3::from(j.axis.xyz.0);
         let (mut lower, mut upper) = (f64::NEG_INFINITY, f64::INFINITY);
-        if let DescKind::Moving(_) = kind {
+        if let DescKind::Moving(_) | DescKind::Custom(_) = kind {
             let raw = j.axis.xyz.0;
             if raw.iter().any(|x| !x.is_finite()) {
                 return Err(Error::BadAxis {
@@ -279,6 +288,23 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
                 }
             }
         }
+        let kind = match kind {
+            DescKind::Custom(_) => {
+                let cj = free_or_planar(&j.name, &j.joint_type, &axis);
+                let cj = cj.clone().validated().map_err(|p| Error::BadAxis {
+                    joint: j.name.clone(),
+                    axis: j.axis.xyz.0,
+                    reason: if p == crate::model::custom_joint::CustomJointProblem::Axis(0) {
+                        "zero length"
+                    } else {
+                        "cannot make a plane"
+                    },
+                })?;
+                customs.push(cj);
+                DescKind::Custom(customs.len() - 1)
+            }
+            k => k,
+        };
         joints.push(JointDesc {
             name: j.name.clone(),
             kind,
@@ -297,7 +323,62 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
         name: robot.name.clone(),
         links,
         joints,
+        customs,
+        joint_order: false,
     })
+}
+
+/// URDF `floating` and `planar` joints as custom joints of `Linear(1, 0)` axes, coordinates
+/// translations first, then rotations (OpenSim's FreeJoint/PlanarJoint motion):
+/// `floating`: `<joint>_tx, _ty, _tz` along the joint frame's axes (in the parent), then
+/// `<joint>_rx, _ry, _rz`, body-fixed X-Y-Z rotations; `planar` (normal `n` = the axis):
+/// `<joint>_tx, _ty` along two in-plane axes `e₁, e₂` with `e₁ × e₂ = n` (x and y for n = z),
+/// then `<joint>_rz` about `n`.
+fn free_or_planar(name: &str, kind: &urdf_rs::JointType, axis: &Vector3<f64>) -> CustomJoint {
+    use crate::model::CoordinateMotion::{Rotational, Translational};
+    let coord = |suffix: &str, motion| CustomCoordinate {
+        name: format!("{name}_{suffix}"),
+        lower: f64::NEG_INFINITY,
+        upper: f64::INFINITY,
+        motion,
+    };
+    let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+    if *kind == urdf_rs::JointType::Floating {
+        let coords = ["tx", "ty", "tz"]
+            .map(|s| coord(s, Translational))
+            .into_iter()
+            .chain(["rx", "ry", "rz"].map(|s| coord(s, Rotational)))
+            .collect();
+        return CustomJoint::linear(
+            coords,
+            [x, y, z],
+            [Some(3), Some(4), Some(5)],
+            [x, y, z],
+            [Some(0), Some(1), Some(2)],
+        );
+    }
+    let n = *axis;
+    let e1 = if n == z {
+        x
+    } else {
+        // Any unit vector perpendicular to n: the coordinate axis least aligned with it.
+        let k = n.iamin();
+        let mut a = Vector3::zeros();
+        a[k] = 1.0;
+        (a - n * n.dot(&a)).normalize()
+    };
+    let e2 = n.cross(&e1);
+    CustomJoint::linear(
+        vec![
+            coord("tx", Translational),
+            coord("ty", Translational),
+            coord("rz", Rotational),
+        ],
+        [n, e1, e2],
+        [Some(2), None, None],
+        [e1, e2, n],
+        [Some(0), Some(1), None],
+    )
 }
 
 /// The pre-pass: one non-recursive pass of `quick-xml` over the text, before urdf-rs sees it.

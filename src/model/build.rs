@@ -1,7 +1,9 @@
 //! From a validated link/joint description to a [`Model`]: tree ordering, fixed-joint merging,
 //! frames. Locking joints and editing inertias rebuild through here, so merging is done once.
 
-use super::{AxisKind, Frame, Joint, JointKind, Model, Segment, STANDARD_GRAVITY};
+use super::{
+    AxisKind, CustomJoint, Frame, Joint, JointKind, Model, ModelCustom, Segment, STANDARD_GRAVITY,
+};
 use crate::error::{Error, Result};
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
@@ -16,8 +18,11 @@ pub(crate) struct LinkDesc {
 /// A joint's type in a description.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum DescKind {
+    /// Revolute or prismatic.
     Moving(JointKind),
     Fixed,
+    /// A custom joint: index into [`Description::customs`].
+    Custom(usize),
 }
 
 /// A joint as described in a URDF.
@@ -40,6 +45,11 @@ pub(crate) struct Description {
     pub name: String,
     pub links: Vec<LinkDesc>,
     pub joints: Vec<JointDesc>,
+    /// The custom joints' motions, validated ([`CustomJoint::validated`]).
+    pub customs: Vec<CustomJoint>,
+    /// Number the bodies in the order of `joints` (each joint's parent placed by an earlier
+    /// joint or the root; OpenSim's multibody-tree order) instead of depth-first.
+    pub joint_order: bool,
 }
 
 /// Checks an inertial: finite, mass ≥ 0, inertia symmetric positive semi-definite with principal
@@ -127,6 +137,38 @@ pub(crate) fn segments(m: &Model, collapse: bool) -> (Vec<Segment>, Vec<usize>) 
     for i in 0..nb {
         let joint = &m.joints[i];
         let xt = &m.x_tree[i];
+        if let Some(c) = m.custom_of[i] {
+            // One segment per custom joint, from its first coordinate's tree transform (X_T of
+            // the parent frame F) to its child body; never collapsed with anything.
+            let mc = &m.customs[c];
+            if i != mc.first {
+                seg_of[i] = seg_of[mc.first];
+                continue;
+            }
+            let n = mc.joint.ncoords();
+            let mut coords = [0; 6];
+            for (j, c) in coords.iter_mut().enumerate().take(n) {
+                *c = i + j;
+            }
+            seg_of[i] = segs.len();
+            let body = i + n - 1;
+            segs.push(Segment {
+                parent: m.parent[i].map(|p| seg_of[p]),
+                n,
+                coords,
+                kind: joint.kind,
+                custom: Some(c),
+                axes: [Vector3::zeros(); 3],
+                axis_kinds: [AxisKind::General; 3],
+                inner_rot: [None, None, None],
+                tree: *xt,
+                tree_rot_identity: xt.rot == Matrix3::identity(),
+                elem: AxisKind::General,
+                body,
+                inertia: m.inertia[body],
+            });
+            continue;
+        }
         if collapse && joint.kind == JointKind::Revolute {
             if let Some(p) = m.parent[i] {
                 let s = seg_of[p];
@@ -161,8 +203,9 @@ pub(crate) fn segments(m: &Model, collapse: bool) -> (Vec<Segment>, Vec<usize>) 
         segs.push(Segment {
             parent: m.parent[i].map(|p| seg_of[p]),
             n: 1,
-            coords: [i, 0, 0],
+            coords: [i, 0, 0, 0, 0, 0],
             kind: joint.kind,
+            custom: None,
             axes: [joint.axis, Vector3::zeros(), Vector3::zeros()],
             axis_kinds: [joint.axis_kind, AxisKind::General, AxisKind::General],
             inner_rot: [None, None, None],
@@ -253,12 +296,30 @@ pub(crate) fn build_with(desc: Description, collapse: bool) -> Result<Model> {
     let mut inertia: Vec<Inertia> = Vec::new();
     let mut body_names = Vec::new();
     let mut base_inertia = Inertia::zero();
+    let mut customs: Vec<ModelCustom> = Vec::new();
+    let mut custom_of: Vec<Option<usize>> = Vec::new();
     let mut order = Vec::with_capacity(nl);
     let mut stack: Vec<usize> = vec![root];
     // Pre-order depth-first: a link gets its body when it is popped, so bodies are numbered
     // depth-first with children in file order, and λ(i) < i holds.
     let mut visited = vec![false; nl];
     visited[root] = true;
+    // With `joint_order`: the root, then each joint's child in joint order.
+    let mut sequence = Vec::new();
+    if desc.joint_order {
+        sequence.push(root);
+        for jd in &desc.joints {
+            if !visited[jd.parent] || visited[jd.child] {
+                return Err(Error::KinematicLoop {
+                    link: desc.links[jd.child].name.clone(),
+                });
+            }
+            visited[jd.child] = true;
+            sequence.push(jd.child);
+        }
+        sequence.reverse();
+        stack = sequence;
+    }
     while let Some(l) = stack.pop() {
         order.push(l);
         if let Some(j) = parent_joint[l] {
@@ -286,8 +347,46 @@ pub(crate) fn build_with(desc: Description, collapse: bool) -> Result<Model> {
                     });
                     inertia.push(Inertia::zero());
                     body_names.push(desc.links[l].name.clone());
+                    custom_of.push(None);
+                }
+                DescKind::Custom(ci) => {
+                    // n bodies: n − 1 massless ones at the parent frame F (identity transforms
+                    // after the first's X_T), then the child body; coordinates consecutive.
+                    let cj = &desc.customs[ci];
+                    let first = joints.len();
+                    let n = cj.ncoords();
+                    for (k, co) in cj.coordinates.iter().enumerate() {
+                        let b = joints.len();
+                        parent.push(if k == 0 { pbody } else { Some(b - 1) });
+                        x_tree.push(if k == 0 {
+                            jd.origin.compose(&link_place[p])
+                        } else {
+                            Transform::identity()
+                        });
+                        joints.push(Joint {
+                            name: co.name.clone(),
+                            kind: JointKind::Custom(co.motion),
+                            axis: Vector3::zeros(),
+                            axis_kind: AxisKind::General,
+                            lower: co.lower,
+                            upper: co.upper,
+                        });
+                        inertia.push(Inertia::zero());
+                        body_names.push(desc.links[l].name.clone());
+                        custom_of.push(Some(customs.len()));
+                    }
+                    link_body[l] = Some(Some(first + n - 1));
+                    link_place[l] = Transform::identity();
+                    customs.push(ModelCustom {
+                        name: jd.name.clone(),
+                        joint: cj.clone(),
+                        first,
+                    });
                 }
             }
+        }
+        if desc.joint_order {
+            continue;
         }
         // Push children in reverse so the first child is visited first.
         for &j in children[l].iter().rev() {
@@ -366,6 +465,8 @@ pub(crate) fn build_with(desc: Description, collapse: bool) -> Result<Model> {
         coord_anc: Vec::new(),
         coord_anc_start: Vec::new(),
         collapse,
+        customs,
+        custom_of,
     };
     (model.segs, model.seg_of) = segments(&model, collapse);
     model.coord_parent = coord_parents(&model.segs, nb);

@@ -59,6 +59,10 @@ pub struct Data {
     /// World placement of each frame after forward kinematics.
     pub(crate) frame_rot: Vec<Matrix3<f64>>,
     pub(crate) frame_pos: Vec<Vector3<f64>>,
+    /// Custom joints' kinematics at the last segment-transform update (one per custom joint).
+    pub(crate) custom: Vec<super::custom_joint::CustomKinematics>,
+    /// Custom joints' ABA factors.
+    pub(crate) custom_aba: Vec<super::custom_joint::CustomAba>,
     /// A length-nv vector of zeros (never written).
     pub(crate) zeros: Vec<f64>,
     /// Joint torques/forces from RNEA (length nv).
@@ -105,6 +109,8 @@ impl Data {
             seg_ic: vec![Inertia::zero(); ns],
             frame_rot: vec![Matrix3::identity(); nf],
             frame_pos: vec![Vector3::zeros(); nf],
+            custom: vec![Default::default(); model.customs.len()],
+            custom_aba: vec![Default::default(); model.customs.len()],
             zeros: vec![0.0; nv],
             tau: DVector::zeros(nv),
             ddq: DVector::zeros(nv),

@@ -19,10 +19,12 @@
 //! [`LoadOptions`] turns it off. See docs/performance.md.
 
 pub(crate) mod build;
+pub mod custom_joint;
 mod data;
 pub mod function;
 mod reduce;
 
+pub use custom_joint::{CustomAxis, CustomCoordinate, CustomJoint, MAX_CUSTOM_COORDINATES};
 pub use data::Data;
 
 use crate::error::{Error, Result};
@@ -39,6 +41,22 @@ pub enum JointKind {
     Revolute,
     /// Translation along the axis (URDF `prismatic`).
     Prismatic,
+    /// A coordinate of a [`CustomJoint`] (OpenSim joints, URDF `floating` and `planar`): the
+    /// joint's motion depends on all its coordinates together, so [`Joint::axis`] is unused
+    /// (zero) and the joint itself is found with [`Model::custom_joint_of`].
+    Custom(CoordinateMotion),
+}
+
+/// What a custom joint's coordinate measures (OpenSim's `Coordinate::MotionType`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CoordinateMotion {
+    /// An angle (rad); its generalized force is a moment (N·m).
+    Rotational,
+    /// A distance (m); its generalized force is a force (N).
+    Translational,
+    /// Anything else (e.g. a knee angle that also translates the tibia along splines); OpenSim
+    /// labels its generalized force a force.
+    Coupled,
 }
 
 /// Which coordinate axis a joint's axis is, for the specialised kernels.
@@ -74,14 +92,17 @@ pub struct Joint {
 impl Joint {
     /// The motion subspace `S` (RBDA table 4.1): `(a; 0)` revolute, `(0; a)` prismatic.
     #[inline]
+    /// Zero for a [`JointKind::Custom`] coordinate (see [`CustomJoint::subspace_and_bias`]).
     pub fn motion_subspace(&self) -> Motion {
         match self.kind {
             JointKind::Revolute => Motion::new(self.axis, Vector3::zeros()),
             JointKind::Prismatic => Motion::new(Vector3::zeros(), self.axis),
+            JointKind::Custom(_) => Motion::ZERO,
         }
     }
 
-    /// The joint transform `X_J(q)` from the joint frame to the child body frame.
+    /// The joint transform `X_J(q)` from the joint frame to the child body frame; the identity
+    /// for a [`JointKind::Custom`] coordinate (see [`CustomJoint::transform`]).
     #[inline]
     pub fn transform(&self, q: f64) -> Transform {
         match self.kind {
@@ -101,6 +122,7 @@ impl Joint {
                 Transform::new(rot, Vector3::zeros())
             }
             JointKind::Prismatic => Transform::new(Matrix3::identity(), self.axis * q),
+            JointKind::Custom(_) => Transform::identity(),
         }
     }
 }
@@ -111,12 +133,14 @@ impl Joint {
 pub(crate) struct Segment {
     /// Parent segment (`None` = the fixed base); always a smaller index.
     pub parent: Option<usize>,
-    /// Number of coordinates, 1 to 3.
+    /// Number of coordinates, 1 to 3 (1 to 6 for a custom joint).
     pub n: usize,
     /// The coordinates, first (nearest the parent) to last; also the uncollapsed body indices.
-    pub coords: [usize; 3],
-    /// Revolute or prismatic (a collapsed segment is always revolute).
+    pub coords: [usize; 6],
+    /// Revolute, prismatic or custom (a collapsed segment is always revolute).
     pub kind: JointKind,
+    /// For a custom joint: its index in `Model::customs`.
+    pub custom: Option<usize>,
     /// Each joint's unit axis in its own child frame.
     pub axes: [Vector3<f64>; 3],
     /// Each joint's axis kind (specialised rotation kernels).
@@ -202,6 +226,22 @@ pub struct Model {
     pub(crate) coord_anc_start: Vec<usize>,
     /// Whether multi-axis joints were collapsed.
     pub(crate) collapse: bool,
+    /// The custom joints (see [`CustomJoint`]).
+    pub(crate) customs: Vec<ModelCustom>,
+    /// The custom joint of each coordinate (= URDF-level body), if any.
+    pub(crate) custom_of: Vec<Option<usize>>,
+}
+
+/// A custom joint placed in a model: its coordinates are `first..first + n` (the first n − 1
+/// are massless bodies placed at the parent frame F, the last is the child body).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ModelCustom {
+    /// The joint's name (OpenSim joint, URDF joint).
+    pub name: String,
+    /// The joint.
+    pub joint: CustomJoint,
+    /// Its first coordinate.
+    pub first: usize,
 }
 
 impl Model {
@@ -258,6 +298,14 @@ impl Model {
             .collect()
     }
 
+    /// The custom joint moving coordinate `coordinate` (see [`JointKind::Custom`]): its name,
+    /// the joint and the index of its first coordinate (its coordinates are consecutive).
+    pub fn custom_joint_of(&self, coordinate: usize) -> Option<(&str, &CustomJoint, usize)> {
+        let c = (*self.custom_of.get(coordinate)?)?;
+        let mc = &self.customs[c];
+        Some((mc.name.as_str(), &mc.joint, mc.first))
+    }
+
     /// The robot's name from the URDF.
     pub fn name(&self) -> &str {
         &self.name
@@ -271,7 +319,8 @@ impl Model {
         self.joints.len()
     }
     /// Number of moving bodies (one per joint; the massless links of collapsed joints count,
-    /// as in the URDF).
+    /// as in the URDF; a custom joint of n coordinates counts n: n − 1 massless bodies at its
+    /// parent frame, named like its child body, then the child body).
     pub fn nbodies(&self) -> usize {
         self.joints.len()
     }

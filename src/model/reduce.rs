@@ -10,8 +10,10 @@ impl Model {
     /// `fixed` joint, so the reduced tree keeps the total mass, every frame (all link names stay
     /// addressable) and the remaining joints' names; ABA on it runs in O(n) of the free joints.
     ///
-    /// An empty list gives back an equivalent model. Locking an unknown joint, a fixed joint,
-    /// or the same joint twice is an error; so is a non-finite value.
+    /// A coordinate of a custom joint is locked alone: the joint keeps its other coordinates,
+    /// with the axes the locked one drove fixed at their values; locking all of them fixes the
+    /// joint. An empty list gives back an equivalent model. Locking an unknown joint, a fixed
+    /// joint, or the same joint twice is an error; so is a non-finite value.
     pub fn lock_joints(&self, locks: &[(&str, f64)]) -> Result<Model> {
         let mut desc = self.desc.clone();
         for &(name, value) in locks {
@@ -21,6 +23,28 @@ impl Model {
                     index: 0,
                     value,
                 });
+            }
+            // A custom joint's coordinate: its axes driven by it become constants; the last
+            // coordinate locked makes the joint fixed at its transform.
+            if let Some((j, ci, c)) = desc.joints.iter().enumerate().find_map(|(j, jd)| match jd.kind {
+                DescKind::Custom(ci) => desc.customs[ci]
+                    .coordinates
+                    .iter()
+                    .position(|co| co.name == name)
+                    .map(|c| (j, ci, c)),
+                _ => None,
+            }) {
+                let cj = &desc.customs[ci];
+                match cj.locked(c, value) {
+                    Some(l) => desc.customs[ci] = l,
+                    None => {
+                        let x = cj.transform(&[value]);
+                        let jd = &mut desc.joints[j];
+                        jd.origin = x.compose(&jd.origin);
+                        jd.kind = DescKind::Fixed;
+                    }
+                }
+                continue;
             }
             let jd = desc
                 .joints
@@ -32,7 +56,7 @@ impl Model {
                 })?;
             let kind = match jd.kind {
                 DescKind::Moving(k) => k,
-                DescKind::Fixed => {
+                DescKind::Fixed | DescKind::Custom(_) => {
                     return Err(Error::NotMoving {
                         joint: name.to_string(),
                     })

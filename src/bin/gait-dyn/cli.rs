@@ -5,7 +5,7 @@ use gait_dyn::algorithms::{aba, forward_kinematics, rnea_ext, ExternalForce};
 use gait_dyn::error::Error as ModelError;
 use gait_dyn::integrate::{self, IntegrateError, Options};
 use gait_dyn::io::{self, IoError, MotionTable, OutputColumn, ReadOptions};
-use gait_dyn::model::{JointKind, Model};
+use gait_dyn::model::{CoordinateMotion, JointKind, Model};
 use gait_dyn::signal::{CubicSpline, FourierSeries};
 use nalgebra::Vector3;
 use std::collections::HashMap;
@@ -373,6 +373,7 @@ fn kind_name(k: JointKind) -> &'static str {
     match k {
         JointKind::Revolute => "revolute",
         JointKind::Prismatic => "prismatic",
+        JointKind::Custom(_) => "custom",
     }
 }
 
@@ -610,15 +611,16 @@ fn match_columns(
 
 fn torque_unit(k: JointKind) -> &'static str {
     match k {
-        JointKind::Revolute => "N·m",
-        JointKind::Prismatic => "N",
+        JointKind::Revolute | JointKind::Custom(CoordinateMotion::Rotational) => "N·m",
+        JointKind::Prismatic | JointKind::Custom(_) => "N",
     }
 }
 
 fn position_unit(k: JointKind) -> &'static str {
     match k {
-        JointKind::Revolute => "rad",
-        JointKind::Prismatic => "m",
+        JointKind::Revolute | JointKind::Custom(CoordinateMotion::Rotational) => "rad",
+        JointKind::Prismatic | JointKind::Custom(CoordinateMotion::Translational) => "m",
+        JointKind::Custom(CoordinateMotion::Coupled) => "",
     }
 }
 

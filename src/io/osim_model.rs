@@ -1,0 +1,216 @@
+//! An [`OsimModel`] (the `.osim` file as read) → the engine's model description → [`Model`].
+//!
+//! - Links: ground, then the bodies (mass, centre of mass, inertia about it in body axes).
+//! - Joints: WeldJoint → fixed; every other joint → a [`CustomJoint`] of its spatial transform
+//!   (OpenSim's CustomJoint as written; Pin, Slider, Universal, Gimbal and Planar joints as the
+//!   Simbody mobilizers they are), from its parent frame F (`socket_parent_frame`, offsets
+//!   composed) to its child frame M (`socket_child_frame`), M's placement on the child body
+//!   carried as the joint's `child_offset`. Ball and Free joints are refused: their generalized
+//!   speeds are angular velocities, not coordinate rates (see [`OsimModel::require_coordinate_rates`]).
+//! - Coordinates: one model coordinate (joint name) per OpenSim coordinate, same name, rad and
+//!   m, in OpenSim's multibody-tree order — the order of Simbody's q and u, of the ID tool's
+//!   columns: mobilizers level by level from ground, joints in file order within a level
+//!   (Simbody's `MultibodyGraphMaker::growTree`).
+//! - `locked`, `clamped` and `prescribed` are read and not applied: OpenSim's ID tool computes
+//!   with them ignored too (`InverseDynamicsSolver` calls Simbody's
+//!   `calcResidualForceIgnoringConstraints`, and locks are constraints), so a locked coordinate
+//!   is a free coordinate here, moving as the coordinates file says, with its generalized force
+//!   reported.
+//! - Gravity: the model's `<gravity>`. Constraints, forces, markers, geometry: not part of the
+//!   model (listed by `gait-dyn inspect`).
+
+use super::osim::{BodyRef, JointType, MotionType, OsimError, OsimModel, Position};
+use crate::error::{Error, Result};
+use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
+use crate::model::{
+    CoordinateMotion, CustomAxis, CustomCoordinate, CustomJoint, Model,
+};
+use crate::spatial::{Inertia, Transform};
+use nalgebra::Vector3;
+use std::path::Path;
+
+impl Model {
+    /// Loads an OpenSim 4 model file (`.osim`); see `docs/opensim.md` for what is read,
+    /// converted and refused.
+    ///
+    /// ```
+    /// use gait_dyn::model::Model;
+    /// let model = Model::from_osim("data/opensim_gait2354/subject01_simbody.osim")?;
+    /// assert_eq!(model.nv(), 23);
+    /// assert_eq!(model.joint_names()[0], "pelvis_tilt");
+    /// # Ok::<(), gait_dyn::error::Error>(())
+    /// ```
+    pub fn from_osim(path: impl AsRef<Path>) -> Result<Model> {
+        let path = path.as_ref();
+        let osim = OsimModel::from_file(path)?;
+        from_osim_model(&osim, &path.display().to_string())
+    }
+
+    /// Loads an OpenSim model from the text of an `.osim` file.
+    pub fn from_osim_str(xml: &str) -> Result<Model> {
+        let osim = super::osim::parse_osim(xml, "<string>")?;
+        from_osim_model(&osim, "<string>")
+    }
+
+    /// Builds the model from an already read [`OsimModel`] (`file` names it in errors).
+    pub fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Model> {
+        from_osim_model(osim, file)
+    }
+}
+
+fn unsupported(file: &str, at: Position, component: String, reason: String) -> Error {
+    Error::Osim(OsimError::Unsupported {
+        file: file.to_string(),
+        line: at.line,
+        column: at.column,
+        component,
+        reason,
+    })
+}
+
+fn link_of(r: BodyRef) -> usize {
+    match r {
+        BodyRef::Ground => 0,
+        BodyRef::Body(i) => i + 1,
+    }
+}
+
+/// The joints in Simbody's mobilizer order: level by level from ground, within a level in
+/// file order (`MultibodyGraphMaker::growTree`). Joints whose child is already placed (loops,
+/// reversed joints) and bodies not reached are refused.
+fn tree_order(osim: &OsimModel, file: &str) -> Result<Vec<usize>> {
+    let nl = osim.bodies.len() + 1;
+    let mut level: Vec<Option<usize>> = vec![None; nl];
+    level[0] = Some(0);
+    let mut order = Vec::with_capacity(osim.joints.len());
+    let mut used = vec![false; osim.joints.len()];
+    for lv in 1.. {
+        let mut added = false;
+        for (j, joint) in osim.joints.iter().enumerate() {
+            if used[j] {
+                continue;
+            }
+            let (p, c) = (link_of(joint.parent.body), link_of(joint.child.body));
+            if level[p] == Some(lv - 1) && level[c].is_none() {
+                level[c] = Some(lv);
+                used[j] = true;
+                order.push(j);
+                added = true;
+            }
+        }
+        if !added {
+            break;
+        }
+    }
+    if let Some(j) = used.iter().position(|u| !u) {
+        let joint = &osim.joints[j];
+        return Err(unsupported(
+            file,
+            joint.at,
+            format!("{} '{}'", joint.kind.name(), joint.name),
+            "it closes a kinematic loop or its child is nearer ground than its parent \
+             (OpenSim would reverse or cut it; not supported)"
+                .into(),
+        ));
+    }
+    if let Some(b) = (1..nl).find(|&l| level[l].is_none()) {
+        let body = &osim.bodies[b - 1];
+        return Err(unsupported(
+            file,
+            body.at,
+            format!("Body '{}'", body.name),
+            "no joint connects it to ground (OpenSim would add a free joint)".into(),
+        ));
+    }
+    Ok(order)
+}
+
+fn motion(m: MotionType) -> CoordinateMotion {
+    match m {
+        MotionType::Rotational => CoordinateMotion::Rotational,
+        MotionType::Translational => CoordinateMotion::Translational,
+        MotionType::Coupled => CoordinateMotion::Coupled,
+    }
+}
+
+fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Model> {
+    osim.require_coordinate_rates(file)?;
+    let mut links = Vec::with_capacity(osim.bodies.len() + 1);
+    links.push(LinkDesc {
+        name: osim.ground.clone(),
+        inertia: Inertia::zero(),
+    });
+    for b in &osim.bodies {
+        let i_com = b.inertia_matrix();
+        build::validate_inertial(&b.name, b.mass, &b.mass_center, &i_com)?;
+        links.push(LinkDesc {
+            name: b.name.clone(),
+            inertia: Inertia::from_com(b.mass, b.mass_center, i_com),
+        });
+    }
+    let mut joints = Vec::with_capacity(osim.joints.len());
+    let mut customs = Vec::new();
+    for j in tree_order(osim, file)? {
+        let oj = &osim.joints[j];
+        // F in the parent body: F_X_P; M in the child body: B_X_M.
+        let f_x_p = Transform::from_placement(&oj.parent.rotation, &oj.parent.translation);
+        let b_x_m =
+            Transform::from_placement(&oj.child.rotation, &oj.child.translation).inverse();
+        let (kind, origin) = if oj.kind == JointType::Weld || oj.coordinates.is_empty() {
+            // X_FM = the transform at no coordinates (identity for a WeldJoint).
+            let (r, p) = oj.transform.transform(&[]);
+            let x_mf = Transform::from_placement(&r, &p);
+            (DescKind::Fixed, b_x_m.compose(&x_mf).compose(&f_x_p))
+        } else {
+            let axes = oj.transform.axes.clone().map(|a| CustomAxis {
+                axis: a.axis,
+                coordinate: a.coordinate,
+                function: a.function,
+            });
+            let coordinates = oj
+                .coordinates
+                .iter()
+                .map(|c| CustomCoordinate {
+                    name: c.name.clone(),
+                    lower: c.range[0].min(c.range[1]),
+                    upper: c.range[0].max(c.range[1]),
+                    motion: motion(c.motion_type),
+                })
+                .collect();
+            let cj = CustomJoint {
+                coordinates,
+                axes,
+                child_offset: b_x_m,
+            };
+            let cj = cj.clone().validated().map_err(|p| {
+                unsupported(
+                    file,
+                    oj.at,
+                    format!("{} '{}'", oj.kind.name(), oj.name),
+                    p.reason(&cj),
+                )
+            })?;
+            customs.push(cj);
+            (DescKind::Custom(customs.len() - 1), f_x_p)
+        };
+        joints.push(JointDesc {
+            name: oj.name.clone(),
+            kind,
+            parent: link_of(oj.parent.body),
+            child: link_of(oj.child.body),
+            origin,
+            axis: Vector3::zeros(),
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
+        });
+    }
+    let desc = Description {
+        name: osim.name.clone(),
+        links,
+        joints,
+        customs,
+        joint_order: true,
+    };
+    let model = build::build(desc)?;
+    model.with_gravity(osim.gravity)
+}

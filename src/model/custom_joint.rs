@@ -1,0 +1,460 @@
+//! Custom joints: a joint whose motion is a function of up to six coordinates, as OpenSim's
+//! `CustomJoint` (its `SpatialTransform`) and Simbody's `MobilizedBody::FunctionBased` define it.
+//!
+//! # Convention (Simbody `MobilizedBodyImpl.h`, `FunctionBasedImpl::calcMobilizerTransformFromQ`)
+//!
+//! The joint moves a frame M (fixed on the child body B) relative to a frame F (fixed on the
+//! parent). Each of six axes has a unit vector `aᵢ` and a value `θᵢ = fᵢ(q_{c(i)})`, a
+//! [`Function`] of one of the joint's coordinates (or a constant):
+//!
+//! - `R_FM = Rot(a₁, θ₁)·Rot(a₂, θ₂)·Rot(a₃, θ₃)`: rotations about the three rotation axes in
+//!   turn, each about the axis as carried by the rotations before it (body-fixed);
+//! - `p_FM = θ₄a₄ + θ₅a₅ + θ₆a₆`: translations along the three translation axes **fixed in F**.
+//!
+//! Axes are normalised, never orthogonalised (Simbody does neither more nor less). The
+//! generalized speeds are the coordinates' rates, `u = q̇`.
+//!
+//! # Motion subspace and velocity product (RBDA §4.4, eqs. 4.18–4.20)
+//!
+//! In M coordinates the rotation axes are `u₃ = a₃`, `u₂ = R₃ᵀa₂`, `u₁ = R₃ᵀR₂ᵀa₁` and the
+//! translation axes `tⱼ = R_FMᵀaⱼ`, so the joint velocity is
+//! `v_J = Σᵢ θ̇ᵢ (uᵢ; 0) + Σⱼ θ̇ⱼ (0; tⱼ)` with `θ̇ᵢ = fᵢ′ q̇_{c(i)}`: column k of `S(q)` collects
+//! the axes driven by coordinate k. Differentiating in M (`u̇ᵢ = uᵢ × Σ_{l>i} θ̇ₗuₗ`,
+//! `ṫⱼ = −ω × tⱼ`) gives the velocity-product term `c_J = Ṡq̇`:
+//!
+//! `c_J = (Σᵢ fᵢ″q̇²uᵢ + Σ_{i<l} θ̇ᵢuᵢ × θ̇ₗuₗ ; Σⱼ fⱼ″q̇²tⱼ − ω × Σⱼ θ̇ⱼtⱼ)`.
+//!
+//! Both are carried from M to the body frame B by the constant `B_X_M`.
+
+use super::function::Function;
+use crate::spatial::{Motion, Transform};
+use nalgebra::{Matrix3, Matrix6, Rotation3, Unit, Vector3, Vector6};
+
+/// Most coordinates a custom joint can have.
+pub const MAX_CUSTOM_COORDINATES: usize = 6;
+
+/// One of a custom joint's six axes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CustomAxis {
+    /// Unit axis: a rotation axis in the frame the earlier rotations produced, a translation
+    /// axis in the parent frame F.
+    pub axis: Vector3<f64>,
+    /// The joint coordinate (0-based, within the joint) driving it; `None` for a constant.
+    pub coordinate: Option<usize>,
+    /// Angle (rad) or displacement (m) as a function of that coordinate.
+    pub function: Function,
+}
+
+/// A custom joint's coordinate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CustomCoordinate {
+    /// The coordinate's name (it becomes a joint name of the model: one per coordinate).
+    pub name: String,
+    /// Lower position limit (the dynamics do not enforce it).
+    pub lower: f64,
+    /// Upper position limit.
+    pub upper: f64,
+    /// What it measures (units and the `_moment`/`_force` label of its generalized force).
+    pub motion: super::CoordinateMotion,
+}
+
+/// A joint whose transform is a function of its coordinates (see the module docs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CustomJoint {
+    /// The coordinates, in mobility order (1 to [`MAX_CUSTOM_COORDINATES`]).
+    pub coordinates: Vec<CustomCoordinate>,
+    /// Rotation axes 1–3, then translation axes 4–6.
+    pub axes: [CustomAxis; 6],
+    /// The child frame M's placement on the child body B, as `B_X_M` (identity when the body
+    /// frame is the joint frame).
+    pub child_offset: Transform,
+}
+
+/// A custom joint's kinematics at one configuration, in the child body's frame B.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct CustomKinematics {
+    /// `B_X_F(q) = B_X_M · M_X_F(q)`.
+    pub x_j: Transform,
+    /// Motion-subspace columns `S(q)` in B coordinates, one per coordinate (first n used).
+    pub s: [Motion; 6],
+    /// Rotation axes `uᵢ` in M coordinates.
+    pub u: [Vector3<f64>; 3],
+    /// Translation axes `tⱼ` in M coordinates.
+    pub t: [Vector3<f64>; 3],
+    /// `fᵢ′` of each axis (0 for a constant).
+    pub d1: [f64; 6],
+    /// `fᵢ″` of each axis.
+    pub d2: [f64; 6],
+}
+
+impl Default for CustomKinematics {
+    fn default() -> Self {
+        CustomKinematics {
+            x_j: Transform::identity(),
+            s: [Motion::ZERO; 6],
+            u: [Vector3::zeros(); 3],
+            t: [Vector3::zeros(); 3],
+            d1: [0.0; 6],
+            d2: [0.0; 6],
+        }
+    }
+}
+
+/// A custom joint's ABA factors: `U = I^A S`, `D⁻¹`, `u = τ − Sᵀp^A` (first n entries).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub(crate) struct CustomAba {
+    pub u: [Vector6<f64>; 6],
+    pub dinv: Matrix6<f64>,
+    pub bias: Vector6<f64>,
+}
+
+/// Why a custom joint description is refused.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum CustomJointProblem {
+    Coordinates(usize),
+    Axis(usize),
+    CoordinateIndex(usize),
+    UnusedCoordinate(usize),
+    Limits(usize),
+}
+
+impl CustomJointProblem {
+    pub(crate) fn reason(&self, j: &CustomJoint) -> String {
+        match *self {
+            CustomJointProblem::Coordinates(n) => format!(
+                "{n} coordinates (a custom joint has 1 to {MAX_CUSTOM_COORDINATES})"
+            ),
+            CustomJointProblem::Axis(i) => format!(
+                "axis {} is not a finite nonzero vector ({:?})",
+                i + 1,
+                j.axes[i].axis.as_slice()
+            ),
+            CustomJointProblem::CoordinateIndex(i) => {
+                format!("axis {} names a coordinate the joint does not have", i + 1)
+            }
+            CustomJointProblem::UnusedCoordinate(c) => format!(
+                "coordinate '{}' drives no axis (its motion would move nothing)",
+                j.coordinates[c].name
+            ),
+            CustomJointProblem::Limits(c) => format!(
+                "coordinate '{}' has limits [{}, {}]",
+                j.coordinates[c].name, j.coordinates[c].lower, j.coordinates[c].upper
+            ),
+        }
+    }
+}
+
+impl CustomJoint {
+    /// Number of coordinates.
+    pub fn ncoords(&self) -> usize {
+        self.coordinates.len()
+    }
+
+    /// Normalises the axes and checks the joint: 1–6 coordinates, every axis finite and
+    /// nonzero, every coordinate driving at least one non-constant axis.
+    pub(crate) fn validated(mut self) -> Result<CustomJoint, CustomJointProblem> {
+        let n = self.coordinates.len();
+        if n == 0 || n > MAX_CUSTOM_COORDINATES {
+            return Err(CustomJointProblem::Coordinates(n));
+        }
+        for (i, a) in self.axes.iter_mut().enumerate() {
+            let norm = a.axis.norm();
+            if !norm.is_finite() || norm < 1e-12 {
+                return Err(CustomJointProblem::Axis(i));
+            }
+            a.axis /= norm;
+            if let Some(c) = a.coordinate {
+                if c >= n {
+                    return Err(CustomJointProblem::CoordinateIndex(i));
+                }
+            }
+        }
+        for c in 0..n {
+            let co = &self.coordinates[c];
+            if co.lower.is_nan() || co.upper.is_nan() || co.lower > co.upper {
+                return Err(CustomJointProblem::Limits(c));
+            }
+            if !self
+                .axes
+                .iter()
+                .any(|a| a.coordinate == Some(c) && !a.function.is_constant())
+            {
+                return Err(CustomJointProblem::UnusedCoordinate(c));
+            }
+        }
+        Ok(self)
+    }
+
+    /// The joint transform `B_X_F(q)` (joint coordinates `q`, length [`CustomJoint::ncoords`]).
+    pub fn transform(&self, q: &[f64]) -> Transform {
+        let mut k = CustomKinematics::default();
+        self.kinematics(q, &mut k);
+        k.x_j
+    }
+
+    /// The motion-subspace columns `S(q)` in the child body's frame (first n entries) and the
+    /// velocity-product term `c_J = Ṡ q̇` (see the module docs).
+    pub fn subspace_and_bias(&self, q: &[f64], qd: &[f64]) -> ([Motion; 6], Motion) {
+        let mut k = CustomKinematics::default();
+        self.kinematics(q, &mut k);
+        let (_, c) = self.velocity(&k, qd);
+        (k.s, c)
+    }
+
+    #[inline]
+    fn value(&self, i: usize, q: &[f64]) -> (f64, f64, f64) {
+        let a = &self.axes[i];
+        match a.coordinate {
+            Some(c) => {
+                let d = a.function.eval(q[c]);
+                (d.value, d.first, d.second)
+            }
+            None => (a.function.value(0.0), 0.0, 0.0),
+        }
+    }
+
+    /// Transform, subspace columns and the axes `c_J` needs, at joint coordinates `q`.
+    pub(crate) fn kinematics(&self, q: &[f64], out: &mut CustomKinematics) {
+        let mut theta = [0.0; 6];
+        for i in 0..6 {
+            let (v, d1, d2) = self.value(i, q);
+            theta[i] = v;
+            out.d1[i] = d1;
+            out.d2[i] = d2;
+        }
+        // Rᵢ = Rot(aᵢ, θᵢ); E = R_FMᵀ = R₃ᵀR₂ᵀR₁ᵀ.
+        let rot = |i: usize| -> Matrix3<f64> {
+            if theta[i] == 0.0 {
+                Matrix3::identity()
+            } else {
+                *Rotation3::from_axis_angle(&Unit::new_unchecked(self.axes[i].axis), theta[i])
+                    .matrix()
+            }
+        };
+        let (r1, r2, r3) = (rot(0), rot(1), rot(2));
+        let a = |i: usize| self.axes[i].axis;
+        out.u[2] = a(2);
+        out.u[1] = r3.tr_mul(&a(1));
+        out.u[0] = r3.tr_mul(&r2.tr_mul(&a(0)));
+        let r_fm = r1 * r2 * r3;
+        let e = r_fm.transpose();
+        let p = a(3) * theta[3] + a(4) * theta[4] + a(5) * theta[5];
+        for j in 0..3 {
+            out.t[j] = e * a(3 + j);
+        }
+        let x_mf = Transform::new(e, p);
+        out.x_j = self.child_offset.compose(&x_mf);
+        let n = self.coordinates.len();
+        for col in out.s.iter_mut().take(n) {
+            *col = Motion::ZERO;
+        }
+        for i in 0..3 {
+            if let Some(c) = self.axes[i].coordinate {
+                out.s[c].ang += out.u[i] * out.d1[i];
+            }
+            if let Some(c) = self.axes[3 + i].coordinate {
+                out.s[c].lin += out.t[i] * out.d1[3 + i];
+            }
+        }
+        for col in out.s.iter_mut().take(n) {
+            *col = self.child_offset.apply_motion(col);
+        }
+    }
+
+    /// `(v_J, c_J)` in B coordinates for joint rates `qd`, from [`CustomJoint::kinematics`].
+    #[inline]
+    pub(crate) fn velocity(&self, k: &CustomKinematics, qd: &[f64]) -> (Motion, Motion) {
+        let mut rate = [0.0; 6];
+        let mut curv = [0.0; 6];
+        for i in 0..6 {
+            if let Some(c) = self.axes[i].coordinate {
+                rate[i] = k.d1[i] * qd[c];
+                curv[i] = k.d2[i] * qd[c] * qd[c];
+            }
+        }
+        let w = [k.u[0] * rate[0], k.u[1] * rate[1], k.u[2] * rate[2]];
+        let omega = w[0] + w[1] + w[2];
+        let lin = k.t[0] * rate[3] + k.t[1] * rate[4] + k.t[2] * rate[5];
+        let c_ang = k.u[0] * curv[0]
+            + k.u[1] * curv[1]
+            + k.u[2] * curv[2]
+            + w[0].cross(&(w[1] + w[2]))
+            + w[1].cross(&w[2]);
+        let c_lin = k.t[0] * curv[3] + k.t[1] * curv[4] + k.t[2] * curv[5] - omega.cross(&lin);
+        let vj = self.child_offset.apply_motion(&Motion::new(omega, lin));
+        let cj = self.child_offset.apply_motion(&Motion::new(c_ang, c_lin));
+        (vj, cj)
+    }
+
+    /// The same joint with coordinate `c` fixed at `value`: its axes become constants
+    /// (`fᵢ(value)`), the later coordinates move up one. `None` if it was the only coordinate.
+    pub(crate) fn locked(&self, c: usize, value: f64) -> Option<CustomJoint> {
+        if self.coordinates.len() <= 1 {
+            return None;
+        }
+        let mut j = self.clone();
+        j.coordinates.remove(c);
+        for a in j.axes.iter_mut() {
+            match a.coordinate {
+                Some(k) if k == c => {
+                    a.function = Function::Constant(a.function.value(value));
+                    a.coordinate = None;
+                }
+                Some(k) if k > c => a.coordinate = Some(k - 1),
+                _ => {}
+            }
+        }
+        Some(j)
+    }
+
+    /// Three rotations then three translations, each `Linear(1, 0)` of one coordinate:
+    /// coordinates `rotations` (indices into the joint's coordinates, or `None`) drive the body-
+    /// fixed rotations about `rot_axes`, `translations` the translations along `trans_axes`.
+    pub(crate) fn linear(
+        coordinates: Vec<CustomCoordinate>,
+        rot_axes: [Vector3<f64>; 3],
+        rotations: [Option<usize>; 3],
+        trans_axes: [Vector3<f64>; 3],
+        translations: [Option<usize>; 3],
+    ) -> CustomJoint {
+        let axis = |axis: Vector3<f64>, coordinate: Option<usize>| CustomAxis {
+            axis,
+            coordinate,
+            function: match coordinate {
+                Some(_) => Function::Linear {
+                    slope: 1.0,
+                    intercept: 0.0,
+                },
+                None => Function::Constant(0.0),
+            },
+        };
+        CustomJoint {
+            coordinates,
+            axes: [
+                axis(rot_axes[0], rotations[0]),
+                axis(rot_axes[1], rotations[1]),
+                axis(rot_axes[2], rotations[2]),
+                axis(trans_axes[0], translations[0]),
+                axis(trans_axes[1], translations[1]),
+                axis(trans_axes[2], translations[2]),
+            ],
+            child_offset: Transform::identity(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Rotation3;
+
+    fn knee() -> CustomJoint {
+        let spline = Function::simm_spline(
+            vec![-2.0, -1.2, -0.5, 0.0, 0.3, 1.0],
+            vec![-0.003, 0.0011, 0.0041, 0.0021, -0.001, -0.004],
+        )
+        .unwrap();
+        let spline2 = Function::simm_spline(
+            vec![-2.0, -1.0, -0.4, 0.0, 0.5, 1.0],
+            vec![-0.42, -0.41, -0.40, -0.396, -0.395, -0.39],
+        )
+        .unwrap();
+        CustomJoint {
+            coordinates: vec![
+                CustomCoordinate {
+                    name: "a".into(),
+                    lower: -2.0,
+                    upper: 1.0,
+                    motion: crate::model::CoordinateMotion::Coupled,
+                },
+                CustomCoordinate {
+                    name: "b".into(),
+                    lower: -1.0,
+                    upper: 1.0,
+                    motion: crate::model::CoordinateMotion::Coupled,
+                },
+            ],
+            axes: [
+                CustomAxis {
+                    axis: Vector3::new(0.1, 0.2, 1.0).normalize(),
+                    coordinate: Some(0),
+                    function: Function::linear(1.0, 0.0).unwrap(),
+                },
+                CustomAxis {
+                    axis: Vector3::new(1.0, 0.0, 0.1).normalize(),
+                    coordinate: Some(1),
+                    function: Function::linear(0.7, 0.1).unwrap(),
+                },
+                CustomAxis {
+                    axis: Vector3::y(),
+                    coordinate: None,
+                    function: Function::Constant(0.2),
+                },
+                CustomAxis {
+                    axis: Vector3::x(),
+                    coordinate: Some(0),
+                    function: spline,
+                },
+                CustomAxis {
+                    axis: Vector3::new(0.0, 1.0, 0.3).normalize(),
+                    coordinate: Some(0),
+                    function: spline2,
+                },
+                CustomAxis {
+                    axis: Vector3::z(),
+                    coordinate: Some(1),
+                    function: Function::linear(-0.05, 0.0).unwrap(),
+                },
+            ],
+            child_offset: Transform::from_placement(
+                Rotation3::from_euler_angles(0.2, -0.1, 0.4).matrix(),
+                &Vector3::new(0.01, 0.2, -0.03),
+            )
+            .inverse(),
+        }
+        .validated()
+        .unwrap()
+    }
+
+    /// `S` is the derivative of the transform: `v_J = S q̇` equals the finite difference of the
+    /// body's placement in F; `c_J` equals the finite difference of `S(q(t))` times `q̇`.
+    #[test]
+    fn subspace_and_bias_are_derivatives() {
+        let j = knee();
+        let q = [-0.7, 0.4];
+        let qd = [1.3, -0.8];
+        let h = 1e-6;
+        let at = |t: f64| [q[0] + t * qd[0], q[1] + t * qd[1]];
+        let (s, c) = j.subspace_and_bias(&q, &qd);
+        let vj = s[0] * qd[0] + s[1] * qd[1];
+        // Placement of B in F: R_FB = Eᵀ, p = trans. Velocity in B coordinates.
+        let x0 = j.transform(&q);
+        let (xp, xm) = (j.transform(&at(h)), j.transform(&at(-h)));
+        let rdot = (xp.rot.transpose() - xm.rot.transpose()) / (2.0 * h);
+        let w = x0.rot * rdot; // R_FBᵀ Ṙ_FB = [ω_B×]
+        let w = Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]);
+        let pdot = (xp.trans - xm.trans) / (2.0 * h);
+        let v = x0.rot * pdot;
+        assert!((w - vj.ang).norm() < 1e-8, "{w} vs {}", vj.ang);
+        assert!((v - vj.lin).norm() < 1e-8, "{v} vs {}", vj.lin);
+        let (sp, _) = j.subspace_and_bias(&at(h), &qd);
+        let (sm, _) = j.subspace_and_bias(&at(-h), &qd);
+        let mut fd = Motion::ZERO;
+        for k in 0..2 {
+            fd += (sp[k] - sm[k]) * (qd[k] / (2.0 * h));
+        }
+        assert!((fd.ang - c.ang).norm() < 1e-7, "{} vs {}", fd.ang, c.ang);
+        assert!((fd.lin - c.lin).norm() < 1e-7, "{} vs {}", fd.lin, c.lin);
+    }
+
+    /// Locking a coordinate keeps the transform.
+    #[test]
+    fn locking_keeps_the_transform() {
+        let j = knee();
+        let l = j.locked(0, -0.7).unwrap();
+        let a = j.transform(&[-0.7, 0.4]);
+        let b = l.transform(&[0.4]);
+        assert!((a.rot - b.rot).norm() < 1e-15 && (a.trans - b.trans).norm() < 1e-15);
+        assert!(l.locked(0, 0.4).is_none());
+    }
+}
