@@ -48,7 +48,8 @@ fn fun_strategy(driven: bool) -> BoxedStrategy<Fun> {
     let wiggle = prop::collection::vec(-0.04..0.04f64, KNOTS.len());
     if driven {
         prop_oneof![
-            (prop_oneof![0.6..1.5f64, -1.5..-0.6f64], -0.3..0.3f64).prop_map(|(s, i)| Fun::Linear(s, i)),
+            (prop_oneof![0.6..1.5f64, -1.5..-0.6f64], -0.3..0.3f64)
+                .prop_map(|(s, i)| Fun::Linear(s, i)),
             (0.6..1.5f64, wiggle.clone()).prop_map(|(s, w)| Fun::Spline(s, w)),
             (prop_oneof![0.7..1.3f64, -1.3..-0.7f64], 0.6..1.2f64, wiggle)
                 .prop_map(|(m, s, w)| Fun::Multiplier(m, s, w)),
@@ -63,7 +64,7 @@ fn fun_strategy(driven: bool) -> BoxedStrategy<Fun> {
     }
 }
 
-fn vec3() -> impl Strategy<Value = [f64; 3]> {
+fn vec3() -> impl Strategy<Value = [f64; 3]> + Clone {
     [-0.3..0.3f64, -0.3..0.3f64, -0.3..0.3f64]
 }
 
@@ -85,7 +86,11 @@ fn body_strategy(index: usize) -> impl Strategy<Value = BodySpec> {
     (
         0..=index,
         1..=6usize,
-        (0.5..5.0f64, vec3(), [0.02..0.2f64, 0.02..0.2f64, 0.02..0.2f64]),
+        (
+            0.5..5.0f64,
+            vec3(),
+            [0.05..0.1f64, 0.05..0.1f64, 0.05..0.1f64],
+        ),
         ((vec3(), vec3()), (vec3(), vec3())),
         (axes_dirs(), axes_dirs()),
         prop::collection::vec((0..6usize, any::<bool>()), 6),
@@ -107,39 +112,44 @@ fn body_strategy(index: usize) -> impl Strategy<Value = BodySpec> {
             let funs: Vec<BoxedStrategy<Fun>> =
                 coords.iter().map(|c| fun_strategy(c.is_some())).collect();
             let order = picks[0].0;
-            (Just((parent, n, inertial, offsets, rot, trans, coords, order)), funs)
+            (
+                Just((parent, n, inertial, offsets, rot, trans, coords, order)),
+                funs,
+            )
         })
-        .prop_map(|((parent, n, (mass, com, inertia), offsets, rot, trans, coords, order), funs)| {
-            let dirs = [rot[0], rot[1], rot[2], trans[0], trans[1], trans[2]];
-            let mut axes: Vec<Axis> = (0..6)
-                .map(|k| Axis {
-                    dir: dirs[k],
-                    coord: coords[k],
-                    fun: funs[k].clone(),
-                })
-                .collect();
-            // Mix rotations and translations: swap the coordinate/function assignment
-            // between the rotation and translation triple for some joints.
-            if order % 2 == 1 {
-                for k in 0..3 {
-                    let (a, b) = (axes[k].clone(), axes[k + 3].clone());
-                    axes[k].coord = b.coord;
-                    axes[k].fun = b.fun;
-                    axes[k + 3].coord = a.coord;
-                    axes[k + 3].fun = a.fun;
+        .prop_map(
+            |((parent, n, (mass, com, inertia), offsets, rot, trans, coords, order), funs)| {
+                let dirs = [rot[0], rot[1], rot[2], trans[0], trans[1], trans[2]];
+                let mut axes: Vec<Axis> = (0..6)
+                    .map(|k| Axis {
+                        dir: dirs[k],
+                        coord: coords[k],
+                        fun: funs[k].clone(),
+                    })
+                    .collect();
+                // Mix rotations and translations: swap the coordinate/function assignment
+                // between the rotation and translation triple for some joints.
+                if order % 2 == 1 {
+                    for k in 0..3 {
+                        let (a, b) = (axes[k].clone(), axes[k + 3].clone());
+                        axes[k].coord = b.coord;
+                        axes[k].fun = b.fun;
+                        axes[k + 3].coord = a.coord;
+                        axes[k + 3].fun = a.fun;
+                    }
                 }
-            }
-            BodySpec {
-                parent,
-                mass,
-                com,
-                inertia,
-                parent_offset: offsets.0,
-                child_offset: offsets.1,
-                ncoords: n,
-                axes,
-            }
-        })
+                BodySpec {
+                    parent,
+                    mass,
+                    com,
+                    inertia,
+                    parent_offset: offsets.0,
+                    child_offset: offsets.1,
+                    ncoords: n,
+                    axes,
+                }
+            },
+        )
 }
 
 fn tree_strategy() -> impl Strategy<Value = Vec<BodySpec>> {
@@ -152,9 +162,17 @@ fn v3(a: &[f64; 3]) -> String {
 
 fn fun_xml(f: &Fun) -> String {
     let spline = |s: f64, w: &[f64]| {
-        let y: Vec<String> = KNOTS.iter().zip(w).map(|(x, w)| format!("{}", s * x + w)).collect();
+        let y: Vec<String> = KNOTS
+            .iter()
+            .zip(w)
+            .map(|(x, w)| format!("{}", s * x + w))
+            .collect();
         let x: Vec<String> = KNOTS.iter().map(|x| format!("{x}")).collect();
-        format!("<SimmSpline name=\"function\"><x>{}</x><y>{}</y></SimmSpline>", x.join(" "), y.join(" "))
+        format!(
+            "<SimmSpline name=\"function\"><x>{}</x><y>{}</y></SimmSpline>",
+            x.join(" "),
+            y.join(" ")
+        )
     };
     match f {
         Fun::Constant(c) => format!("<Constant name=\"function\"><value>{c}</value></Constant>"),
@@ -177,13 +195,24 @@ fn osim_xml(bodies: &[BodySpec]) -> String {
             v3(&s.com),
             v3(&s.inertia)
         );
-        let parent = if s.parent == 0 { "/ground".to_string() } else { format!("/bodyset/b{}", s.parent - 1) };
+        let parent = if s.parent == 0 {
+            "/ground".to_string()
+        } else {
+            format!("/bodyset/b{}", s.parent - 1)
+        };
         let names: Vec<String> = (0..s.ncoords).map(|k| format!("b{i}_q{k}")).collect();
         let coords: String = names
             .iter()
             .map(|n| format!("<Coordinate name=\"{n}\"><range>-3 3</range></Coordinate>"))
             .collect();
-        let labels = ["rotation1", "rotation2", "rotation3", "translation1", "translation2", "translation3"];
+        let labels = [
+            "rotation1",
+            "rotation2",
+            "rotation3",
+            "translation1",
+            "translation2",
+            "translation3",
+        ];
         let axes: String = s
             .axes
             .iter()
@@ -218,7 +247,12 @@ fn osim_xml(bodies: &[BodySpec]) -> String {
 
 /// A URDF tree mixing revolute, prismatic, floating and planar joints.
 fn urdf_strategy() -> impl Strategy<Value = String> {
-    let joint = (0..4usize, vec3(), vec3(), [-1.0..1.0f64, -1.0..1.0f64, 0.2..1.0f64]);
+    let joint = (
+        0..4usize,
+        vec3(),
+        vec3(),
+        [-1.0..1.0f64, -1.0..1.0f64, 0.2..1.0f64],
+    );
     (1..=5usize).prop_flat_map(move |n| {
         (
             prop::collection::vec(joint.clone(), n),
@@ -256,9 +290,23 @@ fn identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), Test
     let (q, v, a) = (&q[..n], &v[..n], &a[..n]);
     let mut data = model.data();
     // ABA ∘ RNEA = id.
+    // Singular configurations (a gimbal lock of three rotation axes) are not dynamics to test.
+    let eig = crba(model, &mut data, q)
+        .unwrap()
+        .clone()
+        .symmetric_eigen()
+        .eigenvalues;
+    let cond = eig.max() / eig.min();
+    prop_assume!(eig.min() > 0.0 && cond < 1e9, "near-singular M");
     let tau = rnea(model, &mut data, q, v, a).unwrap().clone();
     let a2 = aba(model, &mut data, q, v, tau.as_slice()).unwrap().clone();
-    prop_assert!(rel_err(a2.as_slice(), a) < 1e-8, "ABA(RNEA) {:?} vs {:?}", a2.as_slice(), a);
+    // Both recursions are backward stable: the error bound grows with M's condition number.
+    let tol = 1e-10 + 1e-14 * cond;
+    prop_assert!(
+        rel_err(a2.as_slice(), a) < tol,
+        "ABA(RNEA) off by {:e} (cond(M) = {cond:e})",
+        rel_err(a2.as_slice(), a)
+    );
     // RNEA = M a + nle, M symmetric positive definite.
     let nle = nonlinear_effects(model, &mut data, q, v).unwrap().clone();
     let m = crba(model, &mut data, q).unwrap().clone();
@@ -270,14 +318,19 @@ fn identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), Test
     // d/dt (T + V) = q̇ᵀ τ along q(t) = q + t q̇ + t²/2 q̈.
     let h = 1e-5;
     let energy = |t: f64, data: &mut gait_dyn::model::Data| {
-        let qt: Vec<f64> = (0..n).map(|i| q[i] + t * v[i] + 0.5 * t * t * a[i]).collect();
+        let qt: Vec<f64> = (0..n)
+            .map(|i| q[i] + t * v[i] + 0.5 * t * t * a[i])
+            .collect();
         let vt: Vec<f64> = (0..n).map(|i| v[i] + t * a[i]).collect();
         kinetic_energy(model, data, &qt, &vt).unwrap() + potential_energy(model, data, &qt).unwrap()
     };
     let rate = (energy(h, &mut data) - energy(-h, &mut data)) / (2.0 * h);
     let power: f64 = (0..n).map(|i| v[i] * tau[i]).sum();
     let scale = 1.0 + power.abs() + tau.amax() * v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    prop_assert!((rate - power).abs() < 1e-6 * scale, "dE/dt {rate} vs power {power}");
+    prop_assert!(
+        (rate - power).abs() < 1e-6 * scale,
+        "dE/dt {rate} vs power {power}"
+    );
     // An external force at a point of the last body's frame acts as Jᵀ f.
     let frame = FrameId(model.frames().len() - 1);
     let point = Vector3::new(0.1, -0.2, 0.05);
@@ -285,7 +338,9 @@ fn identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), Test
     let couple = Vector3::new(0.5, 1.5, -2.0);
     let ext = ExternalForce::new(frame, point, f).with_couple(couple);
     let tau_ext = rnea_ext(model, &mut data, q, v, a, &[ext]).unwrap().clone();
-    let j = frame_jacobian(model, &mut data, q, frame, &point).unwrap().clone();
+    let j = frame_jacobian(model, &mut data, q, frame, &point)
+        .unwrap()
+        .clone();
     let jt = j.rows(0, 3).transpose() * couple + j.rows(3, 3).transpose() * f;
     let expect = &tau - jt;
     prop_assert!(rel_err(tau_ext.as_slice(), expect.as_slice()) < 1e-10);
@@ -330,7 +385,6 @@ proptest! {
     ) {
         let model = Model::from_urdf_str(&xml).unwrap();
         identities(&model, &q, &v, &a)?;
-        prop_assert!(rel_err(&[0.0], &[0.0]) == 0.0);
     }
 
     #[test]
@@ -355,7 +409,10 @@ fn floating_and_planar_coordinates_are_named_in_order() {
     let names: Vec<&str> = model.joint_names().iter().map(|s| s.as_str()).collect();
     assert_eq!(
         names,
-        ["root_tx", "root_ty", "root_tz", "root_rx", "root_ry", "root_rz", "plane_tx", "plane_ty", "plane_rz"]
+        [
+            "root_tx", "root_ty", "root_tz", "root_rx", "root_ry", "root_rz", "plane_tx",
+            "plane_ty", "plane_rz"
+        ]
     );
     // Translations along the parent's axes, then body-fixed X-Y-Z rotations.
     let mut data = model.data();

@@ -76,8 +76,12 @@ fn check(label: &str, model_path: &str) -> [f64; 4] {
         let tau = rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
         let e = rel_err(tau.as_slice(), &floats(&st["tau_gravity"]));
         worst[0] = worst[0].max(e);
-        let f = ExternalForce::new(frame, vec3(&fx["point_in_body"]), vec3(&fx["force_in_ground"]))
-            .with_couple(vec3(&fx["torque_in_ground"]));
+        let f = ExternalForce::new(
+            frame,
+            vec3(&fx["point_in_body"]),
+            vec3(&fx["force_in_ground"]),
+        )
+        .with_couple(vec3(&fx["torque_in_ground"]));
         let tau = rnea_ext(&model, &mut data, &q, &qd, &qdd, &[f])
             .unwrap()
             .clone();
@@ -124,7 +128,11 @@ fn check(label: &str, model_path: &str) -> [f64; 4] {
 fn assert_close(label: &str, w: [f64; 4]) {
     assert!(w[3] < 1e-12, "{label}: body poses differ by {:e}", w[3]);
     assert!(w[0] < REL, "{label}: tau (gravity) off by {:e}", w[0]);
-    assert!(w[1] < REL, "{label}: tau (external force) off by {:e}", w[1]);
+    assert!(
+        w[1] < REL,
+        "{label}: tau (external force) off by {:e}",
+        w[1]
+    );
     assert!(w[2] < REL, "{label}: mass matrix off by {:e}", w[2]);
 }
 

@@ -11,7 +11,13 @@ use nalgebra::{Matrix6, Vector6};
 
 /// Segment `k`'s transform and subspace for custom joint `c` at `q`.
 #[inline]
-pub(crate) fn custom_segment_transform(model: &Model, data: &mut Data, k: usize, c: usize, q: &[f64]) {
+pub(crate) fn custom_segment_transform(
+    model: &Model,
+    data: &mut Data,
+    k: usize,
+    c: usize,
+    q: &[f64],
+) {
     let seg = &model.segs[k];
     let mc = &model.customs[c];
     let n = seg.n;
@@ -23,7 +29,13 @@ pub(crate) fn custom_segment_transform(model: &Model, data: &mut Data, k: usize,
 
 /// `(v_J, c_J)` of custom segment `k` for rates `qd`.
 #[inline]
-pub(crate) fn custom_velocity(model: &Model, data: &Data, k: usize, c: usize, qd: &[f64]) -> (Motion, Motion) {
+pub(crate) fn custom_velocity(
+    model: &Model,
+    data: &Data,
+    k: usize,
+    c: usize,
+    qd: &[f64],
+) -> (Motion, Motion) {
     let seg = &model.segs[k];
     let first = seg.coords[0];
     model.customs[c]
@@ -33,7 +45,13 @@ pub(crate) fn custom_velocity(model: &Model, data: &Data, k: usize, c: usize, qd
 
 /// `S q̈` of custom segment `k`.
 #[inline]
-pub(crate) fn custom_subspace_motion(model: &Model, data: &Data, k: usize, c: usize, qdd: &[f64]) -> Motion {
+pub(crate) fn custom_subspace_motion(
+    model: &Model,
+    data: &Data,
+    k: usize,
+    c: usize,
+    qdd: &[f64],
+) -> Motion {
     let seg = &model.segs[k];
     let s = &data.custom[c].s;
     let mut m = Motion::ZERO;
@@ -113,7 +131,13 @@ pub(crate) fn custom_aba_backward(
 
 /// ABA's forward step for custom segment `k`, given `a' = X a_λ + c`: `q̈ = D⁻¹(u − Uᵀa')`,
 /// left in `data.ddq`; returns `a' + S q̈`.
-pub(crate) fn custom_aba_forward(model: &Model, data: &mut Data, k: usize, c: usize, ap: &Motion) -> Motion {
+pub(crate) fn custom_aba_forward(
+    model: &Model,
+    data: &mut Data,
+    k: usize,
+    c: usize,
+    ap: &Motion,
+) -> Motion {
     let seg = &model.segs[k];
     let n = seg.n;
     let first = seg.coords[0];
@@ -137,7 +161,13 @@ pub(crate) fn custom_aba_forward(model: &Model, data: &mut Data, k: usize, c: us
 
 /// As `aba::invert_pivots` for an n × n block, n ≤ 6: checks the pivots eliminated from the
 /// last coordinate to the first and returns the inverse (upper-left n × n block).
-fn invert_pivots6(model: &Model, first: usize, n: usize, d: &Matrix6<f64>, tol: f64) -> Result<Matrix6<f64>> {
+fn invert_pivots6(
+    model: &Model,
+    first: usize,
+    n: usize,
+    d: &Matrix6<f64>,
+    tol: f64,
+) -> Result<Matrix6<f64>> {
     let mut w = *d;
     for p in (0..n).rev() {
         let piv = w[(p, p)];
@@ -163,7 +193,10 @@ fn invert_pivots6(model: &Model, first: usize, n: usize, d: &Matrix6<f64>, tol: 
             m[(i, j)] = d[(i, j)];
         }
     }
-    let mut inv = m.cholesky().map(|ch| ch.inverse()).unwrap_or_else(Matrix6::zeros);
+    let mut inv = m
+        .cholesky()
+        .map(|ch| ch.inverse())
+        .unwrap_or_else(Matrix6::zeros);
     for i in n..6 {
         inv[(i, i)] = 0.0;
     }

@@ -383,7 +383,10 @@ pub(crate) fn update_link_transforms(model: &Model, data: &mut Data, q: &[f64]) 
     for mc in &model.customs {
         let n = mc.joint.ncoords();
         let b = mc.first + n - 1;
-        data.x_up[b] = mc.joint.transform(&q[mc.first..mc.first + n]).compose(&model.x_tree[b]);
+        data.x_up[b] = mc
+            .joint
+            .transform(&q[mc.first..mc.first + n])
+            .compose(&model.x_tree[b]);
     }
 }
 

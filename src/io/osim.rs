@@ -656,10 +656,7 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, OsimError> {
             file: file.into(),
             line: 1,
             column: 1,
-            what: format!(
-                "{} bytes, above the {MAX_OSIM_BYTES} byte bound",
-                xml.len()
-            ),
+            what: format!("{} bytes, above the {MAX_OSIM_BYTES} byte bound", xml.len()),
         });
     }
     let lines = Lines::new(xml);
@@ -995,7 +992,10 @@ fn function(ctx: &Ctx<'_>, i: usize, component: &str) -> Result<Function, OsimEr
         component: component.into(),
         source,
     };
-    let needed = |name: &str| ctx.child(i, name).ok_or_else(|| ctx.missing(i, component, name));
+    let needed = |name: &str| {
+        ctx.child(i, name)
+            .ok_or_else(|| ctx.missing(i, component, name))
+    };
     match n.name.as_str() {
         "Constant" => {
             let v = ctx.child_f64(i, "value", component, 0.0)?;
@@ -1126,7 +1126,10 @@ enum FrameDef {
     Ground,
     Body(usize),
     /// An offset frame: its element, its absolute path, and its socket_parent path resolved.
-    Offset { node: usize, path: String },
+    Offset {
+        node: usize,
+        path: String,
+    },
 }
 
 struct Reader<'c, 't> {
@@ -1370,7 +1373,11 @@ impl<'c, 't> Reader<'c, 't> {
             return Err(ctx.bad(c, &component, "is negative"));
         }
         let at = ctx.node(b).at;
-        if self.body_index.insert(name.clone(), self.bodies.len()).is_some() {
+        if self
+            .body_index
+            .insert(name.clone(), self.bodies.len())
+            .is_some()
+        {
             return Err(OsimError::Duplicate {
                 file: ctx.file.into(),
                 line: at.line,
@@ -1444,10 +1451,8 @@ impl<'c, 't> Reader<'c, 't> {
                 }
                 FrameDef::Offset { node, path: own } => {
                     let fc = format!("PhysicalOffsetFrame '{own}'");
-                    let translation =
-                        ctx.child_vec3(node, "translation", &fc, Vector3::zeros())?;
-                    let orientation =
-                        ctx.child_vec3(node, "orientation", &fc, Vector3::zeros())?;
+                    let translation = ctx.child_vec3(node, "translation", &fc, Vector3::zeros())?;
+                    let orientation = ctx.child_vec3(node, "orientation", &fc, Vector3::zeros())?;
                     offsets.push(FrameOffset {
                         name: ctx.name_of(node),
                         translation,
@@ -1493,7 +1498,9 @@ impl<'c, 't> Reader<'c, 't> {
         }
         let base = format!("/jointset/{name}");
         let socket = |s: &str| -> Result<JointFrame, OsimError> {
-            let c = ctx.child(j, s).ok_or_else(|| ctx.missing(j, &component, s))?;
+            let c = ctx
+                .child(j, s)
+                .ok_or_else(|| ctx.missing(j, &component, s))?;
             let path = ctx.node(c).text.trim();
             if path.is_empty() {
                 return Err(ctx.bad_frame(c, &component, format!("<{s}> is empty")));
@@ -1709,7 +1716,9 @@ impl<'c, 't> Reader<'c, 't> {
             let (axis, name, f, _) = &raw[a];
             TransformAxis {
                 axis: *axis,
-                coordinate: name.as_ref().and_then(|n| order.iter().position(|o| o == n)),
+                coordinate: name
+                    .as_ref()
+                    .and_then(|n| order.iter().position(|o| o == n)),
                 function: f.clone(),
             }
         });

@@ -22,9 +22,7 @@
 use super::osim::{BodyRef, JointType, MotionType, OsimError, OsimModel, Position};
 use crate::error::{Error, Result};
 use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
-use crate::model::{
-    CoordinateMotion, CustomAxis, CustomCoordinate, CustomJoint, Model,
-};
+use crate::model::{CoordinateMotion, CustomAxis, CustomCoordinate, CustomJoint, Model};
 use crate::spatial::{Inertia, Transform};
 use nalgebra::Vector3;
 use std::path::Path;
@@ -154,8 +152,7 @@ fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Model> {
         let oj = &osim.joints[j];
         // F in the parent body: F_X_P; M in the child body: B_X_M.
         let f_x_p = Transform::from_placement(&oj.parent.rotation, &oj.parent.translation);
-        let b_x_m =
-            Transform::from_placement(&oj.child.rotation, &oj.child.translation).inverse();
+        let b_x_m = Transform::from_placement(&oj.child.rotation, &oj.child.translation).inverse();
         let (kind, origin) = if oj.kind == JointType::Weld || oj.coordinates.is_empty() {
             // X_FM = the transform at no coordinates (identity for a WeldJoint).
             let (r, p) = oj.transform.transform(&[]);

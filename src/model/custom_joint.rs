@@ -121,9 +121,9 @@ pub(crate) enum CustomJointProblem {
 impl CustomJointProblem {
     pub(crate) fn reason(&self, j: &CustomJoint) -> String {
         match *self {
-            CustomJointProblem::Coordinates(n) => format!(
-                "{n} coordinates (a custom joint has 1 to {MAX_CUSTOM_COORDINATES})"
-            ),
+            CustomJointProblem::Coordinates(n) => {
+                format!("{n} coordinates (a custom joint has 1 to {MAX_CUSTOM_COORDINATES})")
+            }
             CustomJointProblem::Axis(i) => format!(
                 "axis {} is not a finite nonzero vector ({:?})",
                 i + 1,

@@ -26,14 +26,19 @@ impl Model {
             }
             // A custom joint's coordinate: its axes driven by it become constants; the last
             // coordinate locked makes the joint fixed at its transform.
-            if let Some((j, ci, c)) = desc.joints.iter().enumerate().find_map(|(j, jd)| match jd.kind {
-                DescKind::Custom(ci) => desc.customs[ci]
-                    .coordinates
+            if let Some((j, ci, c)) =
+                desc.joints
                     .iter()
-                    .position(|co| co.name == name)
-                    .map(|c| (j, ci, c)),
-                _ => None,
-            }) {
+                    .enumerate()
+                    .find_map(|(j, jd)| match jd.kind {
+                        DescKind::Custom(ci) => desc.customs[ci]
+                            .coordinates
+                            .iter()
+                            .position(|co| co.name == name)
+                            .map(|c| (j, ci, c)),
+                        _ => None,
+                    })
+            {
                 let cj = &desc.customs[ci];
                 match cj.locked(c, value) {
                     Some(l) => desc.customs[ci] = l,
