@@ -293,25 +293,25 @@ fn identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), Test
     // Singular configurations (a gimbal lock of three rotation axes) are not dynamics to test.
     let eig = crba(model, &mut data, q)
         .unwrap()
-        .clone()
+        .clone_owned()
         .symmetric_eigen()
         .eigenvalues;
     let cond = eig.max() / eig.min();
     prop_assume!(eig.min() > 0.0 && cond < 1e9, "near-singular M");
-    let tau = rnea(model, &mut data, q, v, a).unwrap().clone();
-    let a2 = aba(model, &mut data, q, v, tau.as_slice()).unwrap().clone();
+    let tau = rnea(model, &mut data, q, v, a).unwrap().to_vec();
+    let a2 = aba(model, &mut data, q, v, &tau).unwrap().to_vec();
     // Both recursions are backward stable: the error bound grows with M's condition number.
     let tol = 1e-10 + 1e-14 * cond;
     prop_assert!(
-        rel_err(a2.as_slice(), a) < tol,
+        rel_err(&a2, a) < tol,
         "ABA(RNEA) off by {:e} (cond(M) = {cond:e})",
-        rel_err(a2.as_slice(), a)
+        rel_err(&a2, a)
     );
     // RNEA = M a + nle, M symmetric positive definite.
-    let nle = nonlinear_effects(model, &mut data, q, v).unwrap().clone();
-    let m = crba(model, &mut data, q).unwrap().clone();
-    let expect = &m * DVector::from_column_slice(a) + nle;
-    prop_assert!(rel_err(tau.as_slice(), expect.as_slice()) < 1e-10);
+    let nle = nonlinear_effects(model, &mut data, q, v).unwrap().to_vec();
+    let m = crba(model, &mut data, q).unwrap().clone_owned();
+    let expect = &m * DVector::from_column_slice(a) + DVector::from_vec(nle);
+    prop_assert!(rel_err(&tau, expect.as_slice()) < 1e-10);
     prop_assert!(rel_err(m.as_slice(), m.transpose().as_slice()) < 1e-14);
     let eig = m.clone().symmetric_eigen().eigenvalues;
     prop_assert!(eig.min() > 0.0, "M not positive definite: {eig}");
@@ -326,7 +326,10 @@ fn identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), Test
     };
     let rate = (energy(h, &mut data) - energy(-h, &mut data)) / (2.0 * h);
     let power: f64 = (0..n).map(|i| v[i] * tau[i]).sum();
-    let scale = 1.0 + power.abs() + tau.amax() * v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let scale = 1.0
+        + power.abs()
+        + tau.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+            * v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     prop_assert!(
         (rate - power).abs() < 1e-6 * scale,
         "dE/dt {rate} vs power {power}"
@@ -337,12 +340,14 @@ fn identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), Test
     let f = Vector3::new(12.0, -30.0, 7.0);
     let couple = Vector3::new(0.5, 1.5, -2.0);
     let ext = ExternalForce::new(frame, point, f).with_couple(couple);
-    let tau_ext = rnea_ext(model, &mut data, q, v, a, &[ext]).unwrap().clone();
+    let tau_ext = rnea_ext(model, &mut data, q, v, a, &[ext])
+        .unwrap()
+        .to_vec();
     let j = frame_jacobian(model, &mut data, q, frame, &point)
         .unwrap()
-        .clone();
+        .clone_owned();
     let jt = j.rows(0, 3).transpose() * couple + j.rows(3, 3).transpose() * f;
-    let expect = &tau - jt;
+    let expect = DVector::from_column_slice(&tau) - jt;
     prop_assert!(rel_err(tau_ext.as_slice(), expect.as_slice()) < 1e-10);
     Ok(())
 }
@@ -357,7 +362,7 @@ fn locking(model: &Model, c: usize, q: &[f64], v: &[f64], a: &[f64]) -> Result<(
     let name = model.joint_names()[c].clone();
     let reduced = model.lock_joints(&[(&name, q[c])]).unwrap();
     let mut data = model.data();
-    let tau = rnea(model, &mut data, &q, &v, &a).unwrap().clone();
+    let tau = rnea(model, &mut data, &q, &v, &a).unwrap().to_vec();
     let keep: Vec<usize> = (0..n).filter(|&i| i != c).collect();
     let names: Vec<&String> = keep.iter().map(|&i| &model.joint_names()[i]).collect();
     let rnames: Vec<&String> = reduced.joint_names().iter().collect();
@@ -365,7 +370,7 @@ fn locking(model: &Model, c: usize, q: &[f64], v: &[f64], a: &[f64]) -> Result<(
     let pick = |x: &[f64]| keep.iter().map(|&i| x[i]).collect::<Vec<f64>>();
     let mut rdata = reduced.data();
     let rtau = rnea(&reduced, &mut rdata, &pick(&q), &pick(&v), &pick(&a)).unwrap();
-    prop_assert!(rel_err(rtau.as_slice(), &pick(tau.as_slice())) < 1e-10);
+    prop_assert!(rel_err(rtau, &pick(&tau)) < 1e-10);
     Ok(())
 }
 

@@ -73,8 +73,8 @@ fn check(label: &str, model_path: &str) -> [f64; 4] {
             out
         };
         let (q, qd, qdd) = (reorder("q"), reorder("qdot"), reorder("qddot"));
-        let tau = rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
-        let e = rel_err(tau.as_slice(), &floats(&st["tau_gravity"]));
+        let tau = rnea(&model, &mut data, &q, &qd, &qdd).unwrap().to_vec();
+        let e = rel_err(&tau, &floats(&st["tau_gravity"]));
         worst[0] = worst[0].max(e);
         let f = ExternalForce::new(
             frame,
@@ -84,10 +84,10 @@ fn check(label: &str, model_path: &str) -> [f64; 4] {
         .with_couple(vec3(&fx["torque_in_ground"]));
         let tau = rnea_ext(&model, &mut data, &q, &qd, &qdd, &[f])
             .unwrap()
-            .clone();
-        let e = rel_err(tau.as_slice(), &floats(&st["tau_external"]));
+            .to_vec();
+        let e = rel_err(&tau, &floats(&st["tau_external"]));
         worst[1] = worst[1].max(e);
-        let m = crba(&model, &mut data, &q).unwrap().clone();
+        let m = crba(&model, &mut data, &q).unwrap().clone_owned();
         let mref: Vec<f64> = st["mass_matrix"]
             .as_array()
             .unwrap()

@@ -63,10 +63,17 @@ pub(crate) fn custom_subspace_motion(
 
 /// `τ = Sᵀ f` of custom segment `k`.
 #[inline]
-pub(crate) fn custom_tau(model: &Model, data: &mut Data, k: usize, c: usize, f: &Force) {
+pub(crate) fn custom_tau(
+    model: &Model,
+    data: &Data,
+    k: usize,
+    c: usize,
+    f: &Force,
+    tau: &mut [f64],
+) {
     let seg = &model.segs[k];
     for j in 0..seg.n {
-        data.tau[seg.coords[0] + j] = data.custom[c].s[j].dot(f);
+        tau[seg.coords[0] + j] = data.custom[c].s[j].dot(f);
     }
 }
 
@@ -176,6 +183,7 @@ fn invert_pivots6(
                 joint: model.joints[first + p].name.clone(),
                 body: model.body_names[first + p].clone(),
                 pivot: piv,
+                tolerance: tol,
             });
         }
         for i in 0..p {

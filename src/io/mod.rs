@@ -11,5 +11,6 @@ mod motion;
 pub mod osim;
 mod osim_model;
 pub(crate) mod urdf;
+mod urdf_scan;
 
 pub use motion::*;

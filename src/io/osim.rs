@@ -63,7 +63,7 @@
 //! but used by no axis, a frame path that leads nowhere or in a circle, numbers that are not
 //! finite. Every error carries the file name, line and column.
 
-use crate::model::function::{Function, FunctionError};
+pub use crate::model::function::{Function, FunctionError};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use quick_xml::events::Event;
 use std::collections::HashMap;

@@ -1,6 +1,10 @@
 //! One case's right-hand side, events and torques.
 
-use nalgebra::{DVector, Isometry3, Point3, Vector3};
+use std::cell::RefCell;
+
+use nalgebra::{DVector, Point3, Vector3};
+
+use crate::spatial::distance::segment_distance;
 
 use super::config::*;
 use super::map::*;
@@ -17,14 +21,22 @@ pub(super) struct Case<'a> {
     pub(super) reference: &'a NormalGaitReference,
     pub(super) mode: TorqueMode,
     pub(super) strength: DVector<f64>,
-    pub(super) q0: DVector<f64>,
-    pub(super) q0_base: DVector<f64>,
+    /// Workspace of `map.coords` (ψ6 = 0), for the inverse-dynamics baseline.
+    pub(super) base_ld: RefCell<LinearData>,
+    /// Workspace of `coords`, for samples and event functions.
+    pub(super) ld: RefCell<LinearData>,
     pub(super) crutch: Option<Vector3<f64>>,
     pub(super) mass: f64,
     pub(super) flip_swing_knee: bool,
 }
 
 impl Case<'_> {
+    /// Joint positions `q = G·z + q0` of this case's coordinates.
+    pub(super) fn q(&self, z: &[f64]) -> Result<Vec<f64>, ForwardError> {
+        let mut ld = self.ld.borrow_mut();
+        Ok(self.coords.linear().configuration(&mut ld, z)?.to_vec())
+    }
+
     /// Baseline joint torques at `t` (model joint order), N·m.
     pub(super) fn baseline(&self, data: &mut Data, t: f64) -> Result<DVector<f64>, ForwardError> {
         let n = self.map.model.nv();
@@ -42,17 +54,18 @@ impl Case<'_> {
             }
             TorqueMode::InverseDynamicsBaseline => {
                 let (z, zd, zdd) = self.reference.state(t);
-                let q = self.map.q(&z, &self.q0_base);
-                let v = self.map.qd(&zd);
-                let a = self.map.qd(&zdd);
-                Ok(rnea(
+                let lin = self.map.coords.linear();
+                let mut ld = self.base_ld.borrow_mut();
+                let q = lin.configuration(&mut ld, &z)?.to_vec();
+                let v = lin.velocity(&mut ld, &zd)?.to_vec();
+                let a = lin.velocity(&mut ld, &zdd)?.to_vec();
+                Ok(DVector::from_column_slice(rnea(
                     &self.map.model,
                     data,
-                    q.as_slice(),
-                    v.as_slice(),
-                    a.as_slice(),
-                )?
-                .clone())
+                    &q,
+                    &v,
+                    &a,
+                )?))
             }
         }
     }
@@ -76,12 +89,10 @@ impl Case<'_> {
             .iter()
             .map(|f| self.coords.crutch_force(*f))
             .collect();
-        let a = self
-            .coords
+        self.coords
             .linear()
-            .forward_dynamics_ext(ld, z, zd, &tau_z, &fext)?;
+            .forward_dynamics_into(ld, z, zd, &tau_z, &fext, &mut dy[6..])?;
         dy[..6].copy_from_slice(zd);
-        dy[6..].copy_from_slice(a.as_slice());
         Ok(())
     }
 
@@ -93,8 +104,12 @@ impl Case<'_> {
         radii: &CapsuleRadii,
     ) -> Result<Sample, ForwardError> {
         let (z, zd) = y.split_at(6);
-        let q = self.map.q(z, &self.q0);
-        let qd = self.map.qd(zd);
+        let q = self.q(z)?;
+        let qd = DVector::from_column_slice(
+            self.coords
+                .linear()
+                .velocity(&mut self.ld.borrow_mut(), zd)?,
+        );
         let base = self.baseline(data, t)?;
         let tau = base.component_mul(&self.strength);
         forward_kinematics(&self.map.model, data, q.as_slice())?;
@@ -111,7 +126,7 @@ impl Case<'_> {
             [sw_hip, sw_knee, toe],
             radii.thigh,
             radii.shank,
-        )?;
+        );
         let (z_ref, _, _) = self.reference.state(t);
         let arr = |s: &[f64]| {
             let mut a = [0.0; 6];
@@ -141,38 +156,25 @@ impl Case<'_> {
 
 /// Smallest distance between the swing leg (thigh `sw[0]→sw[1]`, shank `sw[1]→sw[2]`) and the
 /// stance leg (shank `st[0]→st[1]`, thigh `st[1]→st[2]`) as capsules, and between their centre
-/// lines, with parry3d's distance query.
+/// lines, in closed form ([`crate::spatial::distance`]).
 pub fn leg_distance(
     st: [Vector3<f64>; 3],
     sw: [Vector3<f64>; 3],
     thigh_radius: f64,
     shank_radius: f64,
-) -> Result<(f64, f64), ForwardError> {
-    use parry3d_f64::query::distance;
-    use parry3d_f64::shape::Capsule;
-    let id = Isometry3::identity();
-    let cap = |a: Vector3<f64>, b: Vector3<f64>, r: f64| Capsule::new(a.into(), b.into(), r);
+) -> (f64, f64) {
     let stance = [(st[0], st[1], shank_radius), (st[1], st[2], thigh_radius)];
     let swing = [(sw[0], sw[1], thigh_radius), (sw[1], sw[2], shank_radius)];
     let mut best = f64::INFINITY;
     let mut best_axis = f64::INFINITY;
-    for &(a, b, r) in &stance {
-        for &(c, d, s) in &swing {
-            let x = distance(&id, &cap(a, b, r), &id, &cap(c, d, s)).map_err(|_| {
-                ForwardError::Distance {
-                    what: "leg capsules",
-                }
-            })?;
-            let y = distance(&id, &cap(a, b, 0.0), &id, &cap(c, d, 0.0)).map_err(|_| {
-                ForwardError::Distance {
-                    what: "leg centre lines",
-                }
-            })?;
-            best = best.min(x);
-            best_axis = best_axis.min(y);
+    for (a, b, r) in &stance {
+        for (c, d, s) in &swing {
+            let axis = segment_distance(a, b, c, d);
+            best = best.min((axis - r - s).max(0.0));
+            best_axis = best_axis.min(axis);
         }
     }
-    Ok((best, best_axis))
+    (best, best_axis)
 }
 
 pub(super) fn check(name: &str, value: f64, ok: bool, reason: &str) -> Result<(), ForwardError> {
