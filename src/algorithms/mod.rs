@@ -23,6 +23,7 @@
 mod aba;
 mod com;
 mod crba;
+mod custom;
 mod energy;
 mod external;
 mod jacobian;
