@@ -70,7 +70,8 @@ pub fn write(dir: &Path, clips: &[Clip]) -> Result<Vec<String>, String> {
         let root = BitMapBackend::gif(&path, (560, 300), 120)
             .map_err(|x| e(x.to_string()))?
             .into_drawing_area();
-        for (t, q, psi3) in &c.frames {
+        let mid = c.frames.len() / 2;
+        for (k, (t, q, psi3)) in c.frames.iter().enumerate() {
             forward_kinematics(model, &mut data, q).map_err(|x| e(x.to_string()))?;
             let p: Vec<[f64; 3]> = ids
                 .iter()
@@ -79,84 +80,107 @@ pub fn write(dir: &Path, clips: &[Clip]) -> Result<Vec<String>, String> {
                     [v.x, v.y, v.z]
                 })
                 .collect();
-            root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
-            root.draw_text(
-                &format!(
-                    "{} — t = {t:.2} s, pelvic obliquity ψ3 = {:+.1}°",
-                    c.title,
-                    psi3.to_degrees()
-                ),
-                &("sans-serif", 13).into_font().color(&BLACK),
-                (8, 6),
-            )
-            .map_err(|x| e(x.to_string()))?;
-            let body = root.margin(22, 0, 0, 0);
-            let (l, r) = body.split_horizontally(280);
-            for (area, view, xr) in [
-                (&l, "frontal (y)", (-0.45, 0.65)),
-                (&r, "sagittal (x)", (-0.55, 0.55)),
-            ] {
-                let frontal = view.starts_with("frontal");
-                let mut ch = ChartBuilder::on(area)
-                    .caption(view, ("sans-serif", 12))
-                    .margin(6)
-                    .build_cartesian_2d(xr.0..xr.1, -0.05..1.55)
-                    .map_err(|x| e(x.to_string()))?;
-                let h = |k: usize| (if frontal { p[k][1] } else { p[k][0] }, p[k][2]);
-                ch.draw_series(std::iter::once(PathElement::new(
-                    vec![(xr.0, 0.0), (xr.1, 0.0)],
-                    RGBColor(120, 120, 120),
-                )))
-                .map_err(|x| e(x.to_string()))?;
-                // Level line through the stance hip: the pelvis dropping below it is the drop.
-                ch.draw_series(std::iter::once(PathElement::new(
-                    vec![(h(2).0 - 0.25, h(2).1), (h(2).0 + 0.35, h(2).1)],
-                    RGBColor(170, 170, 170),
-                )))
-                .map_err(|x| e(x.to_string()))?;
-                let torso_top = [
-                    p[6][0] - (p[3][0] - p[2][0]) * 0.5,
-                    p[6][1] - (p[3][1] - p[2][1]) * 0.5,
-                    p[6][2] - (p[3][2] - p[2][2]) * 0.5,
-                ];
-                let mid = [
-                    (p[2][0] + p[3][0]) * 0.5,
-                    (p[2][1] + p[3][1]) * 0.5,
-                    (p[2][2] + p[3][2]) * 0.5,
-                ];
-                let pt = |v: [f64; 3]| (if frontal { v[1] } else { v[0] }, v[2]);
-                let blue = RGBColor(0, 114, 178);
-                let red = RGBColor(213, 94, 0);
-                for (pts, col, w) in [
-                    (vec![h(0), h(1), h(2)], blue, 3),
-                    (vec![h(3), h(4), h(5)], red, 3),
-                    (vec![h(2), h(3)], BLACK, 4),
-                    (vec![pt(mid), pt(torso_top)], RGBColor(90, 90, 90), 3),
-                    (vec![pt(torso_top), h(6)], RGBColor(90, 90, 90), 2),
-                ] {
-                    ch.draw_series(std::iter::once(PathElement::new(pts, col.stroke_width(w))))
-                        .map_err(|x| e(x.to_string()))?;
-                }
-                ch.draw_series((0..6).map(|k| Circle::new(h(k), 3, BLACK.filled())))
-                    .map_err(|x| e(x.to_string()))?;
-                if let Some(f) = c.crutch {
-                    // The crutch pushes on the shoulder: arrow from below, 1 mm per N.
-                    let k = 1e-3;
-                    let s = h(6);
-                    let from = (s.0 - k * if frontal { f[1] } else { f[0] }, s.1 - k * f[2]);
-                    let green = RGBColor(0, 158, 115);
-                    ch.draw_series(std::iter::once(PathElement::new(
-                        vec![from, s],
-                        green.stroke_width(3),
-                    )))
-                    .map_err(|x| e(x.to_string()))?;
-                    ch.draw_series(std::iter::once(TriangleMarker::new(s, 6, green.filled())))
-                        .map_err(|x| e(x.to_string()))?;
-                }
+            draw_frame(&root, c, *t, *psi3, &p).map_err(e)?;
+            if k == mid {
+                // A still of the middle frame, for documents and reviews.
+                let png = out.join(format!("{}.png", c.name));
+                let still = BitMapBackend::new(&png, (560, 300)).into_drawing_area();
+                draw_frame(&still, c, *t, *psi3, &p).map_err(e)?;
+                still.present().map_err(|x| e(x.to_string()))?;
             }
             root.present().map_err(|x| e(x.to_string()))?;
         }
         files.push(format!("animations/{}.gif", c.name));
     }
     Ok(files)
+}
+
+/// Draws one frame: the title line, the frontal and the sagittal view.
+fn draw_frame<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    c: &Clip,
+    t: f64,
+    psi3: f64,
+    p: &[[f64; 3]],
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
+    let e = |x: String| x;
+    root.fill(&WHITE).map_err(|x| e(x.to_string()))?;
+    root.draw_text(
+        &format!(
+            "{} — t = {t:.2} s, pelvic obliquity ψ3 = {:+.1}°",
+            c.title,
+            psi3.to_degrees()
+        ),
+        &("sans-serif", 13).into_font().color(&BLACK),
+        (8, 6),
+    )
+    .map_err(|x| e(x.to_string()))?;
+    let body = root.margin(22, 0, 0, 0);
+    let (l, r) = body.split_horizontally(280);
+    for (area, view, xr) in [
+        (&l, "frontal (y)", (-0.45, 0.65)),
+        (&r, "sagittal (x)", (-0.55, 0.55)),
+    ] {
+        let frontal = view.starts_with("frontal");
+        let mut ch = ChartBuilder::on(area)
+            .caption(view, ("sans-serif", 12))
+            .margin(6)
+            .build_cartesian_2d(xr.0..xr.1, -0.05..1.55)
+            .map_err(|x| e(x.to_string()))?;
+        let h = |k: usize| (if frontal { p[k][1] } else { p[k][0] }, p[k][2]);
+        ch.draw_series(std::iter::once(PathElement::new(
+            vec![(xr.0, 0.0), (xr.1, 0.0)],
+            RGBColor(120, 120, 120),
+        )))
+        .map_err(|x| e(x.to_string()))?;
+        // Level line through the stance hip: the pelvis dropping below it is the drop.
+        ch.draw_series(std::iter::once(PathElement::new(
+            vec![(h(2).0 - 0.25, h(2).1), (h(2).0 + 0.35, h(2).1)],
+            RGBColor(170, 170, 170),
+        )))
+        .map_err(|x| e(x.to_string()))?;
+        let torso_top = [
+            p[6][0] - (p[3][0] - p[2][0]) * 0.5,
+            p[6][1] - (p[3][1] - p[2][1]) * 0.5,
+            p[6][2] - (p[3][2] - p[2][2]) * 0.5,
+        ];
+        let mid = [
+            (p[2][0] + p[3][0]) * 0.5,
+            (p[2][1] + p[3][1]) * 0.5,
+            (p[2][2] + p[3][2]) * 0.5,
+        ];
+        let pt = |v: [f64; 3]| (if frontal { v[1] } else { v[0] }, v[2]);
+        let blue = RGBColor(0, 114, 178);
+        let red = RGBColor(213, 94, 0);
+        for (pts, col, w) in [
+            (vec![h(0), h(1), h(2)], blue, 3),
+            (vec![h(3), h(4), h(5)], red, 3),
+            (vec![h(2), h(3)], BLACK, 4),
+            (vec![pt(mid), pt(torso_top)], RGBColor(90, 90, 90), 3),
+            (vec![pt(torso_top), h(6)], RGBColor(90, 90, 90), 2),
+        ] {
+            ch.draw_series(std::iter::once(PathElement::new(pts, col.stroke_width(w))))
+                .map_err(|x| e(x.to_string()))?;
+        }
+        ch.draw_series((0..6).map(|k| Circle::new(h(k), 3, BLACK.filled())))
+            .map_err(|x| e(x.to_string()))?;
+        if let Some(f) = c.crutch {
+            // The crutch pushes on the shoulder: arrow from below, 1 mm per N.
+            let k = 1e-3;
+            let s = h(6);
+            let from = (s.0 - k * if frontal { f[1] } else { f[0] }, s.1 - k * f[2]);
+            let green = RGBColor(0, 158, 115);
+            ch.draw_series(std::iter::once(PathElement::new(
+                vec![from, s],
+                green.stroke_width(3),
+            )))
+            .map_err(|x| e(x.to_string()))?;
+            ch.draw_series(std::iter::once(TriangleMarker::new(s, 6, green.filled())))
+                .map_err(|x| e(x.to_string()))?;
+        }
+    }
+    Ok(())
 }

@@ -549,6 +549,9 @@ where
     DB::ErrorType: 'static,
 {
     let ((x0, x1), (y0, y1)) = p.ranges();
+    // The area's real size (the grid cell under the title, above the note).
+    let _ = px;
+    let px = area.dim_in_pixel();
     // The legend goes in a strip under the chart, never over the data.
     let entries = legend_entries(p);
     let legend_cols = if px.0 >= 600 { 2 } else { 1 };
