@@ -3,12 +3,12 @@
 use super::external::{accumulate, ExternalForce};
 use super::kinematics::{
     fill_body_velocities, rot_of, seg_rot, update_body_placements, update_link_transforms,
-    update_segment_transforms, x_apply_motion, x_inv_apply_force, x_inv_transform_inertia_add,
+    update_segment_transforms, x_apply_motion, x_inv_apply_force,
 };
 use super::rnea::{segment_subspace_motion, segment_velocity};
 use crate::error::{Error, Result};
 use crate::model::{check_out, AxisKind, Data, JointKind, Model};
-use crate::spatial::{Force, Motion};
+use crate::spatial::{inv_transform_inertia_add, Force, Motion};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Forward dynamics: the joint accelerations `a = M(q)⁻¹ (τ − C(q, v)·v − g(q))` in O(n),
@@ -170,7 +170,7 @@ pub fn aba_into(
             let pa_a = Force::from_vector(&pa_a);
             let e = rot_of(seg, &data.sincos, &data.seg_x[k]);
             let r = &data.seg_x[k].trans;
-            x_inv_transform_inertia_add(&e, r, ia_a, &mut lo[p]);
+            inv_transform_inertia_add(&e, r, ia_a, &mut lo[p]);
             let pa_parent = x_inv_apply_force(&e, r, &pa_a);
             data.seg_f[p] += pa_parent;
         }

@@ -2,11 +2,11 @@
 //! in world coordinates: composite inertias add without transforms and every entry
 //! `M_ij = S_iᵀ I^c_j S_j` is a 6-term dot product (no force carried up the tree).
 
-use super::kinematics::{update_segment_transforms, x_inertia_to_parent};
+use super::kinematics::update_segment_transforms;
 use crate::error::Result;
 use crate::model::{check_shape, Data, JointKind, Model};
 use crate::spatial::rotation::Rot;
-use crate::spatial::Motion;
+use crate::spatial::{inertia_to_parent, Motion};
 use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 
 /// The joint-space mass matrix `M(q)` (nv × nv, symmetric, both triangles filled), borrowed
@@ -94,7 +94,7 @@ fn crba_prepare(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
             };
         }
         let et: Matrix3<f64> = orot.transpose();
-        seg_ic[k] = x_inertia_to_parent(&Rot::dense(&et), &opos, &seg.inertia);
+        seg_ic[k] = inertia_to_parent(&Rot::dense(&et), &opos, &seg.inertia);
         seg_orot[k] = orot;
         seg_opos[k] = opos;
     }

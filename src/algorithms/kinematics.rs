@@ -4,8 +4,8 @@
 use crate::error::Result;
 use crate::model::{Data, DynBody, JointKind, Model};
 use crate::spatial::rotation::{rot, rot_t, rot_t_mat, rot_t_matrix, Rot};
-use crate::spatial::{Force, Inertia, Motion, Transform};
-use nalgebra::{Matrix3, Matrix6, Vector3};
+use crate::spatial::{Force, Motion, Transform};
+use nalgebra::Vector3;
 
 /// The rotation of segment `k`'s current transform.
 #[inline(always)]
@@ -35,69 +35,6 @@ pub(crate) fn x_inv_apply_force(e: &Rot, r: &Vector3<f64>, f: &Force) -> Force {
     Force {
         ang: e.et(&f.ang) + r.cross(&lin),
         lin,
-    }
-}
-
-/// `r× M` column by column (three cross products, no skew matrix product).
-#[inline(always)]
-fn cross_mat(r: &Vector3<f64>, m: &Matrix3<f64>) -> Matrix3<f64> {
-    Matrix3::from_columns(&[
-        r.cross(&m.column(0).into_owned()),
-        r.cross(&m.column(1).into_owned()),
-        r.cross(&m.column(2).into_owned()),
-    ])
-}
-
-/// `out += Xᵀ I X` for an articulated inertia `I` in child coordinates (RBDA eq. 2.66),
-/// blockwise: rotate the three blocks, then shift the origin with cross products.
-#[inline(always)]
-pub(crate) fn x_inv_transform_inertia_add(
-    e: &Rot,
-    r: &Vector3<f64>,
-    i: &Matrix6<f64>,
-    out: &mut Matrix6<f64>,
-) {
-    let a1 = e.congruence_t(&i.fixed_view::<3, 3>(0, 0).into_owned());
-    let b1 = e.congruence_t(&i.fixed_view::<3, 3>(0, 3).into_owned());
-    let c1 = e.congruence_t(&i.fixed_view::<3, 3>(3, 3).into_owned());
-    // [1 r×; 0 1] [a1 b1; b1ᵀ c1] [1 0; −r× 1]:
-    // top right = b1 + r× c1, top left = a1 + r× b1ᵀ − (b1 + r× c1) r×.
-    let rc = cross_mat(r, &c1);
-    let tr = b1 + rc;
-    // M r× = −(r× Mᵀ)ᵀ.
-    let tr_rx = -cross_mat(r, &tr.transpose()).transpose();
-    let tl = a1 + cross_mat(r, &b1.transpose()) - tr_rx;
-    let mut v = out.fixed_view_mut::<3, 3>(0, 0);
-    v += tl;
-    let mut v = out.fixed_view_mut::<3, 3>(0, 3);
-    v += tr;
-    let mut v = out.fixed_view_mut::<3, 3>(3, 0);
-    v += tr.transpose();
-    let mut v = out.fixed_view_mut::<3, 3>(3, 3);
-    v += c1;
-}
-
-/// A rigid-body inertia in child coordinates expressed in parent coordinates, on
-/// `(m, h, Ī)` (RBDA eq. 2.66): `h_A = Eᵀh + m r`, `Ī_A = EᵀĪE − m r×r× − r×h'× − h'×r×`,
-/// the shift written with `a×b× = b aᵀ − (a·b) 1`.
-#[inline(always)]
-pub(crate) fn x_inertia_to_parent(e: &Rot, r: &Vector3<f64>, i: &Inertia) -> Inertia {
-    let h1 = e.et(&i.h);
-    let i1 = e.congruence_sym_t(&i.inertia);
-    let m = i.mass;
-    // −m (r rᵀ − |r|² 1) − (h1 rᵀ + r h1ᵀ − 2 (r·h1) 1)
-    let d = m * r.norm_squared() + 2.0 * r.dot(&h1);
-    let mut out = i1;
-    for col in 0..3 {
-        for row in 0..3 {
-            out[(row, col)] -= m * r[row] * r[col] + h1[row] * r[col] + r[row] * h1[col];
-        }
-        out[(col, col)] += d;
-    }
-    Inertia {
-        mass: m,
-        h: h1 + r * m,
-        inertia: out,
     }
 }
 

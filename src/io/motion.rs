@@ -781,7 +781,11 @@ pub fn write_sto<W: Write>(
             )));
         }
     }
-    let title = if name.trim().is_empty() { "motion" } else { name.trim() };
+    let title = if name.trim().is_empty() {
+        "motion"
+    } else {
+        name.trim()
+    };
     let mut s = String::new();
     let _ = write!(
         s,
@@ -834,7 +838,10 @@ pub fn write_motion(path: &Path, table: &MotionTable, in_degrees: bool) -> Resul
         .extension()
         .and_then(|e| e.to_str())
         .map(|e| e.to_ascii_lowercase());
-    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("motion");
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("motion");
     let r = match ext.as_deref() {
         Some("mot") | Some("sto") => write_sto(out, table, stem, in_degrees),
         _ => table.write_csv(out),
@@ -887,7 +894,12 @@ mod tests {
             let back = parse_mot(&text, "trial.sto", &ReadOptions::default()).expect("read");
             assert_eq!(back.names, table.names);
             assert_eq!(back.time, table.time);
-            for (a, b) in back.columns.iter().flatten().zip(table.columns.iter().flatten()) {
+            for (a, b) in back
+                .columns
+                .iter()
+                .flatten()
+                .zip(table.columns.iter().flatten())
+            {
                 // Radians are exact; degrees go through one multiplication and one division.
                 assert!((a - b).abs() <= 4.0 * f64::EPSILON * b.abs(), "{a} vs {b}");
             }

@@ -5,6 +5,7 @@ use super::urdf_scan as scan;
 use crate::error::{Error, NameKind, Result};
 use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
 use crate::model::{JointKind, Model};
+use crate::spatial::rotation::Rot;
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use std::collections::HashMap;
@@ -141,7 +142,8 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
         // The inertia is given in the inertial frame, rotated by its rpy: Ī_link = R Ī Rᵀ.
         let r = pose_rotation(&inr.origin.rpy.0);
         let com = Vector3::from(inr.origin.xyz.0);
-        let i_com = r * i_frame * r.transpose();
+        let rt = r.transpose();
+        let i_com = Rot::dense(&rt).congruence_t(&i_frame);
         build::validate_inertial(&l.name, mass, &com, &i_frame)?;
         let inertia = Inertia::from_com(mass, com, i_com);
         if inertia.to_matrix().iter().any(|x| !x.is_finite()) {

@@ -16,6 +16,7 @@ pub mod distance;
 pub mod rotation;
 
 pub use rotation::AxisKind;
+use rotation::Rot;
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
@@ -297,27 +298,8 @@ impl Transform {
     /// Transforms an articulated inertia given in B coordinates to A coordinates:
     /// `B_X_Aᵀ · I · B_X_A` (RBDA eq. 2.66), as ABA's backward pass needs.
     pub fn inv_transform_inertia_matrix(&self, ib: &Matrix6<f64>) -> Matrix6<f64> {
-        // Blocks of I in B: [A B; Bᵀ C]. With E, r: X = [E 0; -E r× E].
-        // Xᵀ I X computed blockwise to avoid two full 6×6 products.
-        let et = self.rot.transpose();
-        let a = ib.fixed_view::<3, 3>(0, 0);
-        let b = ib.fixed_view::<3, 3>(0, 3);
-        let c = ib.fixed_view::<3, 3>(3, 3);
-        // Rotate to A orientation first: A' = Eᵀ A E etc.
-        let a1 = et * a * self.rot;
-        let b1 = et * b * self.rot;
-        let c1 = et * c * self.rot;
-        // Then shift by r: X_shift = [1 0; -r× 1], Xᵀ I X.
-        let rx = skew(&self.trans);
-        // [1 r×; 0 1] [a1 b1; b1ᵀ c1] [1 0; -r× 1]
-        let top_left = a1 - b1 * rx + rx * b1.transpose() - rx * c1 * rx;
-        let top_right = b1 + rx * c1;
         let mut out = Matrix6::zeros();
-        out.fixed_view_mut::<3, 3>(0, 0).copy_from(&top_left);
-        out.fixed_view_mut::<3, 3>(0, 3).copy_from(&top_right);
-        out.fixed_view_mut::<3, 3>(3, 0)
-            .copy_from(&top_right.transpose());
-        out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c1);
+        inv_transform_inertia_add(&Rot::dense(&self.rot), &self.trans, ib, &mut out);
         out
     }
 }
@@ -399,20 +381,7 @@ impl Inertia {
     /// Expresses in frame A an inertia given in frame B, with `x = B_X_A`
     /// (`B_X_Aᵀ I B_X_A`, done on (m, h, Ī) directly).
     pub fn transform_to_parent(&self, x: &Transform) -> Inertia {
-        // Rotate into A orientation, then shift the origin by -r (B's origin is at r in A).
-        let et = x.rot.transpose();
-        let h_rot = et * self.h;
-        let i_rot = et * self.inertia * x.rot;
-        let r = x.trans;
-        let rx = skew(&r);
-        let hx = skew(&h_rot);
-        // Ī_A = Ī_B' - r×h× - h×r× - m r×r×  (shift of the origin by -r)
-        let i_a = i_rot - rx * hx - hx * rx - rx * rx * self.mass;
-        Inertia {
-            mass: self.mass,
-            h: h_rot + r * self.mass,
-            inertia: i_a,
-        }
+        inertia_to_parent(&Rot::dense(&x.rot), &x.trans, self)
     }
 }
 
@@ -439,6 +408,72 @@ impl std::ops::AddAssign for Inertia {
 #[inline]
 pub fn mat_mul_motion(i: &Matrix6<f64>, m: &Motion) -> Force {
     Force::from_vector(&(i * m.to_vector()))
+}
+
+/// `r× M` column by column (three cross products, no skew matrix product).
+#[inline(always)]
+fn cross_mat(r: &Vector3<f64>, m: &Matrix3<f64>) -> Matrix3<f64> {
+    Matrix3::from_columns(&[
+        r.cross(&m.column(0).into_owned()),
+        r.cross(&m.column(1).into_owned()),
+        r.cross(&m.column(2).into_owned()),
+    ])
+}
+
+/// `out += Xᵀ I X` for an articulated inertia `I` in child coordinates and `X = (E, r)`
+/// (RBDA eq. 2.66), blockwise: rotate the three blocks by the one congruence
+/// [`Rot::congruence_t`], then shift the origin with cross products. The only 6×6 `XᵀIX` of the
+/// crate: [`Transform::inv_transform_inertia_matrix`] and ABA's backward pass both call it.
+#[inline(always)]
+pub(crate) fn inv_transform_inertia_add(
+    e: &Rot,
+    r: &Vector3<f64>,
+    i: &Matrix6<f64>,
+    out: &mut Matrix6<f64>,
+) {
+    let a1 = e.congruence_t(&i.fixed_view::<3, 3>(0, 0).into_owned());
+    let b1 = e.congruence_t(&i.fixed_view::<3, 3>(0, 3).into_owned());
+    let c1 = e.congruence_t(&i.fixed_view::<3, 3>(3, 3).into_owned());
+    // [1 r×; 0 1] [a1 b1; b1ᵀ c1] [1 0; −r× 1]:
+    // top right = b1 + r× c1, top left = a1 + r× b1ᵀ − (b1 + r× c1) r×.
+    let rc = cross_mat(r, &c1);
+    let tr = b1 + rc;
+    // M r× = −(r× Mᵀ)ᵀ.
+    let tr_rx = -cross_mat(r, &tr.transpose()).transpose();
+    let tl = a1 + cross_mat(r, &b1.transpose()) - tr_rx;
+    let mut v = out.fixed_view_mut::<3, 3>(0, 0);
+    v += tl;
+    let mut v = out.fixed_view_mut::<3, 3>(0, 3);
+    v += tr;
+    let mut v = out.fixed_view_mut::<3, 3>(3, 0);
+    v += tr.transpose();
+    let mut v = out.fixed_view_mut::<3, 3>(3, 3);
+    v += c1;
+}
+
+/// A rigid-body inertia in child coordinates expressed in parent coordinates, on
+/// `(m, h, Ī)` (RBDA eq. 2.66): `h_A = Eᵀh + m r`, `Ī_A = EᵀĪE − m r×r× − r×h'× − h'×r×`,
+/// the shift written with `a×b× = b aᵀ − (a·b) 1`. The only rigid-body `XᵀIX` of the crate:
+/// [`Inertia::transform_to_parent`] and CRBA both call it.
+#[inline(always)]
+pub(crate) fn inertia_to_parent(e: &Rot, r: &Vector3<f64>, i: &Inertia) -> Inertia {
+    let h1 = e.et(&i.h);
+    let i1 = e.congruence_sym_t(&i.inertia);
+    let m = i.mass;
+    // −m (r rᵀ − |r|² 1) − (h1 rᵀ + r h1ᵀ − 2 (r·h1) 1)
+    let d = m * r.norm_squared() + 2.0 * r.dot(&h1);
+    let mut out = i1;
+    for col in 0..3 {
+        for row in 0..3 {
+            out[(row, col)] -= m * r[row] * r[col] + h1[row] * r[col] + r[row] * h1[col];
+        }
+        out[(col, col)] += d;
+    }
+    Inertia {
+        mass: m,
+        h: h1 + r * m,
+        inertia: out,
+    }
 }
 
 #[cfg(test)]

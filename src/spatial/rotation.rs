@@ -68,10 +68,11 @@ impl<'a> Rot<'a> {
             AxisKind::General => self.m.tr_mul(v),
         }
     }
-    /// `Eᵀ A E` for a symmetric 3×3 block: only the upper triangle is computed (six dot
-    /// products after `A E` instead of nine), then mirrored.
+    /// [`Rot::congruence_t`] for a symmetric 3×3 block: only the upper triangle is computed (six
+    /// dot products after `A E` instead of nine), then mirrored. Internal to `spatial`: CRBA's
+    /// composite-inertia pass reaches it through `inertia_to_parent`.
     #[inline(always)]
-    pub fn congruence_sym_t(&self, a: &Matrix3<f64>) -> Matrix3<f64> {
+    pub(super) fn congruence_sym_t(&self, a: &Matrix3<f64>) -> Matrix3<f64> {
         match self.kind {
             AxisKind::General => {
                 let b = a * self.m;
@@ -84,7 +85,9 @@ impl<'a> Rot<'a> {
             _ => self.congruence_t(a),
         }
     }
-    /// `Eᵀ A E` for a symmetric or general 3×3 block.
+    /// `Eᵀ A E` for a symmetric or general 3×3 block: the crate's one rotation congruence
+    /// (inertia re-expression `Ī_A = Eᵀ Ī_B E`, RBDA eq. 2.66; URDF's `R Ī Rᵀ` is it with
+    /// `E = Rᵀ`).
     #[inline(always)]
     pub fn congruence_t(&self, a: &Matrix3<f64>) -> Matrix3<f64> {
         match self.kind {
