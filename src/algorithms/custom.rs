@@ -3,9 +3,10 @@
 //! velocity-product term `c_J = Ṡq̇` (RBDA §4.4, eqs. 4.18–4.20). The revolute and prismatic
 //! kernels do not pass through here.
 
-use super::kinematics::{rot_of, x_inv_apply_force, x_inv_transform_inertia_add};
+use super::kinematics::{rot_of, x_inv_apply_force};
 use crate::error::{Error, Result};
 use crate::model::{Data, Model};
+use crate::spatial::inv_transform_inertia_add;
 use crate::spatial::{Force, Motion};
 use nalgebra::{Matrix6, Vector6};
 
@@ -128,7 +129,7 @@ pub(crate) fn custom_aba_backward(
         let e = rot_of(seg, &data.sincos, &data.seg_x[k]);
         let r = data.seg_x[k].trans;
         let (lo, _) = data.seg_ia.split_at_mut(k);
-        x_inv_transform_inertia_add(&e, &r, &ia_a, &mut lo[p]);
+        inv_transform_inertia_add(&e, &r, &ia_a, &mut lo[p]);
         let e = rot_of(seg, &data.sincos, &data.seg_x[k]);
         let fp = x_inv_apply_force(&e, &r, &pa_a);
         data.seg_f[p] += fp;
