@@ -3,7 +3,6 @@
 
 use std::sync::{Mutex, MutexGuard};
 
-use gait_dyn::gait::skeleton::SkeletonParameters;
 use gait_dyn::model::{Data, Model};
 use nalgebra::{Matrix3, Vector3};
 use pyo3::prelude::*;
@@ -144,9 +143,10 @@ impl PyModel {
     }
 }
 
-/// The built-in skeleton's URDF text (the thesis's six-segment, 12-joint gait skeleton).
+/// The built-in skeleton's URDF text (the thesis's six-segment, 12-joint gait skeleton,
+/// `urdf/gait_skeleton.urdf`, as `gait_dyn::gait::skeleton::thesis_model` loads it).
 pub fn thesis_urdf_text() -> String {
-    SkeletonParameters::thesis().to_urdf()
+    gait_dyn::gait::skeleton::THESIS_URDF.to_string()
 }
 
 #[pymethods]
@@ -337,7 +337,10 @@ impl PyModel {
     }
 
     /// Pickle support: the URDF text and the edits, replayed by `gait_dyn._native._rebuild`.
-    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let rebuild = py.import("gait_dyn._native")?.getattr("_rebuild_model")?;
         let Source::Urdf(xml) = &self.recipe.source;
         let edits = PyList::empty(py);
@@ -349,14 +352,26 @@ impl PyModel {
                     mass,
                     com,
                     inertia,
-                } => ("inertial", link.clone(), *mass, com.to_vec(), inertia.to_vec())
+                } => (
+                    "inertial",
+                    link.clone(),
+                    *mass,
+                    com.to_vec(),
+                    inertia.to_vec(),
+                )
                     .into_pyobject(py)?
                     .into_any(),
                 Edit::Gravity(g) => ("gravity", g.to_vec()).into_pyobject(py)?.into_any(),
             };
             edits.append(item)?;
         }
-        let args = PyTuple::new(py, [("urdf", xml.clone()).into_pyobject(py)?.into_any(), edits.into_any()])?;
+        let args = PyTuple::new(
+            py,
+            [
+                ("urdf", xml.clone()).into_pyobject(py)?.into_any(),
+                edits.into_any(),
+            ],
+        )?;
         Ok((rebuild, args))
     }
 }

@@ -2,11 +2,11 @@
 //! in world coordinates: composite inertias add without transforms and every entry
 //! `M_ij = S_iᵀ I^c_j S_j` is a 6-term dot product (no force carried up the tree).
 
-use super::kinematics::{update_segment_transforms, x_inertia_to_parent};
+use super::kinematics::update_segment_transforms;
 use crate::error::Result;
 use crate::model::{check_shape, Data, JointKind, Model};
 use crate::spatial::rotation::Rot;
-use crate::spatial::Motion;
+use crate::spatial::{inertia_to_parent, Motion};
 use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 
 /// The joint-space mass matrix `M(q)` (nv × nv, symmetric, both triangles filled), borrowed
@@ -72,6 +72,7 @@ fn crba_prepare(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
         seg_orot,
         seg_opos,
         coord_os,
+        custom,
         ..
     } = data;
     // World placement, world subspace columns and world inertia of every segment.
@@ -85,16 +86,25 @@ fn crba_prepare(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
             ),
             None => (x.rot.transpose(), x.trans),
         };
-        for j in 0..seg.n {
-            let w = orot * seg_s[k][j];
-            coord_os[seg.coords[j]] = match seg.kind {
-                // An axis through the segment origin p, seen at the world origin: (ω; p × ω).
-                JointKind::Revolute => Motion::new(w, opos.cross(&w)),
-                JointKind::Prismatic => Motion::new(Vector3::zeros(), w),
-            };
+        if let Some(c) = seg.custom {
+            // A general column (ω; v) at the segment origin p, seen at the world origin.
+            for j in 0..seg.n {
+                let s = &custom[c].s[j];
+                let w = orot * s.ang;
+                coord_os[seg.coords[j]] = Motion::new(w, orot * s.lin + opos.cross(&w));
+            }
+        } else {
+            for j in 0..seg.n {
+                let w = orot * seg_s[k][j];
+                coord_os[seg.coords[j]] = match seg.kind {
+                    // An axis through the segment origin p, seen at the world origin: (ω; p × ω).
+                    JointKind::Prismatic => Motion::new(Vector3::zeros(), w),
+                    _ => Motion::new(w, opos.cross(&w)),
+                };
+            }
         }
         let et: Matrix3<f64> = orot.transpose();
-        seg_ic[k] = x_inertia_to_parent(&Rot::dense(&et), &opos, &seg.inertia);
+        seg_ic[k] = inertia_to_parent(&Rot::dense(&et), &opos, &seg.inertia);
         seg_orot[k] = orot;
         seg_opos[k] = opos;
     }
