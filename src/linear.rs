@@ -140,6 +140,11 @@ impl LinearData {
 impl LinearCoordinates {
     /// Linear coordinates from an explicit `G` (nq × nz), offset `q0` (length nq) and one name
     /// per coordinate. Every entry must be finite, names unique, and `nz ≥ 1`.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] for a `G`, `q0` or name list of the wrong size, [`Error::NoDof`]
+    /// for `nz = 0`, [`Error::NonFiniteInput`] for a non-finite entry, [`Error::DuplicateName`]
+    /// for a repeated name.
     pub fn new(
         model: Model,
         g: DMatrix<f64>,
@@ -216,8 +221,11 @@ impl LinearCoordinates {
     ///
     /// This is the explicit-constraint form of [`Model::lock_joints`]: both give the same
     /// dynamics (ABA on the reduced tree is the O(n) path, this one works for any `G`).
-    /// Unknown joints, a joint listed twice and non-finite values are errors; locking every
-    /// joint is [`Error::NoDof`].
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] for an unknown joint, [`Error::NotMoving`] for one listed twice,
+    /// [`Error::NonFiniteInput`] for a non-finite value; locking every joint is
+    /// [`Error::NoDof`].
     pub fn locking(model: &Model, locks: &[(&str, f64)]) -> Result<Self> {
         let nq = model.nq();
         let mut q0 = DVector::zeros(nq);
@@ -254,8 +262,9 @@ impl LinearCoordinates {
     /// the joint at the end of the chain. The coordinates are the non-mimic moving joints, in
     /// model order, named after them. A file without mimic joints gives `G = I`.
     ///
-    /// Errors: everything [`Model::from_urdf_str`] rejects except `<mimic>`, plus a mimic of
-    /// an unknown or fixed joint, a fixed mimic joint, and a cycle of mimics.
+    /// # Errors
+    /// Everything [`Model::from_urdf_str`] rejects except `<mimic>`, plus ([`Error::Invalid`])
+    /// a mimic of an unknown or fixed joint, a fixed mimic joint, and a cycle of mimics.
     pub fn from_urdf_str(xml: &str) -> Result<Self> {
         let (desc, mimics) = crate::io::urdf::parse_description_with_mimic(xml)?;
         let model = crate::model::build::build(desc)?;
@@ -332,6 +341,10 @@ impl LinearCoordinates {
     }
 
     /// [`LinearCoordinates::from_urdf_str`] on a file.
+    ///
+    /// # Errors
+    /// [`Error::Io`] when the file cannot be read, [`Error::TooLarge`] above
+    /// [`Model::MAX_URDF_BYTES`], and those of [`LinearCoordinates::from_urdf_str`].
     pub fn from_urdf(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
         let meta = std::fs::metadata(path).map_err(|source| Error::Io {
@@ -376,6 +389,9 @@ impl LinearCoordinates {
         &self.names
     }
     /// Index of a named coordinate.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] for a name that is not a coordinate.
     pub fn coordinate_index(&self, name: &str) -> Result<usize> {
         self.names
             .iter()
@@ -488,6 +504,10 @@ impl LinearCoordinates {
     /// 0 (to rounding) exactly when `q` is reachable. For initial conditions from measured
     /// joint angles; allocates (not for inner loops). For velocities use
     /// [`LinearCoordinates::z_from_v`].
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] or [`Error::NonFiniteInput`] for a bad `q`; [`Error::Invalid`] when
+    /// `G`'s columns are linearly dependent.
     pub fn z_from_q(&self, q: &[f64]) -> Result<(DVector<f64>, f64)> {
         check_vector("q", q, self.model.nq())?;
         let rhs = DVector::from_column_slice(q) - &self.q0;
@@ -495,6 +515,9 @@ impl LinearCoordinates {
     }
 
     /// The `ż` minimising `|G·ż − v|`, with the residual norm (see [`LinearCoordinates::z_from_q`]).
+    ///
+    /// # Errors
+    /// As [`LinearCoordinates::z_from_q`], for `v`.
     pub fn z_from_v(&self, v: &[f64]) -> Result<(DVector<f64>, f64)> {
         check_vector("v", v, self.model.nv())?;
         self.least_squares(DVector::from_column_slice(v))
