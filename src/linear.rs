@@ -21,7 +21,7 @@ use crate::algorithms::{
     crba, forward_kinematics, frame_point_jacobian, gravity_torques_into, kinetic_energy,
     nonlinear_effects_into, potential_energy, rnea_into, ExternalForce,
 };
-use crate::error::{Error, Result};
+use crate::error::{Error, NameKind, Result};
 use crate::model::{check_out, check_shape, check_vector, Data, FrameId, Model};
 use nalgebra::{
     DMatrix, DMatrixView, DMatrixViewMut, DVector, Dyn, Matrix3xX, MatrixView, MatrixViewMut, U1,
@@ -193,7 +193,7 @@ impl LinearCoordinates {
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
                 return Err(Error::DuplicateName {
-                    kind: "coordinate",
+                    kind: NameKind::Coordinate,
                     name: n.clone(),
                 });
             }
@@ -397,7 +397,7 @@ impl LinearCoordinates {
             .iter()
             .position(|n| n == name)
             .ok_or_else(|| Error::UnknownName {
-                kind: "coordinate",
+                kind: NameKind::Coordinate,
                 name: name.to_string(),
             })
     }
