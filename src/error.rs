@@ -27,6 +27,16 @@ impl std::fmt::Display for NameKind {
     }
 }
 
+/// A place in a model file: 1-based line and column (columns in characters), where the
+/// offending element starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Position {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column (characters).
+    pub column: usize,
+}
+
 /// Errors of the engine layer (URDF loading, model building, algorithms).
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -56,7 +66,7 @@ pub enum Error {
         what: String,
     },
     /// A joint names a link that the file does not define.
-    #[error("joint '{joint}' names {role} link '{link}', which is not defined")]
+    #[error("{}joint '{joint}' names {role} link '{link}', which is not defined", place(.at))]
     UnknownLink {
         /// The joint.
         joint: String,
@@ -64,14 +74,18 @@ pub enum Error {
         role: &'static str,
         /// The missing link.
         link: String,
+        /// Where in the URDF text the offending element starts, when the error came from a file.
+        at: Option<Position>,
     },
     /// Two elements share a name.
-    #[error("duplicate {kind} name '{name}'")]
+    #[error("{}duplicate {kind} name '{name}'", place(.at))]
     DuplicateName {
         /// What kind of name.
         kind: NameKind,
         /// The name.
         name: String,
+        /// Where in the URDF text the offending element starts, when the error came from a file.
+        at: Option<Position>,
     },
     /// A link is the child of two joints.
     #[error("link '{link}' has two parent joints, '{first}' and '{second}'")]
@@ -96,12 +110,14 @@ pub enum Error {
         roots: Vec<String>,
     },
     /// A joint type the engine does not handle.
-    #[error("joint '{joint}' has unsupported type '{kind}'")]
+    #[error("{}joint '{joint}' has unsupported type '{kind}'", place(.at))]
     Unsupported {
         /// The joint.
         joint: String,
         /// Its type.
         kind: String,
+        /// Where in the URDF text the offending element starts, when the error came from a file.
+        at: Option<Position>,
     },
     /// A joint carries a `<mimic>` element, which plain models do not support.
     #[error("joint '{joint}' mimics '{mimicked}': <mimic> needs linear coordinates (gait_dyn::linear::LinearCoordinates), not a plain Model")]
@@ -112,7 +128,7 @@ pub enum Error {
         mimicked: String,
     },
     /// A moving joint has a zero or non-finite axis.
-    #[error("joint '{joint}' has an invalid axis {axis:?}: {reason}")]
+    #[error("{}joint '{joint}' has an invalid axis {axis:?}: {reason}", place(.at))]
     BadAxis {
         /// The joint.
         joint: String,
@@ -120,17 +136,21 @@ pub enum Error {
         axis: [f64; 3],
         /// Why it is rejected.
         reason: &'static str,
+        /// Where in the URDF text the offending element starts, when the error came from a file.
+        at: Option<Position>,
     },
     /// A moving joint has no `<axis>` element (urdf-rs would silently use x).
-    #[error("joint '{joint}' of type {kind} has no <axis> element")]
+    #[error("{}joint '{joint}' of type {kind} has no <axis> element", place(.at))]
     MissingAxis {
         /// The joint.
         joint: String,
         /// Its type.
         kind: String,
+        /// Where in the URDF text the offending element starts, when the error came from a file.
+        at: Option<Position>,
     },
     /// Joint limits with lower > upper.
-    #[error("joint '{joint}' has lower limit {lower} above upper limit {upper}")]
+    #[error("{}joint '{joint}' has lower limit {lower} above upper limit {upper}", place(.at))]
     BadLimits {
         /// The joint.
         joint: String,
@@ -138,17 +158,21 @@ pub enum Error {
         lower: f64,
         /// Upper limit.
         upper: f64,
+        /// Where in the URDF text the offending element starts, when the error came from a file.
+        at: Option<Position>,
     },
     /// An inertial that no rigid body can have.
-    #[error("link '{link}' has a non-physical inertia: {reason}")]
+    #[error("{}link '{link}' has a non-physical inertia: {reason}", place(.at))]
     NonPhysicalInertia {
         /// The link.
         link: String,
         /// What is wrong.
         reason: String,
+        /// Where in the URDF text the offending element starts, when the error came from a file.
+        at: Option<Position>,
     },
     /// A number in the file is not finite.
-    #[error("{element} '{name}': {field} is not finite ({value})")]
+    #[error("{}{element} '{name}': {field} is not finite ({value})", place(.at))]
     NonFinite {
         /// "link" or "joint".
         element: &'static str,
@@ -158,6 +182,8 @@ pub enum Error {
         field: &'static str,
         /// The value.
         value: f64,
+        /// Where in the URDF text the offending element starts, when the error came from a file.
+        at: Option<Position>,
     },
     /// A moving body carries no mass and no moving child carries any either.
     #[error(
@@ -251,18 +277,6 @@ pub enum Error {
         /// The pivot.
         pivot: f64,
     },
-    /// An error found at a known place in the URDF text: `inner` says what, `line` and `column`
-    /// (1-based, columns in characters) where the offending element starts.
-    /// [`Error::cause`] gives the inner error for matching.
-    #[error("line {line}, column {column}: {inner}")]
-    Located {
-        /// 1-based line.
-        line: usize,
-        /// 1-based column (characters).
-        column: usize,
-        /// What is wrong there.
-        inner: Box<Error>,
-    },
     /// The document's root element is not `<robot>`.
     #[error("line {line}, column {column}: the root element is <{found}>, a URDF needs <robot>")]
     UnknownRoot {
@@ -336,20 +350,18 @@ pub enum Error {
 }
 
 impl Error {
-    /// The error behind any [`Error::Located`] wrapper (the error itself otherwise): match on
-    /// this to tell kinds apart whether or not the loader knew the place.
-    pub fn cause(&self) -> &Error {
-        match self {
-            Error::Located { inner, .. } => inner.cause(),
-            other => other,
-        }
-    }
-
     /// Line and column (1-based) in the URDF text, when the error has them.
     pub fn location(&self) -> Option<(usize, usize)> {
         match self {
-            Error::Located { line, column, .. }
-            | Error::UnknownRoot { line, column, .. }
+            Error::UnknownLink { at: Some(p), .. }
+            | Error::DuplicateName { at: Some(p), .. }
+            | Error::Unsupported { at: Some(p), .. }
+            | Error::BadAxis { at: Some(p), .. }
+            | Error::MissingAxis { at: Some(p), .. }
+            | Error::BadLimits { at: Some(p), .. }
+            | Error::NonPhysicalInertia { at: Some(p), .. }
+            | Error::NonFinite { at: Some(p), .. } => Some((p.line, p.column)),
+            Error::UnknownRoot { line, column, .. }
             | Error::BadNumber { line, column, .. }
             | Error::MissingElement { line, column, .. }
             | Error::MissingAttribute { line, column, .. }
@@ -369,6 +381,14 @@ fn location(line: &Option<usize>, column: &Option<usize>) -> String {
         (Some(l), Some(c)) => format!(" at line {l}, column {c}"),
         (Some(l), None) => format!(" at line {l}"),
         _ => String::new(),
+    }
+}
+
+/// `line L, column C: ` in front of a message whose place is known.
+fn place(at: &Option<Position>) -> String {
+    match at {
+        Some(p) => format!("line {}, column {}: ", p.line, p.column),
+        None => String::new(),
     }
 }
 

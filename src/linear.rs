@@ -188,6 +188,7 @@ impl LinearCoordinates {
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
                 return Err(Error::DuplicateName {
+                    at: None,
                     kind: NameKind::Coordinate,
                     name: n.clone(),
                 });

@@ -68,7 +68,7 @@ fn missing_axis_on_a_moving_joint() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(e.cause(), Error::MissingAxis { joint, kind } if joint == "st_knee" && kind == "revolute"),
+        matches!(&e, Error::MissingAxis { joint, kind, .. } if joint == "st_knee" && kind == "revolute"),
         "{e}"
     );
     assert_eq!(
@@ -85,7 +85,7 @@ fn zero_axis_is_refused_and_located() {
     let bad = replace_once(&valid(), r#"<axis xyz="1 0 0"/>"#, r#"<axis xyz="0 0 0"/>"#);
     let e = load_err(&bad);
     assert!(
-        matches!(e.cause(), Error::BadAxis { joint, reason, .. } if joint == "st_ankle_add" && *reason == "zero length"),
+        matches!(&e, Error::BadAxis { joint, reason, .. } if joint == "st_ankle_add" && *reason == "zero length"),
         "{e}"
     );
     assert_eq!(e.location(), Some(place_of(&bad, r#"<axis xyz="0 0 0"/>"#)));
@@ -153,7 +153,7 @@ fn negative_or_nan_mass_and_inertia() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(e.cause(), Error::NonPhysicalInertia { link, .. } if link == "stance_shank"),
+        matches!(&e, Error::NonPhysicalInertia { link, .. } if link == "stance_shank"),
         "{e}"
     );
     assert!(e.location().is_some());
@@ -171,14 +171,14 @@ fn negative_or_nan_mass_and_inertia() {
 
     let bad = replace_once(&valid(), r#"ixx="0.0369""#, r#"ixx="-0.0369""#);
     assert!(matches!(
-        load_err(&bad).cause(),
+        &load_err(&bad),
         Error::NonPhysicalInertia { link, .. } if link == "stance_shank"
     ));
 
     // Principal moments violating the triangle inequality (izz > ixx + iyy).
     let bad = replace_once(&valid(), r#"izz="0.475""#, r#"izz="4.75""#);
     assert!(matches!(
-        load_err(&bad).cause(),
+        &load_err(&bad),
         Error::NonPhysicalInertia { link, .. } if link == "torso"
     ));
 }
@@ -212,7 +212,7 @@ fn links_named_by_joints_but_not_defined() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(e.cause(), Error::UnknownLink { joint, role: "child", link } if joint == "st_knee" && link == "stance_thig"),
+        matches!(&e, Error::UnknownLink { joint, role: "child", link, .. } if joint == "st_knee" && link == "stance_thig"),
         "{e}"
     );
     assert_eq!(
@@ -226,7 +226,7 @@ fn links_named_by_joints_but_not_defined() {
         r#"<parent link="ground"/>"#,
     );
     assert!(matches!(
-        load_err(&bad).cause(),
+        &load_err(&bad),
         Error::UnknownLink { role: "parent", .. }
     ));
 }
@@ -240,7 +240,7 @@ fn duplicate_names() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(e.cause(), Error::DuplicateName { kind: NameKind::Link, name } if name == "torso"),
+        matches!(&e, Error::DuplicateName { kind: NameKind::Link, name, .. } if name == "torso"),
         "{e}"
     );
     // The second definition in file order is the one at fault.
@@ -254,7 +254,7 @@ fn duplicate_names() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(e.cause(), Error::DuplicateName { kind: NameKind::Joint, name } if name == "st_knee"),
+        matches!(&e, Error::DuplicateName { kind: NameKind::Joint, name, .. } if name == "st_knee"),
         "{e}"
     );
     let second = bad.rfind(r#"<joint name="st_knee""#).unwrap();
@@ -277,7 +277,7 @@ fn lower_limit_above_upper() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(e.cause(), Error::BadLimits { joint, lower, upper } if joint == "st_ankle_flex" && *lower == 1.5 && *upper == -1.5),
+        matches!(&e, Error::BadLimits { joint, lower, upper, .. } if joint == "st_ankle_flex" && *lower == 1.5 && *upper == -1.5),
         "{e}"
     );
     assert_eq!(e.location(), Some(place_of(&bad, r#"<limit lower="1.5""#)));
@@ -304,8 +304,8 @@ fn unknown_joint_type_and_missing_parent() {
         r#"name="st_knee" type="hinge""#,
     );
     assert!(matches!(
-        load_err(&bad).cause(),
-        Error::Unsupported { joint, kind } if joint == "st_knee" && kind == "hinge"
+        &load_err(&bad),
+        Error::Unsupported { joint, kind, .. } if joint == "st_knee" && kind == "hinge"
     ));
     let bad = replace_once(&valid(), r#"<parent link="stance_shank"/>"#, "");
     let e = load_err(&bad);
@@ -515,7 +515,7 @@ fn mimic_elements_are_checked_before_linear_coordinates_see_them() {
         r#"<mimic joint="st_knee" multiplier="2" offset="0"/>"#,
     ));
     assert!(
-        matches!(e.cause(), Error::Mimic { joint, .. } if joint == "st_ankle_flex"),
+        matches!(&e, Error::Mimic { joint, .. } if joint == "st_ankle_flex"),
         "{e}"
     );
     let e = load_err(&with_mimic(r#"<mimic multiplier="2"/>"#));

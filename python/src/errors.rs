@@ -85,7 +85,7 @@ impl From<Failure> for PyErr {
 /// The class of an engine error.
 pub fn engine_kind(e: &EngineError) -> Kind {
     use EngineError::*;
-    match e.cause() {
+    match e {
         Io { .. } => Kind::File,
         // Python never sees a Data: each Model owns its workspaces, so a mismatch is a bug.
         DataMismatch { .. } => Kind::Internal,

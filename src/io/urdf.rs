@@ -69,6 +69,7 @@ fn finite3(element: &'static str, name: &str, field: &'static str, v: &[f64; 3])
     for &value in v {
         if !value.is_finite() {
             return Err(Error::NonFinite {
+                at: None,
                 element,
                 name: name.to_string(),
                 field,
@@ -127,6 +128,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
     for (i, l) in robot.links.iter().enumerate() {
         if link_index.insert(l.name.as_str(), i).is_some() {
             return Err(Error::DuplicateName {
+                at: None,
                 kind: NameKind::Link,
                 name: l.name.clone(),
             });
@@ -148,6 +150,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
         let inertia = Inertia::from_com(mass, com, i_com);
         if inertia.to_matrix().iter().any(|x| !x.is_finite()) {
             return Err(Error::NonPhysicalInertia {
+                at: None,
                 link: l.name.clone(),
                 reason: "the spatial inertia overflows".into(),
             });
@@ -162,6 +165,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
     for j in &robot.joints {
         if joint_names.insert(j.name.as_str(), ()).is_some() {
             return Err(Error::DuplicateName {
+                at: None,
                 kind: NameKind::Joint,
                 name: j.name.clone(),
             });
@@ -169,6 +173,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
         let parent = *link_index
             .get(j.parent.link.as_str())
             .ok_or_else(|| Error::UnknownLink {
+                at: None,
                 joint: j.name.clone(),
                 role: "parent",
                 link: j.parent.link.clone(),
@@ -176,6 +181,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
         let child = *link_index
             .get(j.child.link.as_str())
             .ok_or_else(|| Error::UnknownLink {
+                at: None,
                 joint: j.name.clone(),
                 role: "child",
                 link: j.child.link.clone(),
@@ -196,6 +202,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
             for (field, value) in [("mimic multiplier", multiplier), ("mimic offset", offset)] {
                 if !value.is_finite() {
                     return Err(Error::NonFinite {
+                        at: None,
                         element: "joint",
                         name: j.name.clone(),
                         field,
@@ -218,6 +225,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
             urdf_rs::JointType::Fixed => DescKind::Fixed,
             ref other => {
                 return Err(Error::Unsupported {
+                    at: None,
                     joint: j.name.clone(),
                     kind: format!("{other:?}").to_lowercase(),
                 })
@@ -235,6 +243,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
             let raw = j.axis.xyz.0;
             if raw.iter().any(|x| !x.is_finite()) {
                 return Err(Error::BadAxis {
+                    at: None,
                     joint: j.name.clone(),
                     axis: raw,
                     reason: "not finite",
@@ -243,6 +252,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
             let n = axis.norm();
             if n < 1e-9 {
                 return Err(Error::BadAxis {
+                    at: None,
                     joint: j.name.clone(),
                     axis: raw,
                     reason: "zero length",
@@ -261,6 +271,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
                 upper = j.limit.upper;
                 if lower.is_nan() || upper.is_nan() {
                     return Err(Error::NonFinite {
+                        at: None,
                         element: "joint",
                         name: j.name.clone(),
                         field: "limit",
@@ -269,6 +280,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
                 }
                 if lower > upper {
                     return Err(Error::BadLimits {
+                        at: None,
                         joint: j.name.clone(),
                         lower,
                         upper,

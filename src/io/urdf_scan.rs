@@ -9,7 +9,7 @@
 //! joint starts, so that later, semantic errors can be located too.
 
 use super::urdf::{MAX_MAGNITUDE, MAX_URDF_BYTES, MAX_XML_DEPTH, MAX_XML_ELEMENTS};
-use crate::error::{Error, NameKind, Result};
+use crate::error::{Error, NameKind, Position, Result};
 use quick_xml::events::{BytesStart, Event};
 use std::collections::{HashMap, HashSet};
 
@@ -40,7 +40,7 @@ pub(super) struct Scan {
 }
 
 impl Scan {
-    /// Wraps an error naming a link or joint with the place where that element starts.
+    /// Gives an error naming a link or joint the place where that element starts.
     pub(super) fn locate(&self, e: Error) -> Error {
         let pos = match &e {
             Error::UnknownLink { joint, .. } | Error::Unsupported { joint, .. } => {
@@ -59,20 +59,28 @@ impl Scan {
                 "joint" => self.joints.get(name).map(|j| j.origin.unwrap_or(j.at)),
                 _ => self.links.get(name).map(|l| l.inertial.unwrap_or(l.at)),
             },
-            Error::DuplicateName { kind, name } => match *kind {
+            Error::DuplicateName { kind, name, .. } => match *kind {
                 NameKind::Joint => self.joints.get(name).map(|j| j.at),
                 _ => self.links.get(name).map(|l| l.at),
             },
             _ => None,
         };
-        match pos {
-            Some((line, column)) => Error::Located {
-                line,
-                column,
-                inner: Box::new(e),
-            },
-            None => e,
+        let Some((line, column)) = pos else {
+            return e;
+        };
+        let mut e = e;
+        match &mut e {
+            Error::UnknownLink { at, .. }
+            | Error::Unsupported { at, .. }
+            | Error::BadAxis { at, .. }
+            | Error::MissingAxis { at, .. }
+            | Error::BadLimits { at, .. }
+            | Error::NonPhysicalInertia { at, .. }
+            | Error::NonFinite { at, .. }
+            | Error::DuplicateName { at, .. } => *at = Some(Position { line, column }),
+            _ => {}
         }
+        e
     }
 }
 
@@ -389,10 +397,11 @@ pub(super) fn scan(xml: &str) -> Result<Scan> {
     }
     for (joint, role, link, (line, column)) in link_refs {
         if !out.links.contains_key(&link) {
-            return Err(Error::Located {
-                line,
-                column,
-                inner: Box::new(Error::UnknownLink { joint, role, link }),
+            return Err(Error::UnknownLink {
+                joint,
+                role,
+                link,
+                at: Some(Position { line, column }),
             });
         }
     }
@@ -472,13 +481,10 @@ fn open(
         ["robot", "link"] => {
             let n = required("name", "<link>".into())?;
             if out.links.contains_key(&n) {
-                return Err(Error::Located {
-                    line,
-                    column,
-                    inner: Box::new(Error::DuplicateName {
-                        kind: NameKind::Link,
-                        name: n,
-                    }),
+                return Err(Error::DuplicateName {
+                    kind: NameKind::Link,
+                    name: n,
+                    at: Some(Position { line, column }),
                 });
             }
             out.links.insert(n.clone(), LinkPos { at, inertial: None });
@@ -488,20 +494,17 @@ fn open(
             let n = required("name", "<joint>".into())?;
             let kind = required("type", format!("joint '{n}'"))?;
             if out.joints.contains_key(&n) {
-                return Err(Error::Located {
-                    line,
-                    column,
-                    inner: Box::new(Error::DuplicateName {
-                        kind: NameKind::Joint,
-                        name: n,
-                    }),
+                return Err(Error::DuplicateName {
+                    kind: NameKind::Joint,
+                    name: n,
+                    at: Some(Position { line, column }),
                 });
             }
             if !JOINT_TYPES.contains(&kind.as_str()) {
-                return Err(Error::Located {
-                    line,
-                    column,
-                    inner: Box::new(Error::Unsupported { joint: n, kind }),
+                return Err(Error::Unsupported {
+                    joint: n,
+                    kind,
+                    at: Some(Position { line, column }),
                 });
             }
             out.joints.insert(
@@ -600,14 +603,11 @@ fn open(
         &*owner,
     ) {
         if lower > upper {
-            return Err(Error::Located {
-                line,
-                column,
-                inner: Box::new(Error::BadLimits {
-                    joint: name.clone(),
-                    lower,
-                    upper,
-                }),
+            return Err(Error::BadLimits {
+                joint: name.clone(),
+                lower,
+                upper,
+                at: Some(Position { line, column }),
             });
         }
     }
@@ -652,13 +652,10 @@ fn close(stack: &mut Vec<Open>, owner: &mut Owner) -> Result<()> {
                 }
             }
             if !*axis && AXIS_TYPES.contains(&kind.as_str()) {
-                return Err(Error::Located {
-                    line,
-                    column,
-                    inner: Box::new(Error::MissingAxis {
-                        joint: name.clone(),
-                        kind: kind.clone(),
-                    }),
+                return Err(Error::MissingAxis {
+                    joint: name.clone(),
+                    kind: kind.clone(),
+                    at: Some(Position { line, column }),
                 });
             }
         }

@@ -51,6 +51,7 @@ pub(crate) fn validate_inertial(
     i_com: &Matrix3<f64>,
 ) -> Result<()> {
     let bad = |reason: String| Error::NonPhysicalInertia {
+        at: None,
         link: link.to_string(),
         reason,
     };

@@ -12,7 +12,7 @@ pub(crate) fn load_model(path: &str) -> Result<Model, CliError> {
         (ModelError::Io { source, .. }, _) => input(format!("{path}: cannot read: {source}")),
         (_, Some((line, column))) => {
             // The place goes in front, `file:line:column:`, as compilers write it.
-            let text = e.cause().to_string();
+            let text = e.to_string();
             let prefix = format!("line {line}, column {column}: ");
             let text = text.strip_prefix(&prefix).unwrap_or(&text);
             input(format!("{path}:{line}:{column}: {text}"))
