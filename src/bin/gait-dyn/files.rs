@@ -3,7 +3,7 @@
 use crate::args::*;
 use gait_dyn::error::Error as ModelError;
 use gait_dyn::io::{self, IoError, MotionTable, OutputColumn, ReadOptions};
-use gait_dyn::model::{JointKind, Model};
+use gait_dyn::model::{CoordinateMotion, JointKind, Model};
 use std::path::Path;
 
 /// Loads a URDF, naming the file (and line and column when known) on failure.
@@ -77,6 +77,7 @@ pub(crate) fn kind_name(k: JointKind) -> &'static str {
     match k {
         JointKind::Revolute => "revolute",
         JointKind::Prismatic => "prismatic",
+        JointKind::Custom(_) => "custom",
     }
 }
 
@@ -146,14 +147,15 @@ pub(crate) fn match_columns(
 
 pub(crate) fn torque_unit(k: JointKind) -> &'static str {
     match k {
-        JointKind::Revolute => "N·m",
-        JointKind::Prismatic => "N",
+        JointKind::Revolute | JointKind::Custom(CoordinateMotion::Rotational) => "N·m",
+        JointKind::Prismatic | JointKind::Custom(_) => "N",
     }
 }
 
 pub(crate) fn position_unit(k: JointKind) -> &'static str {
     match k {
-        JointKind::Revolute => "rad",
-        JointKind::Prismatic => "m",
+        JointKind::Revolute | JointKind::Custom(CoordinateMotion::Rotational) => "rad",
+        JointKind::Prismatic | JointKind::Custom(CoordinateMotion::Translational) => "m",
+        JointKind::Custom(CoordinateMotion::Coupled) => "",
     }
 }
