@@ -307,6 +307,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
             DescKind::Custom(_) => {
                 let cj = free_or_planar(&j.name, &j.joint_type, &axis);
                 let cj = cj.clone().validated().map_err(|p| Error::BadAxis {
+                    at: None,
                     joint: j.name.clone(),
                     axis: j.axis.xyz.0,
                     reason: if p == crate::model::custom_joint::CustomJointProblem::Axis(0) {
