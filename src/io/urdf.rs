@@ -73,6 +73,7 @@ fn finite3(element: &'static str, name: &str, field: &'static str, v: &[f64; 3])
     for &value in v {
         if !value.is_finite() {
             return Err(Error::NonFinite {
+                at: None,
                 element,
                 name: name.to_string(),
                 field,
@@ -131,6 +132,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
     for (i, l) in robot.links.iter().enumerate() {
         if link_index.insert(l.name.as_str(), i).is_some() {
             return Err(Error::DuplicateName {
+                at: None,
                 kind: NameKind::Link,
                 name: l.name.clone(),
             });
@@ -152,6 +154,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
         let inertia = Inertia::from_com(mass, com, i_com);
         if inertia.to_matrix().iter().any(|x| !x.is_finite()) {
             return Err(Error::NonPhysicalInertia {
+                at: None,
                 link: l.name.clone(),
                 reason: "the spatial inertia overflows".into(),
             });
@@ -167,6 +170,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
     for j in &robot.joints {
         if joint_names.insert(j.name.as_str(), ()).is_some() {
             return Err(Error::DuplicateName {
+                at: None,
                 kind: NameKind::Joint,
                 name: j.name.clone(),
             });
@@ -174,6 +178,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
         let parent = *link_index
             .get(j.parent.link.as_str())
             .ok_or_else(|| Error::UnknownLink {
+                at: None,
                 joint: j.name.clone(),
                 role: "parent",
                 link: j.parent.link.clone(),
@@ -181,6 +186,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
         let child = *link_index
             .get(j.child.link.as_str())
             .ok_or_else(|| Error::UnknownLink {
+                at: None,
                 joint: j.name.clone(),
                 role: "child",
                 link: j.child.link.clone(),
@@ -201,6 +207,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
             for (field, value) in [("mimic multiplier", multiplier), ("mimic offset", offset)] {
                 if !value.is_finite() {
                     return Err(Error::NonFinite {
+                        at: None,
                         element: "joint",
                         name: j.name.clone(),
                         field,
@@ -227,6 +234,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
             }
             ref other => {
                 return Err(Error::Unsupported {
+                    at: None,
                     joint: j.name.clone(),
                     kind: format!("{other:?}").to_lowercase(),
                 })
@@ -244,6 +252,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
             let raw = j.axis.xyz.0;
             if raw.iter().any(|x| !x.is_finite()) {
                 return Err(Error::BadAxis {
+                    at: None,
                     joint: j.name.clone(),
                     axis: raw,
                     reason: "not finite",
@@ -252,6 +261,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
             let n = axis.norm();
             if n < 1e-9 {
                 return Err(Error::BadAxis {
+                    at: None,
                     joint: j.name.clone(),
                     axis: raw,
                     reason: "zero length",
@@ -270,6 +280,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
                 upper = j.limit.upper;
                 if lower.is_nan() || upper.is_nan() {
                     return Err(Error::NonFinite {
+                        at: None,
                         element: "joint",
                         name: j.name.clone(),
                         field: "limit",
@@ -278,6 +289,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
                 }
                 if lower > upper {
                     return Err(Error::BadLimits {
+                        at: None,
                         joint: j.name.clone(),
                         lower,
                         upper,
@@ -295,6 +307,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
             DescKind::Custom(_) => {
                 let cj = free_or_planar(&j.name, &j.joint_type, &axis);
                 let cj = cj.clone().validated().map_err(|p| Error::BadAxis {
+                    at: None,
                     joint: j.name.clone(),
                     axis: j.axis.xyz.0,
                     reason: if p == crate::model::custom_joint::CustomJointProblem::Axis(0) {
