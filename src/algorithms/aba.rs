@@ -191,7 +191,7 @@ pub fn aba_into(
             None => x_apply_motion(&e, r, &a0),
         } + data.seg_c[k];
         if let Some(c) = seg.custom {
-            data.seg_a[k] = super::custom::custom_aba_forward(model, data, k, c, &ap);
+            data.seg_a[k] = super::custom::custom_aba_forward(model, data, k, c, &ap, out);
             continue;
         }
         let apv = ap.to_vector();

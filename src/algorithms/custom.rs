@@ -137,13 +137,14 @@ pub(crate) fn custom_aba_backward(
 }
 
 /// ABA's forward step for custom segment `k`, given `a' = X a_λ + c`: `q̈ = D⁻¹(u − Uᵀa')`,
-/// left in `data.ddq`; returns `a' + S q̈`.
+/// written to `out`; returns `a' + S q̈`.
 pub(crate) fn custom_aba_forward(
     model: &Model,
-    data: &mut Data,
+    data: &Data,
     k: usize,
     c: usize,
     ap: &Motion,
+    out: &mut [f64],
 ) -> Motion {
     let seg = &model.segs[k];
     let n = seg.n;
@@ -160,7 +161,7 @@ pub(crate) fn custom_aba_forward(
         for j in 0..n {
             qdd += w.dinv[(i, j)] * r[j];
         }
-        data.ddq[first + i] = qdd;
+        out[first + i] = qdd;
         a += data.custom[c].s[i] * qdd;
     }
     a
