@@ -302,7 +302,7 @@ pub enum Error {
     /// An OpenSim model file that cannot be read, or holds something the engine cannot
     /// represent exactly (the component is named, with file, line and column).
     #[error(transparent)]
-    Osim(#[from] crate::io::osim::OsimError),
+    Osim(Box<crate::io::osim::OsimError>),
     /// An argument that is invalid for another reason.
     #[error("invalid {what}: {reason}")]
     Invalid {
@@ -311,6 +311,12 @@ pub enum Error {
         /// Why.
         reason: String,
     },
+}
+
+impl From<crate::io::osim::OsimError> for Error {
+    fn from(e: crate::io::osim::OsimError) -> Self {
+        Error::Osim(Box::new(e))
+    }
 }
 
 impl Error {

@@ -57,7 +57,7 @@ impl Model {
 }
 
 fn unsupported(file: &str, at: Position, component: String, reason: String) -> Error {
-    Error::Osim(OsimError::Unsupported {
+    Error::from(OsimError::Unsupported {
         file: file.to_string(),
         line: at.line,
         column: at.column,

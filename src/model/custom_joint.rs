@@ -216,9 +216,9 @@ impl CustomJoint {
     /// Transform, subspace columns and the axes `c_J` needs, at joint coordinates `q`.
     pub(crate) fn kinematics(&self, q: &[f64], out: &mut CustomKinematics) {
         let mut theta = [0.0; 6];
-        for i in 0..6 {
+        for (i, th) in theta.iter_mut().enumerate() {
             let (v, d1, d2) = self.value(i, q);
-            theta[i] = v;
+            *th = v;
             out.d1[i] = d1;
             out.d2[i] = d2;
         }
