@@ -20,7 +20,6 @@ pub enum Kind {
     Model,
     File,
     Format,
-    Simulation,
     Internal,
 }
 
@@ -58,7 +57,6 @@ impl Failure {
                 Kind::Model => "ModelError",
                 Kind::File => "FileError",
                 Kind::Format => "FormatError",
-                Kind::Simulation => "SimulationError",
                 Kind::Internal => "Error",
             };
             match errors_module(py).and_then(|m| m.bind(py).getattr(name)) {
@@ -89,7 +87,12 @@ pub fn engine_kind(e: &EngineError) -> Kind {
     use EngineError::*;
     match e.cause() {
         Io { .. } => Kind::File,
-        UnknownName { .. } | NotMoving { .. } | Dimension { .. } | NonFiniteInput { .. }
+        // Python never sees a Data: each Model owns its workspaces, so a mismatch is a bug.
+        DataMismatch { .. } => Kind::Internal,
+        UnknownName { .. }
+        | NotMoving { .. }
+        | Dimension { .. }
+        | NonFiniteInput { .. }
         | Invalid { .. } => Kind::Input,
         _ => Kind::Model,
     }
@@ -147,7 +150,8 @@ impl From<ForwardError> for Failure {
             }
             ForwardError::Skeleton(_) => Kind::Model,
             ForwardError::Data(_) | ForwardError::Fit { .. } => Kind::Format,
-            ForwardError::Integrator(_) | ForwardError::Distance { .. } => Kind::Simulation,
+            // The integrator failing with no partial result: the model's equations cannot be solved.
+            ForwardError::Integrator(_) => Kind::Model,
         };
         Failure::new(kind, e.to_string())
     }

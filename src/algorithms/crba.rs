@@ -2,11 +2,11 @@
 //! in world coordinates: composite inertias add without transforms and every entry
 //! `M_ij = S_iᵀ I^c_j S_j` is a 6-term dot product (no force carried up the tree).
 
-use super::kinematics::{update_segment_transforms, x_inertia_to_parent};
+use super::kinematics::update_segment_transforms;
 use crate::error::Result;
 use crate::model::{check_shape, Data, JointKind, Model};
 use crate::spatial::rotation::Rot;
-use crate::spatial::Motion;
+use crate::spatial::{inertia_to_parent, Motion};
 use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 
 /// The joint-space mass matrix `M(q)` (nv × nv, symmetric, both triangles filled), borrowed
@@ -15,8 +15,8 @@ use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 /// matrix of the caller's instead.
 ///
 /// # Errors
-/// [`Error::DataMismatch`] for a workspace of another model; [`Error::Dimension`] or
-/// [`Error::NonFiniteInput`] for a `q` of the wrong length or with a non-finite entry.
+/// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model; [`Error::Dimension`](crate::error::Error::Dimension) or
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q` of the wrong length or with a non-finite entry.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixView<'a, f64>> {
     let mut m = std::mem::take(&mut data.mass_matrix);
     let r = crba_prepare(model, data, q);
@@ -31,7 +31,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixV
 /// matrix), every entry. Allocates nothing.
 ///
 /// # Errors
-/// As [`crba`], plus [`Error::Shape`] naming `out` when it is not nv × nv.
+/// As [`crba`], plus [`Error::Shape`](crate::error::Error::Shape) naming `out` when it is not nv × nv.
 pub fn crba_into(
     model: &Model,
     data: &mut Data,
@@ -104,7 +104,7 @@ fn crba_prepare(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
             }
         }
         let et: Matrix3<f64> = orot.transpose();
-        seg_ic[k] = x_inertia_to_parent(&Rot::dense(&et), &opos, &seg.inertia);
+        seg_ic[k] = inertia_to_parent(&Rot::dense(&et), &opos, &seg.inertia);
         seg_orot[k] = orot;
         seg_opos[k] = opos;
     }

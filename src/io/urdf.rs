@@ -2,10 +2,11 @@
 //! [`crate::model::build`] orders the tree and merges fixed joints.
 
 use super::urdf_scan as scan;
-use crate::error::{Error, Result};
+use crate::error::{Error, NameKind, Result};
 use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
 use crate::model::{CustomCoordinate, CustomJoint};
 use crate::model::{JointKind, Model};
+use crate::spatial::rotation::Rot;
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use std::collections::HashMap;
@@ -130,7 +131,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
     for (i, l) in robot.links.iter().enumerate() {
         if link_index.insert(l.name.as_str(), i).is_some() {
             return Err(Error::DuplicateName {
-                kind: "link",
+                kind: NameKind::Link,
                 name: l.name.clone(),
             });
         }
@@ -145,7 +146,8 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
         // The inertia is given in the inertial frame, rotated by its rpy: Ī_link = R Ī Rᵀ.
         let r = pose_rotation(&inr.origin.rpy.0);
         let com = Vector3::from(inr.origin.xyz.0);
-        let i_com = r * i_frame * r.transpose();
+        let rt = r.transpose();
+        let i_com = Rot::dense(&rt).congruence_t(&i_frame);
         build::validate_inertial(&l.name, mass, &com, &i_frame)?;
         let inertia = Inertia::from_com(mass, com, i_com);
         if inertia.to_matrix().iter().any(|x| !x.is_finite()) {
@@ -165,7 +167,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
     for j in &robot.joints {
         if joint_names.insert(j.name.as_str(), ()).is_some() {
             return Err(Error::DuplicateName {
-                kind: "joint",
+                kind: NameKind::Joint,
                 name: j.name.clone(),
             });
         }

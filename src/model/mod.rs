@@ -27,7 +27,7 @@ mod reduce;
 pub use custom_joint::{CustomAxis, CustomCoordinate, CustomJoint, MAX_CUSTOM_COORDINATES};
 pub use data::{Data, DEFAULT_PIVOT_TOLERANCE};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, NameKind, Result};
 use crate::spatial::rotation::rot_t_matrix;
 pub use crate::spatial::AxisKind;
 use crate::spatial::{Inertia, Motion, Transform};
@@ -393,7 +393,7 @@ impl Model {
             .iter()
             .position(|n| n == name)
             .ok_or_else(|| Error::UnknownName {
-                kind: "joint",
+                kind: NameKind::Joint,
                 name: name.to_string(),
             })
     }
@@ -404,14 +404,14 @@ impl Model {
             .position(|f| f.name == name)
             .map(FrameId)
             .ok_or_else(|| Error::UnknownName {
-                kind: "frame",
+                kind: NameKind::Frame,
                 name: name.to_string(),
             })
     }
     /// The frame behind an id.
     pub fn frame(&self, id: FrameId) -> Result<&Frame> {
         self.frames.get(id.0).ok_or_else(|| Error::UnknownName {
-            kind: "frame",
+            kind: NameKind::Frame,
             name: format!("#{}", id.0),
         })
     }
@@ -440,7 +440,7 @@ impl Model {
             .iter()
             .position(|l| l.name == link)
             .ok_or_else(|| Error::UnknownName {
-                kind: "link",
+                kind: NameKind::Link,
                 name: link.to_string(),
             })?;
         build::validate_inertial(link, mass, &com, &inertia_com)?;

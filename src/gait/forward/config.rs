@@ -77,6 +77,51 @@ pub enum TorqueMode {
     InverseDynamicsBaseline,
 }
 
+/// How the measured stance-hip moment becomes the `st_hip_rot` torque (conjugate to θ3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum HipRotationTorque {
+    /// OpenSim's whole hip moment vector (flexion, adduction and rotation moments together)
+    /// projected on the skeleton's `st_hip_rot` axis at the measured pose (power-conserving;
+    /// `gait::data::OpenSimToSkeleton::moments`). The library's default.
+    #[default]
+    ProjectedHipMoment,
+    /// The hip-rotation moment alone (`−hip_rotation_r_moment`, the sign that makes both readings
+    /// agree at the neutral pose), as the thesis's code does (`M3z = BW·TorqueHRST`).
+    HipRotationMoment,
+}
+
+/// Which measured angle is the reference θ3 (initial condition and plotted normal curve).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Theta3Reading {
+    /// The pelvis's rotation in the world (OpenSim `pelvis_rotation`, after its ≈ 4° tilt in the
+    /// tilt–list–rotation sequence). The library's default.
+    #[default]
+    PelvisRotation,
+    /// Minus the stance hip's rotation (pelvis relative to the femur), as the thesis's code does
+    /// (`HRST = −HR`).
+    MinusHipRotation,
+}
+
+/// How the OpenSim stride is read into the 6-DOF reference: the conventions that change the
+/// numbers of the hip-rotation coordinate θ3 (docs/forward-dynamics.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct DataReading {
+    /// The torque on θ3.
+    pub hip_rotation_torque: HipRotationTorque,
+    /// The reference θ3.
+    pub theta3: Theta3Reading,
+}
+
+impl DataReading {
+    /// The thesis code's reading: the hip-rotation moment on θ3 and θ3 = −hip rotation.
+    pub fn thesis_code() -> Self {
+        Self {
+            hip_rotation_torque: HipRotationTorque::HipRotationMoment,
+            theta3: Theta3Reading::MinusHipRotation,
+        }
+    }
+}
+
 /// What a case changes relative to the baseline.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Perturbation {
@@ -152,7 +197,7 @@ pub struct CodeQuirks {
     pub work_full_abductor_torque: bool,
     /// The code's work sum is a 101-point rectangle sum over 0.3 s (`steps = 100; time = 0.3`:
     /// `Σ_{n=0..100} |P(0.003 n)|·0.003`, i.e. 0.303 s) of the 0.4 s, times 72 kg instead of
-    /// the body mass. When this is on, [`RunMetrics::work_j`] is that sum (truncated at the run's
+    /// the body mass. When this is on, [`RunMetrics::work_j`](super::metrics::RunMetrics::work_j) is that sum (truncated at the run's
     /// end if it stops before 0.3 s).
     pub work_riemann_0_3s: bool,
 }
@@ -266,6 +311,9 @@ pub struct ForwardStudy {
     /// plane). With `PerpendicularToPelvis` the reference φ4, φ5 (absolute angles) are used as
     /// pelvis-relative angles, an approximation of the order of the pelvic angles.
     pub swing_leg: SwingLegReading,
+    /// How the stride is read into the reference θ3 and its torque (default: the library's
+    /// projected moment and world pelvis rotation).
+    pub reading: DataReading,
 }
 
 impl Default for ForwardStudy {
@@ -284,6 +332,7 @@ impl Default for ForwardStudy {
             capsules: CapsuleRadii::default(),
             horizon_s: None,
             swing_leg: SwingLegReading::SagittalSwingLeg,
+            reading: DataReading::default(),
         }
     }
 }
