@@ -34,6 +34,15 @@ class Model:
     def from_urdf_string(xml: str) -> Model:
         """Load a model from URDF text. Raises ModelError."""
     @staticmethod
+    def from_osim(path: Path) -> Model:
+        """Load an OpenSim 4 .osim model. Raises FileError, ModelError."""
+    @staticmethod
+    def from_osim_string(xml: str) -> Model:
+        """Load a model from .osim text. Raises ModelError."""
+    @property
+    def source_format(self) -> str:
+        """"urdf" or "osim"."""
+    @staticmethod
     def thesis_skeleton() -> Model:
         """The built-in 12-joint thesis gait skeleton (71.953 kg, z up, point-mass pelvis)."""
     @property
@@ -58,8 +67,8 @@ class Model:
     def joint_limits(self) -> Tuple[Array, Array]:
         """(lower, upper), each (nv,), rad or m; ±inf where unbounded."""
     @property
-    def urdf(self) -> str:
-        """The URDF text the model was loaded from (before edits)."""
+    def urdf(self) -> Optional[str]:
+        """The URDF text the model was loaded from (before edits); None for .osim models."""
     def joint_index(self, name: str) -> int: ...
     def frame_id(self, name: str) -> int: ...
     def neutral(self) -> Array:

@@ -283,7 +283,7 @@ impl<'a, 'py> Call<'a, 'py> {
         let arr = unsafe { PyArray::<f64, _>::new(py, shape, false) };
         let out = unsafe { arr.as_slice_mut() }.map_err(|e| Failure::input(e.to_string()))?;
         let two_d: Vec<bool> = self.args.iter().map(|a| a.rows.is_some()).collect();
-        let result: Result<(), (usize, gait_dyn::error::Error)> =
+        let result: Result<(), (usize, Box<gait_dyn::error::Error>)> =
             if n <= SEQUENTIAL_ROWS || out_len == 0 {
                 let mut ws = self.model.workspace();
                 let mut buf = Vec::with_capacity(slices.len());
@@ -293,7 +293,7 @@ impl<'a, 'py> Call<'a, 'py> {
                     row_slices(&slices, &two_d, &widths, i, &mut buf);
                     forces.fill(i, &mut fx);
                     if let Err(e) = kernel(model, &mut ws, &buf, &fx, o) {
-                        r = Err((i, e));
+                        r = Err((i, Box::new(e)));
                         break;
                     }
                 }
@@ -314,7 +314,8 @@ impl<'a, 'py> Call<'a, 'py> {
                                     let i = c * chunk_rows + j;
                                     row_slices(&slices, &two_d, &widths, i, &mut buf);
                                     forces.fill(i, &mut fx);
-                                    kernel(model, &mut data, &buf, &fx, o).map_err(|e| (i, e))?;
+                                    kernel(model, &mut data, &buf, &fx, o)
+                                        .map_err(|e| (i, Box::new(e)))?;
                                 }
                                 Ok(())
                             })
@@ -326,7 +327,7 @@ impl<'a, 'py> Call<'a, 'py> {
             };
         match result {
             Ok(()) => Ok(arr.into_any()),
-            Err((i, e)) => Err(Failure::from(e).context(&format!("row {i}")).into()),
+            Err((i, e)) => Err(Failure::from(*e).context(&format!("row {i}")).into()),
         }
     }
 }

@@ -14,8 +14,24 @@ use crate::errors::{guard, Failure};
 /// Where a model's description came from.
 #[derive(Clone, Debug)]
 pub enum Source {
-    /// URDF text (from a file, a string or the built-in skeleton's writer).
+    /// URDF text (from a file, a string or the built-in skeleton).
     Urdf(String),
+    /// OpenSim model text (`.osim`).
+    Osim(String),
+}
+
+impl Source {
+    fn kind(&self) -> &'static str {
+        match self {
+            Source::Urdf(_) => "urdf",
+            Source::Osim(_) => "osim",
+        }
+    }
+    fn text(&self) -> &str {
+        match self {
+            Source::Urdf(t) | Source::Osim(t) => t,
+        }
+    }
 }
 
 /// An edit applied after loading, in order.
@@ -40,8 +56,10 @@ pub struct Recipe {
 
 impl Recipe {
     fn build(&self) -> Result<Model, Failure> {
-        let Source::Urdf(xml) = &self.source;
-        let mut m = Model::from_urdf_str(xml)?;
+        let mut m = match &self.source {
+            Source::Urdf(xml) => Model::from_urdf_str(xml)?,
+            Source::Osim(xml) => Model::from_osim_str(xml)?,
+        };
         for e in &self.edits {
             m = apply(&m, e)?;
         }
@@ -184,6 +202,38 @@ impl PyModel {
         })
     }
 
+    /// Loads an OpenSim 4 model file (`.osim`): bodies, joints (custom joints' spatial
+    /// transforms), frames and coordinates; see docs/opensim.md for what is read and refused.
+    ///
+    /// Raises FileError if the file cannot be read, ModelError if it cannot be converted.
+    #[staticmethod]
+    fn from_osim(path: std::path::PathBuf) -> PyResult<Self> {
+        guard(|| {
+            Model::from_osim(&path).map_err(Failure::from)?;
+            let xml = std::fs::read_to_string(&path).map_err(|e| {
+                Failure::new(
+                    crate::errors::Kind::File,
+                    format!("cannot read .osim file {}: {e}", path.display()),
+                )
+            })?;
+            Ok(Self::from_recipe(Recipe {
+                source: Source::Osim(xml),
+                edits: vec![],
+            })?)
+        })
+    }
+
+    /// Loads a model from the text of an OpenSim `.osim` file.
+    #[staticmethod]
+    fn from_osim_string(xml: &str) -> PyResult<Self> {
+        guard(|| {
+            Ok(Self::from_recipe(Recipe {
+                source: Source::Osim(xml.to_string()),
+                edits: vec![],
+            })?)
+        })
+    }
+
     /// The built-in gait skeleton of the thesis: six segments (stance shank and thigh, pelvis,
     /// torso, swing thigh and shank), 12 revolute joints, 71.953 kg, z up, gravity 9.81 m/s².
     #[staticmethod]
@@ -319,11 +369,18 @@ impl PyModel {
         })
     }
 
-    /// The URDF text the model was loaded from (before edits).
+    /// The URDF text the model was loaded from (before edits); None for an .osim model.
     #[getter]
-    fn urdf(&self) -> &str {
-        let Source::Urdf(x) = &self.recipe.source;
-        x
+    fn urdf(&self) -> Option<&str> {
+        match &self.recipe.source {
+            Source::Urdf(x) => Some(x),
+            Source::Osim(_) => None,
+        }
+    }
+    /// What the model was loaded from: "urdf" or "osim".
+    #[getter]
+    fn source_format(&self) -> &'static str {
+        self.recipe.source.kind()
     }
 
     fn __repr__(&self) -> String {
@@ -342,7 +399,6 @@ impl PyModel {
         py: Python<'py>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let rebuild = py.import("gait_dyn._native")?.getattr("_rebuild_model")?;
-        let Source::Urdf(xml) = &self.recipe.source;
         let edits = PyList::empty(py);
         for e in &self.recipe.edits {
             let item: Bound<'py, PyAny> = match e {
@@ -368,7 +424,12 @@ impl PyModel {
         let args = PyTuple::new(
             py,
             [
-                ("urdf", xml.clone()).into_pyobject(py)?.into_any(),
+                (
+                    self.recipe.source.kind(),
+                    self.recipe.source.text().to_string(),
+                )
+                    .into_pyobject(py)?
+                    .into_any(),
                 edits.into_any(),
             ],
         )?;
@@ -380,9 +441,13 @@ impl PyModel {
 #[pyfunction]
 pub fn _rebuild_model(source: (String, String), edits: &Bound<'_, PyList>) -> PyResult<PyModel> {
     guard(|| {
-        if source.0 != "urdf" {
-            return Err(Failure::input(format!("unknown model source kind `{}`", source.0)).into());
-        }
+        let src = match source.0.as_str() {
+            "urdf" => Source::Urdf(source.1),
+            "osim" => Source::Osim(source.1),
+            other => {
+                return Err(Failure::input(format!("unknown model source kind `{other}`")).into())
+            }
+        };
         let mut list = Vec::new();
         for item in edits.iter() {
             let kind: String = item.get_item(0)?.extract()?;
@@ -406,7 +471,7 @@ pub fn _rebuild_model(source: (String, String), edits: &Bound<'_, PyList>) -> Py
             });
         }
         Ok(PyModel::from_recipe(Recipe {
-            source: Source::Urdf(source.1),
+            source: src,
             edits: list,
         })?)
     })

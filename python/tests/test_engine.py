@@ -238,3 +238,21 @@ def test_help_is_useful():
     doc = gd.rnea.__doc__
     assert "(N, nv)" in doc and "N·m" in doc
     assert "Model" in gd.Model.__doc__
+
+
+def test_osim_model_loads_and_pickles():
+    import pickle
+
+    from conftest import REPO
+
+    # The same model Model::from_osim's doctest loads: OpenSim's gait2354, 23 coordinates.
+    m = gd.Model.from_osim(REPO / "data" / "opensim_gait2354" / "subject01_simbody.osim")
+    assert m.nv == 23 and m.joint_names[0] == "pelvis_tilt"
+    assert m.source_format == "osim" and m.urdf is None
+    q = np.full(m.nv, 0.1)
+    back = pickle.loads(pickle.dumps(m.lock_joints({"pelvis_tilt": 0.0})))
+    np.testing.assert_array_equal(
+        gd.gravity_torques(back, q[:22]), gd.gravity_torques(m.lock_joints({"pelvis_tilt": 0.0}), q[:22])
+    )
+    with pytest.raises(gd.FileError):
+        gd.Model.from_osim(REPO / "no_such.osim")
