@@ -62,11 +62,12 @@ def test_model_errors(skeleton, tmp_path):
     z = np.zeros(12)
     with pytest.raises(gd.ModelError, match="singular articulated inertia"):
         gd.aba(skeleton, z, z, z)
-    with pytest.raises(ValueError, match="unsupported type 'floating'"):
+    with pytest.raises(ValueError, match="link 'b' has a non-physical inertia"):
         gd.Model.from_urdf_string(
             "<robot name='r'><link name='a'/><link name='b'><inertial><mass value='1'/>"
-            "<inertia ixx='1' iyy='1' izz='1' ixy='0' ixz='0' iyz='0'/></inertial></link>"
-            "<joint name='j' type='floating'><parent link='a'/><child link='b'/></joint></robot>"
+            "<inertia ixx='1' iyy='1' izz='5' ixy='0' ixz='0' iyz='0'/></inertial></link>"
+            "<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
+            "<axis xyz='0 0 1'/></joint></robot>"
         )
 
 
