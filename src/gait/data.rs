@@ -217,6 +217,9 @@ pub enum DataError {
         /// The conversion error.
         source: ClinicalError,
     },
+    /// Any other error of the table reader ([`crate::io::parse_csv_raw`]).
+    #[error(transparent)]
+    Table(crate::io::IoError),
     /// A sample index past the end.
     #[error("sample {index} is out of range ({len} samples)")]
     OutOfRange {
@@ -228,24 +231,52 @@ pub enum DataError {
 }
 
 /// A parsed CSV: header names and rows of finite numbers.
-struct Table {
-    header: Vec<String>,
-    rows: Vec<(usize, Vec<f64>)>,
-}
+type Table = crate::io::RawTable;
 
+/// Reads `text` with the motion-table reader ([`crate::io::parse_csv_raw`]), keeping this
+/// module's errors: at least one data row, no duplicate header.
 fn parse_table(text: &str, file: &str) -> Result<Table, DataError> {
-    let mut lines = text.lines().enumerate();
-    let header: Vec<String> = match lines.next() {
-        Some((_, l)) => l.split(',').map(|s| s.trim().to_string()).collect(),
-        None => {
-            return Err(DataError::Empty {
-                file: file.into(),
-                line: 0,
-            })
+    use crate::io::IoError;
+    let table = crate::io::parse_csv_raw(text, file).map_err(|e| match e {
+        IoError::Ragged {
+            line,
+            expected,
+            found,
+            ..
+        } => DataError::FieldCount {
+            file: file.into(),
+            line,
+            expected,
+            found,
+        },
+        IoError::BadNumber {
+            line,
+            column,
+            name,
+            text,
+            ..
         }
-    };
-    for (i, h) in header.iter().enumerate() {
-        if header[..i].contains(h) {
+        | IoError::NonFinite {
+            line,
+            column,
+            name,
+            text,
+            ..
+        } => DataError::BadNumber {
+            file: file.into(),
+            line,
+            index: column,
+            column: name,
+            text,
+        },
+        IoError::Empty { .. } => DataError::Empty {
+            file: file.into(),
+            line: 0,
+        },
+        other => DataError::Table(other),
+    })?;
+    for (i, h) in table.header.iter().enumerate() {
+        if table.header[..i].contains(h) {
             return Err(DataError::DuplicateColumn {
                 file: file.into(),
                 index: i + 1,
@@ -253,47 +284,13 @@ fn parse_table(text: &str, file: &str) -> Result<Table, DataError> {
             });
         }
     }
-    let mut rows = Vec::new();
-    let mut last = 1;
-    for (i, l) in lines {
-        let line = i + 1;
-        last = line;
-        if l.trim().is_empty() {
-            continue;
-        }
-        let fields: Vec<&str> = l.split(',').collect();
-        if fields.len() != header.len() {
-            return Err(DataError::FieldCount {
-                file: file.into(),
-                line,
-                expected: header.len(),
-                found: fields.len(),
-            });
-        }
-        let mut row = Vec::with_capacity(fields.len());
-        for (k, f) in fields.iter().enumerate() {
-            match f.trim().parse::<f64>() {
-                Ok(x) if x.is_finite() => row.push(x),
-                _ => {
-                    return Err(DataError::BadNumber {
-                        file: file.into(),
-                        line,
-                        index: k + 1,
-                        column: header[k].clone(),
-                        text: f.to_string(),
-                    })
-                }
-            }
-        }
-        rows.push((line, row));
-    }
-    if rows.is_empty() {
+    if table.rows.is_empty() {
         return Err(DataError::Empty {
             file: file.into(),
-            line: last,
+            line: text.lines().count(),
         });
     }
-    Ok(Table { header, rows })
+    Ok(table)
 }
 
 macro_rules! csv_row {

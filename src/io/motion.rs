@@ -355,15 +355,18 @@ struct TableSpec<'a> {
     time_col: usize,
 }
 
-fn parse_rows<'a>(
-    spec: TableSpec<'_>,
+/// Data rows under a header of `labels` (on line `header_line`): blank and `#` lines skipped,
+/// each row split by `split` and every field parsed as a finite number, then handed to `each`
+/// as `(line, values)`, in file order; the one row parser of every table reader here.
+fn number_rows<'a>(
+    path: &str,
+    header_line: usize,
+    labels: &[String],
     rows: impl Iterator<Item = (usize, &'a str)>,
     split: impl Fn(&'a str) -> Vec<&'a str>,
-) -> Result<MotionTable, IoError> {
-    let path = spec.path;
-    let ncol = spec.labels.len();
-    let mut time = Vec::new();
-    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); ncol];
+    mut each: impl FnMut(usize, Vec<f64>) -> Result<(), IoError>,
+) -> Result<(), IoError> {
+    let ncol = labels.len();
     for (line, l) in rows {
         if skip_line(l) {
             continue;
@@ -375,16 +378,17 @@ fn parse_rows<'a>(
                 line,
                 expected: ncol,
                 found: fields.len(),
-                header_line: spec.header_line,
+                header_line,
             });
         }
+        let mut values = Vec::with_capacity(ncol);
         for (j, f) in fields.iter().enumerate() {
             let text = f.trim();
             let v: f64 = text.parse().map_err(|_| IoError::BadNumber {
                 path: path.into(),
                 line,
                 column: j + 1,
-                name: spec.labels[j].clone(),
+                name: labels[j].clone(),
                 text: text.into(),
             })?;
             if !v.is_finite() {
@@ -392,27 +396,52 @@ fn parse_rows<'a>(
                     path: path.into(),
                     line,
                     column: j + 1,
-                    name: spec.labels[j].clone(),
+                    name: labels[j].clone(),
                     text: text.into(),
                 });
             }
-            if j == spec.time_col {
-                if let Some(&previous) = time.last() {
-                    if v <= previous {
-                        return Err(IoError::NonIncreasingTime {
-                            path: path.into(),
-                            line,
-                            column: j + 1,
-                            time: v,
-                            previous,
-                        });
-                    }
-                }
-                time.push(v);
-            }
-            columns[j].push(v * spec.scale[j]);
+            values.push(v);
         }
+        each(line, values)?;
     }
+    Ok(())
+}
+
+fn parse_rows<'a>(
+    spec: TableSpec<'_>,
+    rows: impl Iterator<Item = (usize, &'a str)>,
+    split: impl Fn(&'a str) -> Vec<&'a str>,
+) -> Result<MotionTable, IoError> {
+    let path = spec.path;
+    let ncol = spec.labels.len();
+    let mut time: Vec<f64> = Vec::new();
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); ncol];
+    number_rows(
+        path,
+        spec.header_line,
+        &spec.labels,
+        rows,
+        split,
+        |line, values| {
+            let t = values[spec.time_col];
+            if let Some(&previous) = time.last() {
+                if t <= previous {
+                    return Err(IoError::NonIncreasingTime {
+                        path: path.into(),
+                        line,
+                        column: spec.time_col + 1,
+                        time: t,
+                        previous,
+                    });
+                }
+            }
+            time.push(t);
+            for ((c, v), s) in columns.iter_mut().zip(values).zip(&spec.scale) {
+                c.push(v * s);
+            }
+            Ok(())
+        },
+    )?;
     if time.is_empty() {
         return Err(IoError::Empty {
             path: path.into(),
@@ -477,9 +506,31 @@ fn check_labels(
     })
 }
 
-/// Parses CSV text (see the module docs); `path` names the source in errors.
-pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTable, IoError> {
-    let mut lines = numbered_lines(text);
+/// A CSV table as written, before units or a time column are interpreted (see
+/// [`parse_csv_raw`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RawTable {
+    /// 1-based line of the header.
+    pub header_line: usize,
+    /// The header's fields, trimmed of spaces and double quotes, units kept
+    /// (`hip_flexion_r_deg`).
+    pub header: Vec<String>,
+    /// The data rows: 1-based line and one finite number per header field, as written (no
+    /// unit conversion). May be empty.
+    pub rows: Vec<(usize, Vec<f64>)>,
+}
+
+/// Splits a CSV line into fields (quoted commas are not supported).
+fn split_csv(l: &str) -> Vec<&str> {
+    l.split(',').collect()
+}
+
+/// The CSV header read from `lines` (which are left after it): its line and its fields
+/// (trimmed of spaces and double quotes).
+fn csv_header<'a>(
+    lines: &mut impl Iterator<Item = (usize, &'a str)>,
+    path: &str,
+) -> Result<(usize, Vec<String>), IoError> {
     let (header_line, header) =
         lines
             .by_ref()
@@ -488,10 +539,47 @@ pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
                 path: path.into(),
                 what: "no header line".into(),
             })?;
+    let fields = split_csv(header)
+        .into_iter()
+        .map(|f| f.trim().trim_matches('"').to_string())
+        .collect();
+    Ok((header_line, fields))
+}
+
+/// Reads CSV text as a header and rows of numbers, with the CSV rules of [`parse_csv`]
+/// (blank and `#` lines skipped, the first other line is the header, rows as long as the
+/// header, finite numbers) but without units, a time column or a minimum number of rows or
+/// columns. `path` names the source in errors.
+pub fn parse_csv_raw(text: &str, path: &str) -> Result<RawTable, IoError> {
+    let mut lines = numbered_lines(text);
+    let (header_line, header) = csv_header(&mut lines, path)?;
+    let mut rows = Vec::new();
+    number_rows(
+        path,
+        header_line,
+        &header,
+        lines,
+        split_csv,
+        |line, values| {
+            rows.push((line, values));
+            Ok(())
+        },
+    )?;
+    Ok(RawTable {
+        header_line,
+        header,
+        rows,
+    })
+}
+
+/// Parses CSV text (see the module docs); `path` names the source in errors.
+pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTable, IoError> {
+    let mut lines = numbered_lines(text);
+    let (header_line, fields) = csv_header(&mut lines, path)?;
     let mut labels = Vec::new();
     let mut scale = Vec::new();
-    for field in header.split(',') {
-        let (name, unit) = split_unit(field.trim().trim_matches('"'));
+    for field in &fields {
+        let (name, unit) = split_unit(field);
         scale.push(if is_degrees(&unit) {
             std::f64::consts::PI / 180.0
         } else {
@@ -518,7 +606,7 @@ pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
         scale,
         time_col,
     };
-    parse_rows(spec, lines, |l| l.split(',').collect())
+    parse_rows(spec, lines, split_csv)
 }
 
 /// Parses OpenSim `.mot`/`.sto` text (see the module docs); `path` names the source in errors.
