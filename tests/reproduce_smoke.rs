@@ -1,52 +1,69 @@
-//! Cheap checks of the `reproduce` example that do not run it: every thesis id the example's
-//! sources ask `data/thesis_reference.json` for exists there (a misspelt id would otherwise
-//! fail only at the end of a full run), and the studies the summary reads are listed.
+//! Cheap checks of the `reproduce` example that do not run it: every thesis id the example
+//! compares (`summary::compared_ids`, which `Reference::get` enforces at run time) exists in
+//! `data/thesis_reference.json` (a misspelt id would otherwise fail only at the end of a full
+//! run), every id there is compared or listed in `NOT_COMPARED`, and the studies the summary
+//! reads are listed.
 
 use std::collections::BTreeSet;
 
-const SOURCES: [(&str, &str); 5] = [
-    ("main.rs", include_str!("../examples/reproduce/main.rs")),
-    (
-        "statics_study.rs",
-        include_str!("../examples/reproduce/statics_study.rs"),
-    ),
-    ("inputs.rs", include_str!("../examples/reproduce/inputs.rs")),
-    (
-        "forward_study.rs",
-        include_str!("../examples/reproduce/forward_study.rs"),
-    ),
-    (
-        "inverse_study.rs",
-        include_str!("../examples/reproduce/inverse_study.rs"),
-    ),
+/// The entries of `data/thesis_reference.json` that no study reads or compares (so not in
+/// `summary::compared_ids`), by kind.
+const NOT_COMPARED: &[&str] = &[
+    // Results no study computes: main.rs's fill_uncomputed lists them with the reason.
+    "appB_model_regen_end",
+    "appB_model_regen_start",
+    "s411_energy_cost_average",
+    "s411_step_length_average",
+    // Parameters the thesis states (plot windows, phase times, data settings) that the example takes from its own inputs or does not need.
+    "appA_double_support_1_start",
+    "appA_double_support_2_end",
+    "appA_stance_plot_end",
+    "appA_stance_plot_start",
+    "appA_swing_plot_end",
+    "appA_swing_plot_start",
+    "appA_three_quarters",
+    "appB_hip_absorb_start",
+    "appB_id_error",
+    "appB_power_window_end",
+    "appB_power_window_start",
+    "fig4_16_time_bottom",
+    "fig4_16_time_top",
+    "fig4_17_double_support_1_end",
+    "fig4_17_double_support_1_start",
+    "fig4_17_double_support_2_end",
+    "fig4_17_double_support_2_start",
+    "fig4_4_torso_mass_fraction",
+    "s1_stance_leg_weight_fraction",
+    "s411_energy_cost_window",
+    "s411_winter_cutoff",
+    // Case definitions the studies set up from their own constants (crutch angles and loads, the abductor step).
+    "appA_abductor_step",
+    "fig4_15_crutch_load",
+    "s4141_crutch_angle_12",
+    "s4141_crutch_angle_24",
+    "s421_crutch_load",
+    // Constants of the thesis's code that the engine or the studies define themselves (integration, work windows, Fourier and crutch-model coefficients).
+    "code_aest_amplitude",
+    "code_aest_phase",
+    "code_c1_beta1",
+    "code_c1_beta3",
+    "code_c4_beta1",
+    "code_c4_beta2",
+    "code_c4_beta3",
+    "code_crutch_coeff",
+    "code_crutch_coeff_20",
+    "code_fd_span",
+    "code_fd_work_steps",
+    "code_fd_work_time",
+    "code_fourier_harmonics",
+    "code_gravity",
+    "code_id_iter",
+    "code_id_work_steps",
+    "code_id_work_time",
+    "code_stance_shift",
+    "code_swing_shift",
+    "code_work_mass_factor",
 ];
-
-/// The first argument of `value("…")` and the second of `compare(r, "…", …)` (any layout).
-fn ids_in(src: &str) -> BTreeSet<String> {
-    let mut out = BTreeSet::new();
-    let literal = |rest: &str| -> Option<String> {
-        let rest = rest.trim_start().strip_prefix('"')?;
-        let id = &rest[..rest.find('"')?];
-        // Ids built with format! (e.g. code_c2_beta{k}) are checked by expansion below.
-        (!id.contains('{')).then(|| id.to_string())
-    };
-    let mut rest = src;
-    while let Some(i) = rest.find("value(") {
-        rest = &rest[i + "value(".len()..];
-        out.extend(literal(rest));
-    }
-    let mut rest = src;
-    while let Some(i) = rest.find("compare(") {
-        rest = &rest[i + "compare(".len()..];
-        let after_ident = rest
-            .trim_start()
-            .trim_start_matches(|c: char| c.is_alphanumeric() || c == '_');
-        if let Some(arg2) = after_ident.trim_start().strip_prefix(',') {
-            out.extend(literal(arg2));
-        }
-    }
-    out
-}
 
 fn reference_ids() -> BTreeSet<String> {
     let v: serde_json::Value =
@@ -60,30 +77,57 @@ fn reference_ids() -> BTreeSet<String> {
 }
 
 #[test]
-fn every_thesis_id_used_by_the_example_exists() {
+fn every_thesis_id_is_compared_or_listed_as_not_compared() {
     let known = reference_ids();
     assert_eq!(
         known.len(),
         116,
         "thesis_reference.json should hold 116 entries"
     );
-    let mut used = BTreeSet::new();
-    for (file, src) in SOURCES {
-        for id in ids_in(src) {
-            assert!(
-                known.contains(&id),
-                "examples/reproduce/{file} asks for thesis id '{id}', which data/thesis_reference.json lacks"
-            );
-            used.insert(id);
-        }
+    let compared: BTreeSet<String> = summary::compared_ids().into_iter().collect();
+    assert_eq!(
+        compared.len(),
+        summary::compared_ids().len(),
+        "compared_ids has duplicates"
+    );
+    for id in &compared {
+        assert!(
+            known.contains(id),
+            "examples/reproduce/summary.rs COMPARED_IDS lists '{id}', which data/thesis_reference.json lacks"
+        );
     }
-    // The C-2 sweep angles are read as code_c2_beta1..10.
-    for k in 1..=10 {
-        assert!(known.contains(&format!("code_c2_beta{k}")));
+    let not_compared: BTreeSet<String> = NOT_COMPARED.iter().map(|s| s.to_string()).collect();
+    assert_eq!(
+        not_compared.len(),
+        NOT_COMPARED.len(),
+        "NOT_COMPARED has duplicates"
+    );
+    for id in &not_compared {
+        assert!(
+            known.contains(id),
+            "NOT_COMPARED lists '{id}', which data/thesis_reference.json lacks"
+        );
+        assert!(
+            !compared.contains(id),
+            "'{id}' is both compared and in NOT_COMPARED"
+        );
     }
-    // The example compares a substantial part of the thesis's results (the rest are listed as
-    // not computed by main.rs's fill_uncomputed).
-    assert!(used.len() >= 40, "only {} ids used", used.len());
+    for id in &known {
+        assert!(
+            compared.contains(id) || not_compared.contains(id),
+            "data/thesis_reference.json has '{id}', which is neither in summary::compared_ids nor in NOT_COMPARED"
+        );
+    }
+    // The example compares a substantial part of the thesis's results.
+    assert!(compared.len() >= 40, "only {} ids compared", compared.len());
+}
+
+#[test]
+fn the_reference_refuses_an_id_not_in_compared_ids() {
+    let r = summary::Reference::embedded().expect("reference");
+    assert!(r.value("s1_cane_load").is_ok());
+    let e = r.value(NOT_COMPARED[0]).unwrap_err();
+    assert!(e.contains("COMPARED_IDS"), "{e}");
 }
 
 // The example's summary writer and animation writer, compiled here so that their output

@@ -227,7 +227,7 @@ fn fill_uncomputed(reference: &Reference, s: &mut Summary) -> Result<(), String>
                 .find(|(id, _)| *id == e.id)
                 .map(|(_, w)| w.to_string())
                 .unwrap_or_else(|| "not computed by this run".to_string());
-            s.compare(reference, &e.id, None, "Thesis results not computed", why)?;
+            s.push_comparison(e, None, "Thesis results not computed", why);
         }
     }
     Ok(())

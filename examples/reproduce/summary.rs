@@ -38,10 +38,83 @@ struct RefFile {
     entries: Vec<RefEntry>,
 }
 
+/// Every thesis id the studies read or compare (besides [`compared_ids`]'s generated ones).
+/// [`Reference::get`] refuses any other id, so this list stays complete: a study that asks for
+/// an unlisted id fails at run time, and `tests/reproduce_smoke.rs` checks the list against
+/// `data/thesis_reference.json` without a run.
+pub const COMPARED_IDS: &[&str] = &[
+    "appA_double_support_1_end",
+    "appA_double_support_2_start",
+    "appA_extra_pelvic_depression",
+    "appA_swing_knee_power_ratio",
+    "appB_ankle_work_ratio",
+    "appB_work_ratio_12_5pct",
+    "appB_work_ratio_25pct",
+    "appB_work_ratio_no_crutch",
+    "ch5_crutch_load_12deg",
+    "ch5_crutch_load_vertical",
+    "code_body_mass",
+    "code_c1_beta2",
+    "code_c1_beta4",
+    "code_c3_beta_angled",
+    "code_crutch_force",
+    "code_crutch_force_pct_bw",
+    "fig4_12_obliquity_range_ratio_25pct",
+    "fig4_18_crutch_load_12deg",
+    "fig4_18_crutch_load_vertical",
+    "fig4_1_double_support_1_end",
+    "fig4_1_double_support_2_start",
+    "fig4_20_load_125",
+    "fig4_20_load_250",
+    "fig4_20_no_crutch_moment",
+    "fig4_2_hip_rotation_range_full",
+    "fig4_2_hip_rotation_range_paralysed",
+    "fig4_2_obliquity_range_ratio",
+    "fig4_3_work_minimum_strength",
+    "fig4_5_toe_zero_velocity_time",
+    "fig4_7_work_minimum_tilt",
+    "s1_cane_abductor_moment_reduction",
+    "s1_cane_load",
+    "s1_supported_weight_fraction",
+    "s411_abductor_level_full",
+    "s411_abductor_level_half",
+    "s411_abductor_level_paralysed",
+    "s411_energy_cost_model",
+    "s411_fourier_terms",
+    "s411_step_length_model",
+    "s411_winter_power_fraction",
+    "s412_torso_tilt_12",
+    "s412_torso_tilt_24",
+    "s413_hip_hike_12",
+    "s413_hip_hike_24",
+    "s4141_angled_crutch_load",
+    "s414_vertical_crutch_125",
+    "s414_vertical_crutch_250",
+    "s421_D1",
+    "s421_D2",
+    "s421_D3",
+    "s421_D4",
+    "s421_body_mass",
+    "s421_friction_coefficient",
+    "s421_slip_angle_deg",
+    "s421_slip_angle_rad",
+    "s42_id_crutch_angle",
+];
+
+/// [`COMPARED_IDS`] and the ids the studies build with `format!`: the C-2 sweep angles
+/// `code_c2_beta1..=10` (forward study).
+pub fn compared_ids() -> Vec<String> {
+    let mut ids: Vec<String> = COMPARED_IDS.iter().map(|s| s.to_string()).collect();
+    ids.extend((1..=10).map(|k| format!("code_c2_beta{k}")));
+    ids
+}
+
 /// The thesis's numbers.
 #[derive(Debug, Clone)]
 pub struct Reference {
     entries: Vec<RefEntry>,
+    /// [`compared_ids`].
+    compared: Vec<String>,
 }
 
 impl Reference {
@@ -49,11 +122,19 @@ impl Reference {
     pub fn embedded() -> Result<Self, String> {
         let f: RefFile = serde_json::from_str(REFERENCE_JSON)
             .map_err(|e| format!("data/thesis_reference.json: {e}"))?;
-        Ok(Self { entries: f.entries })
+        Ok(Self {
+            entries: f.entries,
+            compared: compared_ids(),
+        })
     }
 
-    /// The entry `id`.
+    /// The entry `id`, which must be one of [`compared_ids`].
     pub fn get(&self, id: &str) -> Result<&RefEntry, String> {
+        if !self.compared.iter().any(|c| c == id) {
+            return Err(format!(
+                "thesis id '{id}' is not in COMPARED_IDS (examples/reproduce/summary.rs); add it there"
+            ));
+        }
         self.entries
             .iter()
             .find(|e| e.id == id)
@@ -321,6 +402,18 @@ impl Summary {
         why: impl Into<String>,
     ) -> Result<(), String> {
         let e = reference.get(id)?;
+        self.push_comparison(e, ours, study, why);
+        Ok(())
+    }
+
+    /// Puts `ours` beside the thesis entry `e` (any entry, also one no study compares).
+    pub fn push_comparison(
+        &mut self,
+        e: &RefEntry,
+        ours: Option<f64>,
+        study: &str,
+        why: impl Into<String>,
+    ) {
         let ours = ours.filter(|v| v.is_finite());
         let difference = ours.map(|o| o - e.value);
         let relative_difference = difference.and_then(|d| {
@@ -343,7 +436,6 @@ impl Summary {
             why: why.into(),
             study: study.into(),
         });
-        Ok(())
     }
 
     /// Record the verdict of one mode on a claim.
