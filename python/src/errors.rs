@@ -86,7 +86,8 @@ impl From<Failure> for PyErr {
 pub fn engine_kind(e: &EngineError) -> Kind {
     use EngineError::*;
     match e {
-        Io { .. } | Osim(gait_dyn::io::osim::OsimError::Io { .. }) => Kind::File,
+        Io { .. } => Kind::File,
+        Osim(o) if matches!(**o, gait_dyn::io::osim::OsimError::Io { .. }) => Kind::File,
         // Python never sees a Data: each Model owns its workspaces, so a mismatch is a bug.
         DataMismatch { .. } => Kind::Internal,
         UnknownName { .. }
