@@ -14,8 +14,9 @@
 //! - [`gait`] is the source thesis's world (the gait skeleton, its coordinates, normal-gait data
 //!   and the static, forward and inverse studies), built on the engine's public API only.
 //!
-//! **Reach.** Engine models come from URDF (`.osim` files are read into a description by
-//! [`io::osim`], not yet into a [`model::Model`]). The gait skeleton has a fixed base at the
+//! **Reach.** Models come from URDF or from OpenSim 4 `.osim` files
+//! ([`model::Model::from_osim`], read by [`io::osim`]); a whole-trial OpenSim-style inverse
+//! dynamics tool with ExternalLoads is not there yet. The gait skeleton has a fixed base at the
 //! stance ankle: single support only, no foot, no ground contact or ground reaction forces yet.
 //!
 //! **Guides** (the repository's `docs/`, rendered in [`guide`]): the skeleton's frames, joints,
