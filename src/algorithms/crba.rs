@@ -6,7 +6,7 @@ use super::kinematics::{update_segment_transforms, x_inertia_to_parent};
 use crate::error::Result;
 use crate::model::{check_shape, Data, JointKind, Model};
 use crate::spatial::rotation::Rot;
-use crate::spatial::Motion;
+use crate::spatial::{Inertia, Motion};
 use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 
 /// The joint-space mass matrix `M(q)` (nv × nv, symmetric, both triangles filled), borrowed
@@ -18,13 +18,15 @@ use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 /// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model; [`Error::Dimension`](crate::error::Error::Dimension) or
 /// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q` of the wrong length or with a non-finite entry.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixView<'a, f64>> {
-    let mut m = std::mem::take(&mut data.mass_matrix);
-    let r = crba_prepare(model, data, q);
-    if r.is_ok() {
-        fill_mass_matrix(model, data, &mut m, model.nv());
-    }
-    data.mass_matrix = m;
-    r.map(|()| data.mass_matrix())
+    crba_prepare(model, data, q)?;
+    fill_mass_matrix(
+        model,
+        &data.coord_os,
+        &data.seg_ic,
+        &mut data.mass_matrix,
+        model.nv(),
+    );
+    Ok(data.mass_matrix())
 }
 
 /// [`crba`] writing `M(q)` into `out` (nv × nv, any column stride: e.g. a block of a larger
@@ -47,13 +49,12 @@ pub fn crba_into(
         // SAFETY: row stride 1 (the view type's) and column stride nv: the view's nv·nv
         // entries are exactly the contiguous run from its first, borrowed mutably here.
         let m = unsafe { std::slice::from_raw_parts_mut(out.as_mut_ptr(), nv * nv) };
-        fill_mass_matrix(model, data, m, nv);
+        fill_mass_matrix(model, &data.coord_os, &data.seg_ic, m, nv);
     } else {
         // A view with gaps between its columns: fill the workspace's matrix and copy.
-        let mut m = std::mem::take(&mut data.mass_matrix);
-        fill_mass_matrix(model, data, &mut m, nv);
-        out.copy_from(&DMatrixView::from_slice(&m, nv, nv));
-        data.mass_matrix = m;
+        let m = &mut data.mass_matrix;
+        fill_mass_matrix(model, &data.coord_os, &data.seg_ic, m, nv);
+        out.copy_from(&DMatrixView::from_slice(m, nv, nv));
     }
     Ok(())
 }
@@ -109,27 +110,28 @@ fn crba_prepare(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
 
 /// Fills the column-major nv × nv `m` (every entry) from the composite inertias of
 /// [`crba_prepare`].
-fn fill_mass_matrix(model: &Model, data: &Data, m: &mut [f64], nv: usize) {
-    let coord_os = &data.coord_os;
-    let seg_ic = &data.seg_ic;
+fn fill_mass_matrix(
+    model: &Model,
+    coord_os: &[Motion],
+    seg_ic: &[Inertia],
+    m: &mut [f64],
+    nv: usize,
+) {
     assert!(m.len() == nv * nv && coord_os.len() == nv && model.coord_anc_start.len() == nv + 1);
     // Column c: F = I^c S_c with the composite inertia of c's segment; then M_ac = S_aᵀ F for
     // c and every coordinate a before it on the way to the base (its own segment's earlier
     // joints included; the later ones take their turn as c). Ancestors have smaller indices
     // (λ(i) < i), so these writes fill the upper triangle down column c, contiguously; the
-    // other rows above the diagonal (coordinates on other branches, M_ac = 0) are zeroed run
-    // by run from a pattern made at build time, so every entry is written on every call. The
-    // lower triangle is mirrored afterwards in cache-sized tiles (a strided write per entry
-    // costs more than the entry's arithmetic once M outgrows the L1 cache).
+    // other entries above the diagonal (coordinates on other branches, M_ac = 0) are zeroed
+    // from a list made at build time (one flat loop: none for a chain), so every entry is
+    // written on every call. The lower triangle is mirrored afterwards in cache-sized tiles
+    // (a strided write per entry costs more than the entry's arithmetic once M outgrows the
+    // L1 cache).
     for c in 0..nv {
         let os = &coord_os[c];
         let f = seg_ic[model.seg_of[c]].mul_motion(os);
         let col = c * nv;
         let anc = &model.coord_anc[model.coord_anc_start[c]..model.coord_anc_start[c + 1]];
-        let zero = &model.coord_zero[model.coord_zero_start[c]..model.coord_zero_start[c + 1]];
-        for &(r0, r1) in zero {
-            m[col + r0 as usize..col + r1 as usize].fill(0.0);
-        }
         // SAFETY: c < nv and the ancestors are coordinates < c (λ(i) < i), coord_os has nv
         // entries and m nv·nv (asserted above).
         unsafe {
@@ -139,6 +141,12 @@ fn fill_mass_matrix(model: &Model, data: &Data, m: &mut [f64], nv: usize) {
                 *m.get_unchecked_mut(a + col) = coord_os.get_unchecked(a).dot(&f);
             }
         }
+    }
+    // The upper-triangle entries of coordinates on different branches (M_ac = 0), listed at
+    // build time: written here so that every entry is written on every call.
+    for &i in &model.mass_zero {
+        // SAFETY: every listed offset is a + c·nv with a < c < nv (build::mass_zero_entries).
+        unsafe { *m.get_unchecked_mut(i as usize) = 0.0 };
     }
     mirror_upper(m, nv);
 }

@@ -359,8 +359,7 @@ pub(crate) fn build_with(desc: Description, collapse: bool) -> Result<Model> {
         coord_parent: Vec::new(),
         coord_anc: Vec::new(),
         coord_anc_start: Vec::new(),
-        coord_zero: Vec::new(),
-        coord_zero_start: Vec::new(),
+        mass_zero: Vec::new(),
         seg_pivot_scale: Vec::new(),
         collapse,
         layout: 0,
@@ -377,7 +376,7 @@ pub(crate) fn finish(m: &mut Model, collapse: bool) {
     let nv = m.joints.len();
     m.coord_parent = coord_parents(&m.segs, nv);
     (m.coord_anc, m.coord_anc_start) = coord_ancestors(&m.coord_parent);
-    (m.coord_zero, m.coord_zero_start) = coord_zero_runs(&m.coord_anc, &m.coord_anc_start);
+    m.mass_zero = mass_zero_entries(&m.coord_anc, &m.coord_anc_start);
     m.seg_pivot_scale = pivot_scales(m);
     m.layout = layout_fingerprint(m);
 }
@@ -431,38 +430,24 @@ fn pivot_scales(m: &Model) -> Vec<f64> {
     out
 }
 
-/// For each column `c` of the mass matrix, the rows `r < c` that are not ancestors of `c` (the
-/// entries CRBA does not compute, zero for a tree: different branches), as half-open runs
-/// `[start, end)`, flattened with offsets (nv + 1 entries). A chain has none.
-pub(crate) fn coord_zero_runs(anc: &[u32], anc_start: &[usize]) -> (Vec<(u32, u32)>, Vec<usize>) {
+/// The column-major offsets `r + c·nv` of the mass matrix's upper-triangle entries `r < c`
+/// where `r` is not an ancestor of `c` (coordinates on different branches, `M_rc = 0`), which
+/// CRBA's ancestor walk does not compute; a chain has none.
+pub(crate) fn mass_zero_entries(anc: &[u32], anc_start: &[usize]) -> Vec<u32> {
     let nv = anc_start.len().saturating_sub(1);
-    let mut runs = Vec::new();
-    let mut start = Vec::with_capacity(nv + 1);
+    let mut out = Vec::new();
     let mut is_anc = vec![false; nv];
     for c in 0..nv {
-        start.push(runs.len());
         let list = &anc[anc_start[c]..anc_start[c + 1]];
         for &a in list {
             is_anc[a as usize] = true;
         }
-        let mut r = 0;
-        while r < c {
-            if is_anc[r] {
-                r += 1;
-                continue;
-            }
-            let s = r;
-            while r < c && !is_anc[r] {
-                r += 1;
-            }
-            runs.push((s as u32, r as u32));
-        }
+        out.extend((0..c).filter(|&r| !is_anc[r]).map(|r| (r + c * nv) as u32));
         for &a in list {
             is_anc[a as usize] = false;
         }
     }
-    start.push(runs.len());
-    (runs, start)
+    out
 }
 
 /// A 64-bit FNV-1a hash of everything a [`super::Data`]'s layout depends on: coordinate and

@@ -177,11 +177,9 @@ pub struct Model {
     pub(crate) coord_anc: Vec<u32>,
     /// Offsets into `coord_anc`, nv + 1 entries.
     pub(crate) coord_anc_start: Vec<usize>,
-    /// For each coordinate `c`, `coord_zero[coord_zero_start[c]..coord_zero_start[c + 1]]`
-    /// lists the runs of rows `r < c` off `c`'s path to the base (CRBA zeroes them).
-    pub(crate) coord_zero: Vec<(u32, u32)>,
-    /// Offsets into `coord_zero`, nv + 1 entries.
-    pub(crate) coord_zero_start: Vec<usize>,
+    /// Column-major offsets of the mass matrix's upper-triangle entries of coordinates on
+    /// different branches (zero; CRBA writes them, see `build::mass_zero_entries`).
+    pub(crate) mass_zero: Vec<u32>,
     /// Per segment, the scale ABA's pivot test is relative to (see `build::pivot_scales`).
     pub(crate) seg_pivot_scale: Vec<f64>,
     /// Whether multi-axis joints were collapsed.
