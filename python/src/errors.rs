@@ -85,11 +85,14 @@ impl From<Failure> for PyErr {
 /// The class of an engine error.
 pub fn engine_kind(e: &EngineError) -> Kind {
     use EngineError::*;
-    match e.cause() {
-        Io { .. } => Kind::File,
+    match e {
+        Io { .. } | Osim(gait_dyn::io::osim::OsimError::Io { .. }) => Kind::File,
         // Python never sees a Data: each Model owns its workspaces, so a mismatch is a bug.
         DataMismatch { .. } => Kind::Internal,
-        UnknownName { .. } | NotMoving { .. } | Dimension { .. } | NonFiniteInput { .. }
+        UnknownName { .. }
+        | NotMoving { .. }
+        | Dimension { .. }
+        | NonFiniteInput { .. }
         | Invalid { .. } => Kind::Input,
         _ => Kind::Model,
     }

@@ -3,12 +3,12 @@
 use super::external::{accumulate, ExternalForce};
 use super::kinematics::{
     fill_body_velocities, rot_of, seg_rot, update_body_placements, update_link_transforms,
-    update_segment_transforms, x_apply_motion, x_inv_apply_force, x_inv_transform_inertia_add,
+    update_segment_transforms, x_apply_motion, x_inv_apply_force,
 };
 use super::rnea::{segment_subspace_motion, segment_velocity};
 use crate::error::{Error, Result};
 use crate::model::{check_out, AxisKind, Data, JointKind, Model};
-use crate::spatial::{Force, Motion};
+use crate::spatial::{inv_transform_inertia_add, Force, Motion};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 /// Forward dynamics: the joint accelerations `a = M(q)⁻¹ (τ − C(q, v)·v − g(q))` in O(n),
@@ -102,13 +102,18 @@ pub fn aba_into(
     let rel_tol = data.pivot_tolerance;
     for k in (0..ns).rev() {
         let seg = &model.segs[k];
+        if let Some(c) = seg.custom {
+            let tol = rel_tol * model.seg_pivot_scale[k];
+            super::custom::custom_aba_backward(model, data, k, c, tau, tol)?;
+            continue;
+        }
         let n = seg.n;
         let cols = data.seg_s[k];
         let ia = &data.seg_ia[k];
         let pa = data.seg_f[k];
         let off = match seg.kind {
-            JointKind::Revolute => 0,
             JointKind::Prismatic => 3,
+            _ => 0,
         };
         let mut u_cols = [Vector6::zeros(); 3];
         let mut d = Matrix3::zeros();
@@ -170,7 +175,7 @@ pub fn aba_into(
             let pa_a = Force::from_vector(&pa_a);
             let e = rot_of(seg, &data.sincos, &data.seg_x[k]);
             let r = &data.seg_x[k].trans;
-            x_inv_transform_inertia_add(&e, r, ia_a, &mut lo[p]);
+            inv_transform_inertia_add(&e, r, ia_a, &mut lo[p]);
             let pa_parent = x_inv_apply_force(&e, r, &pa_a);
             data.seg_f[p] += pa_parent;
         }
@@ -185,6 +190,10 @@ pub fn aba_into(
             Some(p) => x_apply_motion(&e, r, &data.seg_a[p]),
             None => x_apply_motion(&e, r, &a0),
         } + data.seg_c[k];
+        if let Some(c) = seg.custom {
+            data.seg_a[k] = super::custom::custom_aba_forward(model, data, k, c, &ap, out);
+            continue;
+        }
         let apv = ap.to_vector();
         let n = seg.n;
         let u_cols = &data.seg_u[k];
@@ -212,7 +221,7 @@ pub fn aba_into(
 #[inline(always)]
 fn invert_pivots(
     model: &Model,
-    coords: [usize; 3],
+    coords: [usize; 6],
     n: usize,
     d: &Matrix3<f64>,
     tol: f64,
