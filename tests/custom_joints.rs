@@ -300,8 +300,10 @@ fn identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), Test
     prop_assume!(eig.min() > 0.0 && cond < 1e9, "near-singular M");
     let tau = rnea(model, &mut data, q, v, a).unwrap().to_vec();
     let a2 = aba(model, &mut data, q, v, &tau).unwrap().to_vec();
-    // Both recursions are backward stable: the error bound grows with M's condition number.
-    let tol = 1e-10 + 1e-14 * cond;
+    // Both recursions are backward stable: the forward error is bounded by a modest multiple of
+    // ε·cond(M) (the same bound as tests/workspace.rs; 1e-14·cond was too tight near a gimbal
+    // lock: 1.9e-6 at cond 7.2e7, kept in custom_joints.proptest-regressions).
+    let tol = 1e-10 + 1e3 * f64::EPSILON * cond;
     prop_assert!(
         rel_err(&a2, a) < tol,
         "ABA(RNEA) off by {:e} (cond(M) = {cond:e})",
