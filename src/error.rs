@@ -232,6 +232,21 @@ pub enum Error {
         /// Its value.
         value: f64,
     },
+    /// An algorithm's result overflowed to a non-finite value although its inputs were finite
+    /// and every pivot passed the tolerance: the dynamics are numerically singular there.
+    #[error("{algorithm} gave a non-finite {what}[{index}] ({value}) at joint '{joint}': the dynamics are numerically singular at this state (a motion that moves almost no mass); lock a joint, give the body inertia, or raise the pivot tolerance (Data::set_pivot_tolerance)")]
+    NonFiniteResult {
+        /// The algorithm.
+        algorithm: &'static str,
+        /// Which output.
+        what: &'static str,
+        /// The index of the first bad entry.
+        index: usize,
+        /// The joint of that coordinate.
+        joint: String,
+        /// Its value.
+        value: f64,
+    },
     /// The articulated inertia seen by a joint is singular: a motion moves no mass.
     #[error("singular articulated inertia at joint '{joint}' (body '{body}'): its motion moves no mass (pivot {pivot:e}, not above {tolerance:e}, the relative pivot tolerance times a bound of the inertia the joint moves; see Data::set_pivot_tolerance); lock a joint, reduce coordinates, or give the body inertia")]
     SingularInertia {

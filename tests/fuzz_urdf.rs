@@ -290,7 +290,7 @@ fn check(xml: &str) -> std::result::Result<(), String> {
                 Ok(a) if a.iter().all(|x| x.is_finite()) => Ok(()),
                 Ok(_) => Err("aba gave non-finite accelerations".into()),
                 // A mutation can make a motion that moves no mass: named, not noise.
-                Err(Error::SingularInertia { .. }) => Ok(()),
+                Err(Error::SingularInertia { .. } | Error::NonFiniteResult { .. }) => Ok(()),
                 Err(e) => Err(format!("aba failed: {e}")),
             }
         }

@@ -24,7 +24,8 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 /// # Errors
 /// [`Error::DataMismatch`] for a workspace of another model; [`Error::Dimension`] or
 /// [`Error::NonFiniteInput`] for a `q`, `v` or `tau` of the wrong length or with a non-finite
-/// entry; [`Error::SingularInertia`] as above.
+/// entry; [`Error::SingularInertia`] as above; [`Error::NonFiniteResult`] when a pivot just
+/// above the tolerance still makes an acceleration overflow.
 pub fn aba<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -211,6 +212,16 @@ pub fn aba_into(
         }
         let sq = segment_subspace_motion(model, data, k, out);
         data.seg_a[k] = ap + sq;
+    }
+    // Every result finite or an error: a pivot just above the tolerance can still overflow.
+    if let Some((index, &value)) = out.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(Error::NonFiniteResult {
+            algorithm: "aba",
+            what: "q̈",
+            index,
+            joint: model.joints[index].name.clone(),
+            value,
+        });
     }
     Ok(())
 }
