@@ -1,0 +1,14 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Made by tests/reference/opensim/id_setups.py (version 4.6-2026-06-22-85aaf64, build date 18:15:35 Jun 22 2026). -->
+<OpenSimDocument Version="40000">
+	<InverseDynamicsTool name="nofilter">
+		<results_directory>.</results_directory>
+		<model_file>../../../../data/opensim_gait2354/subject01_simbody.osim</model_file>
+		<time_range>0.5 1.3</time_range>
+		<forces_to_exclude>Muscles</forces_to_exclude>
+		<external_loads_file>../../../../data/opensim_gait2354/subject01_walk1_grf.xml</external_loads_file>
+		<coordinates_file>../../../../data/opensim_gait2354/subject01_walk1_ik.mot</coordinates_file>
+		<lowpass_cutoff_frequency_for_coordinates>-1</lowpass_cutoff_frequency_for_coordinates>
+		<output_gen_force_file>nofilter_opensim46.sto</output_gen_force_file>
+	</InverseDynamicsTool>
+</OpenSimDocument>
