@@ -69,6 +69,7 @@ pub mod linear;
 pub mod model;
 pub mod signal;
 pub mod spatial;
+pub mod tools;
 
 /// The nalgebra this crate is built on (0.34): its vectors and matrices are in every signature,
 /// so use this re-export (`use gait_dyn::nalgebra::Vector3;`) instead of a separate

@@ -4,13 +4,16 @@
 //! |---|---|
 //! | [`urdf`](crate::model::Model::from_urdf) | URDF → the model description that `model::build` turns into a [`Model`](crate::model::Model) |
 //! | `motion` (re-exported here) | motion tables: CSV, OpenSim `.mot`/`.sto` (read and write) |
+//! | [`external_loads`] | OpenSim ExternalLoads (`.xml` + its data file) → [`ExternalLoads`], applied as engine forces |
 //! | [`osim`] | OpenSim model files (`.osim`) → [`osim::OsimModel`] |
 //! | [`osim_model`](crate::model::Model::from_osim) | [`osim::OsimModel`] → the model description → [`Model`](crate::model::Model) |
 
+pub mod external_loads;
 mod motion;
 pub mod osim;
 mod osim_model;
 pub(crate) mod urdf;
 mod urdf_scan;
 
+pub use external_loads::{ExternalLoads, ExternalLoadsError};
 pub use motion::*;

@@ -611,13 +611,49 @@ pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
 
 /// Parses OpenSim `.mot`/`.sto` text (see the module docs); `path` names the source in errors.
 pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTable, IoError> {
+    parse_storage_with(text, path, opts, true).map(|s| s.table)
+}
+
+/// An OpenSim storage file as OpenSim's `Storage` holds it: the numbers as written (no unit
+/// conversion), with the header's title and `inDegrees` flag.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StorageFile {
+    /// The first header line (OpenSim's storage name).
+    pub title: String,
+    /// The header's `inDegrees=yes` (absent: `false`).
+    pub in_degrees: bool,
+    /// Time and columns, unconverted.
+    pub table: MotionTable,
+}
+
+/// Parses OpenSim `.mot`/`.sto` text keeping the values as written (see [`StorageFile`]); the
+/// layout rules and errors are [`parse_mot`]'s.
+pub fn parse_storage(text: &str, path: &str) -> Result<StorageFile, IoError> {
+    parse_storage_with(text, path, &ReadOptions::default(), false)
+}
+
+/// Reads an OpenSim `.mot`/`.sto` file keeping the values as written ([`parse_storage`]).
+pub fn read_storage(path: &Path) -> Result<StorageFile, IoError> {
+    parse_storage(&read_text(path)?, &path.display().to_string())
+}
+
+fn parse_storage_with(
+    text: &str,
+    path: &str,
+    opts: &ReadOptions,
+    convert: bool,
+) -> Result<StorageFile, IoError> {
     let mut lines = numbered_lines(text);
     let mut in_degrees = false;
+    let mut title: Option<String> = None;
     let mut last_line = 0;
     let mut found_end = false;
     for (line, l) in lines.by_ref() {
         last_line = line;
         let t = l.trim();
+        if title.is_none() {
+            title = Some(t.to_string());
+        }
         if t.eq_ignore_ascii_case("endheader") {
             found_end = true;
             break;
@@ -683,7 +719,7 @@ pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
         .enumerate()
         .map(|(j, l)| {
             let translation = l.ends_with("_tx") || l.ends_with("_ty") || l.ends_with("_tz");
-            if in_degrees && j != time_col && !translation {
+            if convert && in_degrees && j != time_col && !translation {
                 std::f64::consts::PI / 180.0
             } else {
                 1.0
@@ -697,7 +733,12 @@ pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
         scale,
         time_col,
     };
-    parse_rows(spec, lines, |l| l.split_whitespace().collect())
+    let table = parse_rows(spec, lines, |l| l.split_whitespace().collect())?;
+    Ok(StorageFile {
+        title: title.unwrap_or_default(),
+        in_degrees,
+        table,
+    })
 }
 
 /// Parses a column map (`file_column,joint_name` per line); `path` names the source in errors.

@@ -613,16 +613,16 @@ impl OsimModel {
 // ---------------------------------------------------------------------------------------------
 // The element tree: one pass of quick-xml, bounded, with positions.
 
-struct Node {
-    name: String,
-    attrs: Vec<(String, String)>,
-    text: String,
-    children: Vec<usize>,
-    at: Position,
+pub(crate) struct Node {
+    pub(crate) name: String,
+    pub(crate) attrs: Vec<(String, String)>,
+    pub(crate) text: String,
+    pub(crate) children: Vec<usize>,
+    pub(crate) at: Position,
 }
 
-struct Tree {
-    nodes: Vec<Node>,
+pub(crate) struct Tree {
+    pub(crate) nodes: Vec<Node>,
 }
 
 /// Byte offset → line and column.
@@ -652,7 +652,7 @@ impl<'a> Lines<'a> {
     }
 }
 
-fn read_tree(xml: &str, file: &str) -> Result<Tree, OsimError> {
+pub(crate) fn read_tree(xml: &str, file: &str) -> Result<Tree, OsimError> {
     if xml.len() > MAX_OSIM_BYTES {
         return Err(OsimError::TooLarge {
             file: file.into(),
@@ -786,25 +786,25 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, OsimError> {
 // ---------------------------------------------------------------------------------------------
 // Interpretation.
 
-struct Ctx<'t> {
-    tree: &'t Tree,
-    file: &'t str,
+pub(crate) struct Ctx<'t> {
+    pub(crate) tree: &'t Tree,
+    pub(crate) file: &'t str,
 }
 
 impl<'t> Ctx<'t> {
-    fn node(&self, i: usize) -> &'t Node {
+    pub(crate) fn node(&self, i: usize) -> &'t Node {
         &self.tree.nodes[i]
     }
 
-    fn children(&self, i: usize) -> impl Iterator<Item = usize> + 't {
+    pub(crate) fn children(&self, i: usize) -> impl Iterator<Item = usize> + 't {
         self.tree.nodes[i].children.iter().copied()
     }
 
-    fn child(&self, i: usize, name: &str) -> Option<usize> {
+    pub(crate) fn child(&self, i: usize, name: &str) -> Option<usize> {
         self.children(i).find(|&c| self.node(c).name == name)
     }
 
-    fn attr(&self, i: usize, key: &str) -> Option<&'t str> {
+    pub(crate) fn attr(&self, i: usize, key: &str) -> Option<&'t str> {
         self.node(i)
             .attrs
             .iter()
@@ -812,15 +812,15 @@ impl<'t> Ctx<'t> {
             .map(|(_, v)| v.as_str())
     }
 
-    fn name_of(&self, i: usize) -> String {
+    pub(crate) fn name_of(&self, i: usize) -> String {
         self.attr(i, "name").unwrap_or("").to_string()
     }
 
-    fn describe(&self, i: usize) -> String {
+    pub(crate) fn describe(&self, i: usize) -> String {
         format!("{} '{}'", self.node(i).name, self.name_of(i))
     }
 
-    fn missing(&self, i: usize, component: &str, missing: &str) -> OsimError {
+    pub(crate) fn missing(&self, i: usize, component: &str, missing: &str) -> OsimError {
         let at = self.node(i).at;
         OsimError::Missing {
             file: self.file.into(),
@@ -831,7 +831,7 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn bad(&self, i: usize, component: &str, reason: impl Into<String>) -> OsimError {
+    pub(crate) fn bad(&self, i: usize, component: &str, reason: impl Into<String>) -> OsimError {
         let n = self.node(i);
         let mut text: String = n.text.trim().chars().take(80).collect();
         if n.text.trim().chars().count() > 80 {
@@ -847,7 +847,12 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn unsupported(&self, i: usize, component: &str, reason: impl Into<String>) -> OsimError {
+    pub(crate) fn unsupported(
+        &self,
+        i: usize,
+        component: &str,
+        reason: impl Into<String>,
+    ) -> OsimError {
         let at = self.node(i).at;
         OsimError::Unsupported {
             file: self.file.into(),
@@ -858,7 +863,12 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn bad_frame(&self, i: usize, component: &str, reason: impl Into<String>) -> OsimError {
+    pub(crate) fn bad_frame(
+        &self,
+        i: usize,
+        component: &str,
+        reason: impl Into<String>,
+    ) -> OsimError {
         let at = self.node(i).at;
         OsimError::BadFrame {
             file: self.file.into(),
@@ -870,7 +880,12 @@ impl<'t> Ctx<'t> {
     }
 
     /// Whitespace-separated numbers of element `i`: exactly `n` when `n` is `Some`.
-    fn numbers(&self, i: usize, component: &str, n: Option<usize>) -> Result<Vec<f64>, OsimError> {
+    pub(crate) fn numbers(
+        &self,
+        i: usize,
+        component: &str,
+        n: Option<usize>,
+    ) -> Result<Vec<f64>, OsimError> {
         let text = &self.node(i).text;
         let mut out = Vec::new();
         // OpenSim writes vectors space-separated; some tools put parentheses or commas around
@@ -899,7 +914,12 @@ impl<'t> Ctx<'t> {
     }
 
     /// Like [`Ctx::numbers`], also bounded by [`MAX_MAGNITUDE`] (values the dynamics uses).
-    fn bounded(&self, i: usize, component: &str, n: Option<usize>) -> Result<Vec<f64>, OsimError> {
+    pub(crate) fn bounded(
+        &self,
+        i: usize,
+        component: &str,
+        n: Option<usize>,
+    ) -> Result<Vec<f64>, OsimError> {
         let v = self.numbers(i, component, n)?;
         if let Some(x) = v.iter().find(|x| x.abs() > MAX_MAGNITUDE) {
             return Err(self.bad(
@@ -911,12 +931,12 @@ impl<'t> Ctx<'t> {
         Ok(v)
     }
 
-    fn vec3(&self, i: usize, component: &str) -> Result<Vector3<f64>, OsimError> {
+    pub(crate) fn vec3(&self, i: usize, component: &str) -> Result<Vector3<f64>, OsimError> {
         let v = self.bounded(i, component, Some(3))?;
         Ok(Vector3::new(v[0], v[1], v[2]))
     }
 
-    fn child_vec3(
+    pub(crate) fn child_vec3(
         &self,
         i: usize,
         name: &str,
@@ -929,7 +949,7 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn child_f64(
+    pub(crate) fn child_f64(
         &self,
         i: usize,
         name: &str,
@@ -942,7 +962,7 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn child_bool(
+    pub(crate) fn child_bool(
         &self,
         i: usize,
         name: &str,
@@ -959,12 +979,12 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn child_text(&self, i: usize, name: &str) -> Option<&'t str> {
+    pub(crate) fn child_text(&self, i: usize, name: &str) -> Option<&'t str> {
         self.child(i, name).map(|c| self.node(c).text.trim())
     }
 
     /// The elements of a set's `<objects>` (the set element itself if it has none).
-    fn objects(&self, set: usize) -> Vec<usize> {
+    pub(crate) fn objects(&self, set: usize) -> Vec<usize> {
         match self.child(set, "objects") {
             Some(o) => self.children(o).collect(),
             None => Vec::new(),

@@ -10,7 +10,8 @@ use super::resample::lowpass_table;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IdSignalOptions {
     /// `time_range`: frames from the last grid row at or before the start to the last at or
-    /// before the end.
+    /// before the end; `(-∞, ∞)` (OpenSim's default) takes every row of the processed grid,
+    /// padding included.
     pub time_range: (f64, f64),
     /// `lowpass_cutoff_frequency_for_coordinates` in Hz; `None` for a negative value (no
     /// padding, no resampling, no filtering).
@@ -68,11 +69,12 @@ pub fn id_coordinates(
         });
     }
     let (start, end) = options.time_range;
-    if !(start.is_finite() && end.is_finite() && start <= end) {
+    // ±∞ is OpenSim's default range (all of the processed grid); NaN is refused by `<=`.
+    if !(start <= end && start < f64::INFINITY && end > f64::NEG_INFINITY) {
         return Err(SignalError::InvalidArgument {
             argument: "time_range",
             value: end - start,
-            reason: "must be finite with start <= end",
+            reason: "must have start <= end, not NaN, start < +inf, end > -inf",
         });
     }
     let (grid, mut data) = match options.lowpass_cutoff {

@@ -1,0 +1,637 @@
+//! OpenSim's Inverse Dynamics tool (`InverseDynamicsTool::run`, opensim-core 4.6), from its setup
+//! XML ([`IdSetup::from_file`]) or from arguments ([`IdSetup::new`]): generalized forces per
+//! frame, in OpenSim's multibody-tree order, written as OpenSim storage (`.sto`) or CSV.
+//!
+//! The steps and what each costs when done differently are in `docs/opensim.md`: the
+//! coordinates file is read as OpenSim's `Storage` reads it, padded, resampled, low-pass
+//! filtered, converted to radians and fitted with quintic splines
+//! ([`crate::signal::id_coordinates`]); the frames are rows of the processed grid in
+//! `time_range`; the ExternalLoads are evaluated at each frame time
+//! ([`crate::io::ExternalLoads`]); the generalized forces are the engine's RNEA with gravity and
+//! those loads ([`crate::algorithms::rnea_into`]), constraints ignored as OpenSim's solver
+//! ignores them. Per frame nothing is allocated: one [`Data`] and fixed buffers serve all frames.
+//!
+//! **Setup elements** (`<InverseDynamicsTool>`): `model_file`, `coordinates_file`,
+//! `external_loads_file`, `time_range`, `lowpass_cutoff_frequency_for_coordinates` (negative:
+//! none), `results_directory` + `output_gen_force_file` (a name without extension gets `.sto`,
+//! as OpenSim's `Storage::printResult`), `forces_to_exclude` are honoured, every path relative
+//! to the setup file's directory. `coordinates_in_degrees` is accepted when it agrees with the
+//! coordinates file's `inDegrees` header (OpenSim 4.6 reads only the header); `input_directory`
+//! when empty; `joints_to_report_body_forces` when empty (`output_body_forces_file` is then
+//! unused). Anything else is refused with the element named.
+//!
+//! **Forces.** The engine models no OpenSim force element, so every force of the model's
+//! `ForceSet` must be excluded: by `All`, `Muscles` (every muscle type), `Actuators` (muscles
+//! and the actuator types), or by name; a force left in is refused by name. As in OpenSim 4.6
+//! (measured), `All` does not remove the external loads.
+
+// Errors carry file, line, column and component, as `io::osim`'s.
+#![allow(clippy::result_large_err)]
+
+use crate::algorithms::{rnea_into, ExternalForce};
+use crate::io::external_loads::{ExternalLoads, ExternalLoadsError};
+use crate::io::osim::{read_tree, Component, Ctx, MotionType, OsimError, OsimModel, Position};
+use crate::io::{read_storage, write_csv, IoError, OutputColumn};
+use crate::model::{FrameId, Model};
+use crate::signal::{id_coordinates, IdSignalOptions, SignalError};
+use nalgebra::Vector3;
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Errors of the inverse dynamics tool.
+#[derive(Debug, Error)]
+pub enum IdToolError {
+    /// The setup XML, the model file, or something in either that is refused (file, line,
+    /// column, component, reason).
+    #[error(transparent)]
+    Setup(#[from] OsimError),
+    /// The model could not be built.
+    #[error(transparent)]
+    Model(#[from] crate::error::Error),
+    /// The coordinates file, or writing the result.
+    #[error(transparent)]
+    Io(#[from] IoError),
+    /// The external loads.
+    #[error(transparent)]
+    Loads(#[from] ExternalLoadsError),
+    /// The signal pipeline on the coordinates file.
+    #[error("{file}: {source}")]
+    Signal {
+        /// The coordinates file.
+        file: String,
+        /// Why.
+        #[source]
+        source: SignalError,
+    },
+    /// Nothing to compute or nowhere to write (no coordinate column, bad output extension).
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// What to run: the setup's elements, paths resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdSetup {
+    /// The tool's `name`.
+    pub name: String,
+    /// `model_file`.
+    pub model_file: PathBuf,
+    /// `coordinates_file` (`.mot`/`.sto`).
+    pub coordinates_file: PathBuf,
+    /// `external_loads_file`, if any.
+    pub external_loads_file: Option<PathBuf>,
+    /// `time_range` (default: all of the processed grid).
+    pub time_range: (f64, f64),
+    /// `lowpass_cutoff_frequency_for_coordinates` in Hz; `None` for a negative value.
+    pub lowpass_cutoff: Option<f64>,
+    /// `forces_to_exclude`, as written.
+    pub forces_to_exclude: Vec<String>,
+    /// `coordinates_in_degrees`, if written (must agree with the file's `inDegrees`).
+    pub coordinates_in_degrees: Option<bool>,
+    /// `results_directory` joined with `output_gen_force_file`.
+    pub output: Option<PathBuf>,
+    /// The setup file and where `forces_to_exclude` and `coordinates_in_degrees` are, for
+    /// errors (`None` for a setup made from arguments).
+    pub origin: Option<SetupOrigin>,
+}
+
+/// Where a setup came from, for error messages.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SetupOrigin {
+    /// The setup file.
+    pub file: String,
+    /// `<forces_to_exclude>` (else the tool element).
+    pub forces_to_exclude: Position,
+    /// `<coordinates_in_degrees>` (else the tool element).
+    pub coordinates_in_degrees: Position,
+}
+
+impl IdSetup {
+    /// A setup from arguments: the whole processed grid, no filter, every model force excluded
+    /// (`All`: the engine models none; external loads stay), no output file.
+    pub fn new(model_file: impl Into<PathBuf>, coordinates_file: impl Into<PathBuf>) -> Self {
+        IdSetup {
+            name: "inverse_dynamics".into(),
+            model_file: model_file.into(),
+            coordinates_file: coordinates_file.into(),
+            external_loads_file: None,
+            time_range: (f64::NEG_INFINITY, f64::INFINITY),
+            lowpass_cutoff: None,
+            forces_to_exclude: vec!["All".into()],
+            coordinates_in_degrees: None,
+            output: None,
+            origin: None,
+        }
+    }
+
+    /// Reads an `<InverseDynamicsTool>` setup file; relative paths are taken from its directory.
+    pub fn from_file(path: impl AsRef<Path>) -> Result<Self, IdToolError> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let xml = std::fs::read_to_string(path).map_err(|source| OsimError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        parse_setup(&xml, &file, path.parent().unwrap_or_else(|| Path::new("")))
+    }
+}
+
+/// Parses an ID setup; `file` names it in errors, `dir` resolves its relative paths.
+pub fn parse_setup(xml: &str, file: &str, dir: &Path) -> Result<IdSetup, IdToolError> {
+    let tree = read_tree(xml, file)?;
+    let ctx = Ctx { tree: &tree, file };
+    let tool = if ctx.node(0).name == "InverseDynamicsTool" {
+        0
+    } else {
+        ctx.child(0, "InverseDynamicsTool")
+            .filter(|_| ctx.node(0).name == "OpenSimDocument")
+            .ok_or_else(|| {
+                let at = ctx.node(0).at;
+                OsimError::NotAModel {
+                    file: file.into(),
+                    line: at.line,
+                    column: at.column,
+                    message: format!(
+                        "the root element is <{}>, an ID setup needs <OpenSimDocument> holding \
+                         <InverseDynamicsTool>",
+                        ctx.node(0).name
+                    ),
+                }
+            })?
+    };
+    let component = ctx.describe(tool);
+    let at = ctx.node(tool).at;
+    let path_of = |text: &str| {
+        let p = Path::new(text);
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            dir.join(p)
+        }
+    };
+    let given = |name: &str| {
+        ctx.child_text(tool, name)
+            .filter(|t| !t.is_empty() && *t != "Unassigned")
+    };
+    let mut setup = IdSetup::new(PathBuf::new(), PathBuf::new());
+    setup.name = ctx.name_of(tool);
+    setup.forces_to_exclude.clear();
+    let mut origin = SetupOrigin {
+        file: file.into(),
+        forces_to_exclude: at,
+        coordinates_in_degrees: at,
+    };
+    let mut results_dir = PathBuf::from(".");
+    let mut output_name = "inverse_dynamics.sto".to_string();
+    for c in ctx.children(tool) {
+        let node = ctx.node(c);
+        let text = node.text.trim();
+        match node.name.as_str() {
+            "model_file" | "coordinates_file" | "external_loads_file" => {}
+            "results_directory" => {
+                if !text.is_empty() {
+                    results_dir = PathBuf::from(text);
+                }
+            }
+            "output_gen_force_file" => {
+                if !text.is_empty() {
+                    let p = Path::new(text);
+                    if p.parent().is_some_and(|d| !d.as_os_str().is_empty()) {
+                        return Err(ctx
+                            .unsupported(
+                                c,
+                                &component,
+                                "a directory in output_gen_force_file (OpenSim 4.6 ignores it \
+                                 and writes into results_directory); put it in \
+                                 <results_directory>",
+                            )
+                            .into());
+                    }
+                    output_name = if p.extension().is_none() {
+                        format!("{text}.sto")
+                    } else {
+                        text.to_string()
+                    };
+                }
+            }
+            "time_range" => {
+                let v = ctx.numbers(c, &component, Some(2))?;
+                if v[0] > v[1] {
+                    return Err(ctx.bad(c, &component, "starts after it ends").into());
+                }
+                setup.time_range = (v[0], v[1]);
+            }
+            "lowpass_cutoff_frequency_for_coordinates" => {
+                let v = ctx.numbers(c, &component, Some(1))?[0];
+                setup.lowpass_cutoff = (v >= 0.0).then_some(v);
+            }
+            "forces_to_exclude" => {
+                origin.forces_to_exclude = node.at;
+                setup.forces_to_exclude = text.split_whitespace().map(str::to_string).collect();
+            }
+            "coordinates_in_degrees" => {
+                origin.coordinates_in_degrees = node.at;
+                setup.coordinates_in_degrees =
+                    Some(ctx.child_bool(tool, "coordinates_in_degrees", &component, true)?);
+            }
+            "input_directory" | "joints_to_report_body_forces" => {
+                if !text.is_empty() {
+                    let reason = if node.name == "input_directory" {
+                        "a non-empty input_directory (OpenSim 4.6 ignores it; paths are taken \
+                         from the setup file's directory)"
+                    } else {
+                        "joint reaction body forces (only generalized forces are computed)"
+                    };
+                    return Err(ctx.unsupported(c, &component, reason).into());
+                }
+            }
+            "output_body_forces_file" => {}
+            other => {
+                return Err(ctx
+                    .unsupported(c, &component, format!("unknown element <{other}>"))
+                    .into())
+            }
+        }
+    }
+    setup.model_file =
+        path_of(given("model_file").ok_or_else(|| ctx.missing(tool, &component, "model_file"))?);
+    setup.coordinates_file = path_of(
+        given("coordinates_file")
+            .ok_or_else(|| ctx.missing(tool, &component, "coordinates_file"))?,
+    );
+    setup.external_loads_file = given("external_loads_file").map(path_of);
+    setup.output = Some(path_of(
+        &results_dir.join(output_name).display().to_string(),
+    ));
+    setup.origin = Some(origin);
+    Ok(setup)
+}
+
+/// An OpenSim model ready for the tool: the engine model and what the tool needs of the file
+/// (coordinate motion types and defaults, the force set).
+#[derive(Debug, Clone)]
+pub struct IdModel {
+    /// The engine model (coordinates in OpenSim's multibody-tree order).
+    pub model: Model,
+    file: String,
+    /// Per model coordinate: rotational (for `inDegrees`, `_moment`), default value.
+    coordinates: Vec<(MotionType, f64)>,
+    forces: Vec<Component>,
+}
+
+impl IdModel {
+    /// Loads an `.osim` file.
+    pub fn from_osim(path: impl AsRef<Path>) -> Result<Self, IdToolError> {
+        let path = path.as_ref();
+        let osim = OsimModel::from_file(path)?;
+        Self::from_osim_model(&osim, &path.display().to_string())
+    }
+
+    /// From an already read model file (`file` names it in errors).
+    pub fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Self, IdToolError> {
+        let model = Model::from_osim_model(osim, file)?;
+        let coordinates = model
+            .joint_names()
+            .iter()
+            .map(|n| {
+                osim.coordinates()
+                    .find(|(_, c)| &c.name == n)
+                    .map(|(_, c)| (c.motion_type, c.default_value))
+                    .ok_or_else(|| {
+                        IdToolError::Invalid(format!("{file}: no coordinate '{n}' in the file"))
+                    })
+            })
+            .collect::<Result<_, _>>()?;
+        let forces = osim
+            .skipped
+            .iter()
+            .filter(|c| c.owner == "ForceSet")
+            .cloned()
+            .collect();
+        Ok(IdModel {
+            model,
+            file: file.into(),
+            coordinates,
+            forces,
+        })
+    }
+
+    /// The output column names: `<coordinate>_moment` for rotational coordinates, else
+    /// `<coordinate>_force` (as OpenSim's tool labels them).
+    pub fn column_labels(&self) -> Vec<String> {
+        self.model
+            .joint_names()
+            .iter()
+            .zip(&self.coordinates)
+            .map(|(n, (m, _))| match m {
+                MotionType::Rotational => format!("{n}_moment"),
+                _ => format!("{n}_force"),
+            })
+            .collect()
+    }
+}
+
+/// The tool's result: frame times and generalized forces per frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdResult {
+    /// Frame times (rows of the processed grid), s.
+    pub times: Vec<f64>,
+    /// Column names, `<coordinate>_moment` / `<coordinate>_force`, in multibody-tree order.
+    pub labels: Vec<String>,
+    /// `forces[frame * nv + k]`: column `k` at `times[frame]` (N·m or N).
+    pub forces: Vec<f64>,
+    /// Model coordinates the coordinates file has no column for (default value, speed 0).
+    pub missing_coordinates: Vec<String>,
+}
+
+impl IdResult {
+    /// Number of columns.
+    pub fn ncols(&self) -> usize {
+        self.labels.len()
+    }
+
+    /// One frame's generalized forces.
+    pub fn frame(&self, i: usize) -> &[f64] {
+        let n = self.ncols();
+        &self.forces[i * n..(i + 1) * n]
+    }
+
+    /// Column `k` over the frames.
+    pub fn column(&self, k: usize) -> Vec<f64> {
+        (0..self.times.len()).map(|i| self.frame(i)[k]).collect()
+    }
+
+    /// Writes OpenSim storage as the tool's `Storage::print` does: header
+    /// `Inverse Dynamics Generalized Forces`, `version=1`, `nRows`, `nColumns`, `inDegrees=no`,
+    /// `endheader`, tab-separated labels, then rows of `%16.8f` fields separated by tabs.
+    pub fn write_sto<W: Write>(&self, mut out: W) -> Result<(), IoError> {
+        let mut s = String::with_capacity(32 + 17 * (self.ncols() + 1) * (self.times.len() + 1));
+        let _ = write!(
+            s,
+            "Inverse Dynamics Generalized Forces\nversion=1\nnRows={}\nnColumns={}\n\
+             inDegrees=no\nendheader\ntime",
+            self.times.len(),
+            self.ncols() + 1
+        );
+        for l in &self.labels {
+            s.push('\t');
+            s.push_str(l);
+        }
+        s.push('\n');
+        for (i, t) in self.times.iter().enumerate() {
+            let _ = write!(s, "{t:16.8}");
+            for v in self.frame(i) {
+                let _ = write!(s, "\t{v:16.8}");
+            }
+            s.push('\n');
+        }
+        let io = |source| IoError::Io {
+            path: "<output>".into(),
+            source,
+        };
+        out.write_all(s.as_bytes()).map_err(io)?;
+        out.flush().map_err(io)
+    }
+
+    /// Writes CSV: `time [s]`, then `<label> [N·m]` or `<label> [N]`, full precision.
+    pub fn write_csv<W: Write>(&self, out: W) -> Result<(), IoError> {
+        let columns: Vec<Vec<f64>> = (0..self.ncols()).map(|k| self.column(k)).collect();
+        let mut cols = vec![OutputColumn {
+            name: "time",
+            unit: "s",
+            values: &self.times,
+        }];
+        for (l, c) in self.labels.iter().zip(&columns) {
+            cols.push(OutputColumn {
+                name: l,
+                unit: if l.ends_with("_moment") { "N·m" } else { "N" },
+                values: c,
+            });
+        }
+        write_csv(out, &cols)
+    }
+
+    /// Writes to `path`: `.sto` as OpenSim storage, `.csv` as CSV (case-insensitive); any other
+    /// extension is refused before the file is created.
+    pub fn write(&self, path: &Path) -> Result<(), IdToolError> {
+        let sto = output_format(path)?;
+        let file = std::fs::File::create(path).map_err(|source| IoError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        let out = std::io::BufWriter::new(file);
+        let r = if sto {
+            self.write_sto(out)
+        } else {
+            self.write_csv(out)
+        };
+        r.map_err(|e| match e {
+            IoError::Io { source, .. } => IoError::Io {
+                path: path.display().to_string(),
+                source,
+            },
+            other => other,
+        })?;
+        Ok(())
+    }
+}
+
+/// `true` for `.sto`, `false` for `.csv`, else an error naming the path.
+pub fn output_format(path: &Path) -> Result<bool, IdToolError> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("sto") => Ok(true),
+        Some("csv") => Ok(false),
+        _ => Err(IdToolError::Invalid(format!(
+            "{}: the output must end in .sto (OpenSim storage) or .csv",
+            path.display()
+        ))),
+    }
+}
+
+const ACTUATORS: [&str; 8] = [
+    "CoordinateActuator",
+    "ActivationCoordinateActuator",
+    "PointActuator",
+    "TorqueActuator",
+    "PointToPointActuator",
+    "McKibbenActuator",
+    "ClutchedPathSpring",
+    "PathActuator",
+];
+
+fn is_muscle(kind: &str) -> bool {
+    kind.contains("Muscle")
+}
+
+/// Refuses the first force of the model that `exclude` leaves in; refuses an entry that names
+/// nothing (force groups are not read).
+fn check_forces(
+    m: &IdModel,
+    exclude: &[String],
+    origin: Option<&SetupOrigin>,
+) -> Result<(), IdToolError> {
+    let (file, at) = match origin {
+        Some(o) => (o.file.as_str(), o.forces_to_exclude),
+        None => ("(arguments)", Position::default()),
+    };
+    let refuse = |component: String, reason: String| -> IdToolError {
+        OsimError::Unsupported {
+            file: file.into(),
+            line: at.line,
+            column: at.column,
+            component,
+            reason,
+        }
+        .into()
+    };
+    let keyword = |w: &str| exclude.iter().any(|e| e.eq_ignore_ascii_case(w));
+    for e in exclude {
+        let known = ["All", "Muscles", "Actuators"]
+            .iter()
+            .any(|k| e.eq_ignore_ascii_case(k))
+            || m.forces.iter().any(|f| &f.name == e);
+        if !known {
+            return Err(refuse(
+                "forces_to_exclude".into(),
+                format!(
+                    "'{e}' is not a force of {} nor All, Muscles or Actuators (force groups are \
+                     not read)",
+                    m.file
+                ),
+            ));
+        }
+    }
+    if keyword("All") {
+        return Ok(());
+    }
+    for f in &m.forces {
+        let muscle = is_muscle(&f.kind);
+        let excluded = exclude.contains(&f.name)
+            || (muscle && (keyword("Muscles") || keyword("Actuators")))
+            || (ACTUATORS.contains(&f.kind.as_str()) && keyword("Actuators"));
+        if !excluded {
+            return Err(refuse(
+                format!("{} '{}' of {}", f.kind, f.name, m.file),
+                "the model's force elements are not computed here; add it (or Muscles, \
+                 Actuators, All) to forces_to_exclude"
+                    .into(),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Runs a setup: loads its model, then [`inverse_dynamics`].
+pub fn run_setup(setup: &IdSetup) -> Result<IdResult, IdToolError> {
+    let model = IdModel::from_osim(&setup.model_file)?;
+    inverse_dynamics(&model, setup)
+}
+
+/// The tool on an already loaded model (OpenSim's `InverseDynamicsTool::run` after
+/// `setModel`): reads the coordinates file and the external loads, runs the signal pipeline
+/// and the dynamics at every frame. Allocates nothing per frame.
+pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdToolError> {
+    check_forces(m, &setup.forces_to_exclude, setup.origin.as_ref())?;
+    let model = &m.model;
+    let coords_file = setup.coordinates_file.display().to_string();
+    let storage = read_storage(&setup.coordinates_file)?;
+    if let Some(deg) = setup.coordinates_in_degrees {
+        if deg != storage.in_degrees {
+            let o = setup.origin.as_ref();
+            let at = o.map_or(Position::default(), |o| o.coordinates_in_degrees);
+            return Err(OsimError::Unsupported {
+                file: o.map_or("(arguments)".into(), |o| o.file.clone()),
+                line: at.line,
+                column: at.column,
+                component: "coordinates_in_degrees".into(),
+                reason: format!(
+                    "says {deg} but {coords_file} says inDegrees={}; OpenSim 4.6 follows the \
+                     file's header",
+                    if storage.in_degrees { "yes" } else { "no" }
+                ),
+            }
+            .into());
+        }
+    }
+    let table = &storage.table;
+    // Model coordinate k ← column slot (index into `columns`), or its default.
+    let mut slot = Vec::with_capacity(model.nv());
+    let mut columns = Vec::new();
+    let mut rotational = Vec::new();
+    let mut missing = Vec::new();
+    for (name, &(motion, _)) in model.joint_names().iter().zip(&m.coordinates) {
+        match table.column(name) {
+            Some(c) => {
+                slot.push(Some(columns.len()));
+                columns.push(c.to_vec());
+                rotational.push(motion == MotionType::Rotational);
+            }
+            None => {
+                slot.push(None);
+                missing.push(name.clone());
+            }
+        }
+    }
+    if columns.is_empty() {
+        return Err(IdToolError::Invalid(format!(
+            "{coords_file}: no column names a coordinate of {} (coordinates: {})",
+            m.file,
+            model.joint_names().join(", ")
+        )));
+    }
+    let options = IdSignalOptions {
+        time_range: setup.time_range,
+        lowpass_cutoff: setup.lowpass_cutoff,
+        in_degrees: storage.in_degrees,
+    };
+    let id = id_coordinates(&table.time, &columns, &rotational, &options).map_err(|source| {
+        IdToolError::Signal {
+            file: coords_file.clone(),
+            source,
+        }
+    })?;
+    let loads = match &setup.external_loads_file {
+        Some(p) => Some(ExternalLoads::from_file(p, model)?),
+        None => None,
+    };
+
+    let nv = model.nv();
+    let nf = id.times.len();
+    let mut data = model.data();
+    let (mut q, mut v, mut a) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+    let nloads = loads.as_ref().map_or(0, ExternalLoads::len);
+    let mut fext = vec![ExternalForce::new(FrameId(0), Vector3::zeros(), Vector3::zeros()); nloads];
+    let mut forces = vec![0.0; nf * nv];
+    for (i, (&t, out)) in id.times.iter().zip(forces.chunks_exact_mut(nv)).enumerate() {
+        for (k, s) in slot.iter().enumerate() {
+            match *s {
+                Some(j) => {
+                    q[k] = id.q[i][j];
+                    v[k] = id.qdot[i][j];
+                    a[k] = id.qddot[i][j];
+                }
+                None => {
+                    q[k] = m.coordinates[k].1;
+                    v[k] = 0.0;
+                    a[k] = 0.0;
+                }
+            }
+        }
+        if let Some(l) = &loads {
+            l.forces_into(model, &mut data, &q, t, &mut fext)?;
+        }
+        rnea_into(model, &mut data, &q, &v, &a, &fext, out)?;
+    }
+    Ok(IdResult {
+        times: id.times,
+        labels: m.column_labels(),
+        forces,
+        missing_coordinates: missing,
+    })
+}

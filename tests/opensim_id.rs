@@ -1,0 +1,284 @@
+//! The whole Inverse Dynamics tool against OpenSim 4.6's own runs: the gait2354 trial's setup
+//! (`data/opensim_gait2354/inverse_dynamics_opensim46.sto`) and five other setups made by
+//! `tests/reference/opensim/id_setups.py` (`tests/data/opensim/id/`). Every column of our result
+//! — computed, and as written to `.sto` and read back — must be within 1e-6 × that column's
+//! peak |value| of OpenSim's at every frame, with the same frame times (8 decimals).
+
+use gait_dyn::io::{parse_storage, StorageFile};
+use gait_dyn::tools::inverse_dynamics::{
+    inverse_dynamics, run_setup, IdModel, IdResult, IdSetup, IdToolError,
+};
+use std::path::Path;
+
+const TOL: f64 = 1e-6;
+
+fn read(path: &Path) -> StorageFile {
+    let text = std::fs::read_to_string(path).expect("reference file");
+    parse_storage(&text, &path.display().to_string()).expect("OpenSim storage")
+}
+
+/// Worst |ours − OpenSim| / peak |OpenSim| over the columns (absolute for an all-zero column).
+fn compare(
+    what: &str,
+    labels: &[String],
+    times: &[f64],
+    cols: &[Vec<f64>],
+    r: &StorageFile,
+) -> f64 {
+    assert_eq!(labels, &r.table.names[..], "{what}: column labels");
+    assert_eq!(times.len(), r.table.time.len(), "{what}: frames");
+    for (a, b) in times.iter().zip(&r.table.time) {
+        assert!((a - b).abs() <= 5e-9, "{what}: frame time {a} vs {b}");
+    }
+    let mut worst = (0.0_f64, "");
+    for (k, col) in cols.iter().enumerate() {
+        let reference = &r.table.columns[k];
+        let peak = reference.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let diff = col
+            .iter()
+            .zip(reference)
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        let err = if peak > 0.0 { diff / peak } else { diff };
+        if err >= worst.0 {
+            worst = (err, labels[k].as_str());
+        }
+    }
+    eprintln!("{what}: worst |diff|/peak {:.2e} ({})", worst.0, worst.1);
+    assert!(
+        worst.0 <= TOL,
+        "{what}: {} off by {:e} of its peak",
+        worst.1,
+        worst.0
+    );
+    worst.0
+}
+
+/// Compares the computed result and the `.sto` it writes (read back) with OpenSim's file.
+fn check(what: &str, result: &IdResult, reference: &Path) -> f64 {
+    let r = read(reference);
+    let cols: Vec<Vec<f64>> = (0..result.ncols()).map(|k| result.column(k)).collect();
+    let computed = compare(what, &result.labels, &result.times, &cols, &r);
+    let mut buf = Vec::new();
+    result.write_sto(&mut buf).unwrap();
+    let back = parse_storage(std::str::from_utf8(&buf).unwrap(), "ours.sto").unwrap();
+    assert!(!back.in_degrees);
+    let written = compare(
+        &format!("{what} (.sto)"),
+        &back.table.names,
+        &back.table.time,
+        &back.table.columns,
+        &r,
+    );
+    computed.max(written)
+}
+
+#[test]
+fn gait2354_trial_equals_opensim_46_at_all_73_frames() {
+    let setup =
+        IdSetup::from_file("data/opensim_gait2354/subject01_Setup_InverseDynamics.xml").unwrap();
+    assert_eq!(setup.lowpass_cutoff, Some(6.0));
+    assert_eq!(setup.time_range, (0.4, 1.6));
+    assert_eq!(setup.forces_to_exclude, ["Muscles"]);
+    assert!(setup
+        .output
+        .as_ref()
+        .unwrap()
+        .ends_with("ResultsInverseDynamics/inverse_dynamics.sto"));
+    let result = run_setup(&setup).unwrap();
+    assert_eq!(result.times.len(), 73);
+    assert_eq!(result.ncols(), 23);
+    assert!(result.missing_coordinates.is_empty());
+    check(
+        "gait2354",
+        &result,
+        Path::new("data/opensim_gait2354/inverse_dynamics_opensim46.sto"),
+    );
+}
+
+#[test]
+fn other_setups_equal_opensim_46() {
+    let dir = Path::new("tests/data/opensim/id");
+    for case in [
+        "nofilter",
+        "lowpass10",
+        "exclude_all",
+        "bodyframes",
+        "short_loads",
+    ] {
+        let setup = IdSetup::from_file(dir.join(format!("{case}_setup.xml"))).unwrap();
+        let result = run_setup(&setup).unwrap();
+        if case == "bodyframes" {
+            assert_eq!(result.missing_coordinates, ["lumbar_rotation"]);
+        }
+        check(case, &result, &dir.join(format!("{case}_opensim46.sto")));
+    }
+}
+
+#[test]
+fn arguments_give_the_setups_result() {
+    let d = "data/opensim_gait2354";
+    let mut setup = IdSetup::new(
+        format!("{d}/subject01_simbody.osim"),
+        format!("{d}/subject01_walk1_ik.mot"),
+    );
+    setup.external_loads_file = Some(format!("{d}/subject01_walk1_grf.xml").into());
+    setup.lowpass_cutoff = Some(6.0);
+    setup.time_range = (0.4, 1.6);
+    let model = IdModel::from_osim(&setup.model_file).unwrap();
+    let result = inverse_dynamics(&model, &setup).unwrap();
+    check(
+        "gait2354 from arguments",
+        &result,
+        Path::new("data/opensim_gait2354/inverse_dynamics_opensim46.sto"),
+    );
+    // CSV: same numbers, full precision, `name [unit]` headers.
+    let mut buf = Vec::new();
+    result.write_csv(&mut buf).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(
+        header.starts_with("time [s],pelvis_tilt_moment [N·m],"),
+        "{header}"
+    );
+    assert!(header.contains("pelvis_tx_force [N]"));
+    let first: Vec<f64> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(first[0], result.times[0]);
+    assert_eq!(&first[1..], result.frame(0));
+}
+
+fn setup_error(xml: &str) -> String {
+    let dir = Path::new("data/opensim_gait2354");
+    match gait_dyn::tools::inverse_dynamics::parse_setup(xml, "setup.xml", dir) {
+        Ok(s) => match run_setup(&s) {
+            Ok(_) => panic!("accepted: {xml}"),
+            Err(e) => e.to_string(),
+        },
+        Err(e) => e.to_string(),
+    }
+}
+
+fn tool(body: &str) -> String {
+    format!(
+        "<OpenSimDocument Version=\"40000\">\n<InverseDynamicsTool name=\"t\">\n\
+         <model_file>subject01_simbody.osim</model_file>\n\
+         <coordinates_file>subject01_walk1_ik.mot</coordinates_file>\n{body}\n\
+         </InverseDynamicsTool>\n</OpenSimDocument>"
+    )
+}
+
+#[test]
+fn what_cannot_be_honoured_is_refused_with_its_place() {
+    let e = setup_error(&tool("<forces_to_exclude></forces_to_exclude>"));
+    assert!(
+        e.contains("Thelen2003Muscle") && e.contains("forces_to_exclude"),
+        "{e}"
+    );
+    let e = setup_error(&tool(
+        "<forces_to_exclude>Muscles nonsense</forces_to_exclude>",
+    ));
+    assert!(
+        e.contains("setup.xml:5:1") && e.contains("'nonsense'"),
+        "{e}"
+    );
+    let e = setup_error(&tool(
+        "<forces_to_exclude>All</forces_to_exclude>\n<joints_to_report_body_forces>All</joints_to_report_body_forces>",
+    ));
+    assert!(
+        e.contains("setup.xml:6:1") && e.contains("body forces"),
+        "{e}"
+    );
+    let e = setup_error(&tool("<states_file>x.sto</states_file>"));
+    assert!(e.contains("unknown element <states_file>"), "{e}");
+    let e = setup_error(&tool(
+        "<forces_to_exclude>All</forces_to_exclude><coordinates_in_degrees>false</coordinates_in_degrees>",
+    ));
+    assert!(e.contains("inDegrees=yes"), "{e}");
+    let e = setup_error(&tool(
+        "<output_gen_force_file>out/id.sto</output_gen_force_file>",
+    ));
+    assert!(e.contains("results_directory"), "{e}");
+    let e = setup_error("<InverseDynamics/>");
+    assert!(e.contains("<InverseDynamics>"), "{e}");
+    let e = setup_error(&tool("<time_range>1 0</time_range>"));
+    assert!(e.contains("time_range"), "{e}");
+}
+
+fn loads_error(forces: &str, datafile: &str) -> String {
+    let xml = format!(
+        "<OpenSimDocument Version=\"40000\"><ExternalLoads name=\"x\"><objects>\n{forces}\n\
+         </objects><datafile>{datafile}</datafile></ExternalLoads></OpenSimDocument>"
+    );
+    let dir = Path::new("data/opensim_gait2354");
+    let model = gait_dyn::model::Model::from_osim(dir.join("subject01_simbody.osim")).unwrap();
+    let spec = match gait_dyn::io::external_loads::parse_external_loads(&xml, "loads.xml", dir) {
+        Ok(s) => s,
+        Err(e) => return e.to_string(),
+    };
+    let data = match gait_dyn::io::read_storage(&spec.datafile) {
+        Ok(d) => d,
+        Err(e) => return e.to_string(),
+    };
+    match gait_dyn::io::ExternalLoads::new(&spec, &data.table, &model) {
+        Ok(_) => panic!("accepted: {forces}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn external_loads_that_cannot_be_applied_are_refused_with_their_place() {
+    let grf = "subject01_walk1_grf.mot";
+    let f = |inner: &str| format!("<ExternalForce name=\"right\">{inner}</ExternalForce>");
+    let e = loads_error(
+        &f("<applied_to_body>calcn_x</applied_to_body><force_identifier>ground_force_v</force_identifier>"),
+        grf,
+    );
+    assert!(
+        e.contains("loads.xml:2:") && e.contains("'calcn_x' is not a body"),
+        "{e}"
+    );
+    let e = loads_error(
+        &f("<applied_to_body>calcn_r</applied_to_body><force_identifier>ground_force_</force_identifier>"),
+        grf,
+    );
+    assert!(
+        e.contains("starts 6 column label(s)") && e.contains("exactly 3"),
+        "{e}"
+    );
+    let e = loads_error(&f("<applied_to_body>calcn_r</applied_to_body>"), grf);
+    assert!(
+        e.contains("no force_identifier and no torque_identifier"),
+        "{e}"
+    );
+    let e = loads_error(
+        &f("<applied_to_body>calcn_r</applied_to_body><force_identifier>ground_force_v</force_identifier><body>x</body>"),
+        grf,
+    );
+    assert!(e.contains("unknown element <body>"), "{e}");
+    let e = loads_error(
+        &f("<applied_to_body>calcn_r</applied_to_body><force_identifier>ground_force_v</force_identifier>"),
+        "missing.mot",
+    );
+    assert!(e.contains("missing.mot"), "{e}");
+    let e = loads_error("<PrescribedForce name=\"p\"/>", grf);
+    assert!(e.contains("only ExternalForce"), "{e}");
+}
+
+#[test]
+fn outputs_other_than_sto_and_csv_are_refused() {
+    let r = IdResult {
+        times: vec![0.0],
+        labels: vec!["a_moment".into()],
+        forces: vec![1.0],
+        missing_coordinates: vec![],
+    };
+    let path = std::env::temp_dir().join("gait_dyn_id_refused.txt");
+    let e = r.write(&path).unwrap_err();
+    assert!(matches!(e, IdToolError::Invalid(_)), "{e}");
+    assert!(!path.exists(), "nothing written");
+}
