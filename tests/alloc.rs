@@ -275,3 +275,45 @@ fn hot_paths_do_not_allocate() {
     });
     assert_eq!(n, 1);
 }
+
+/// The inverse dynamics tool's per-frame work (`tools::inverse_dynamics`): the external loads
+/// at the frame (splines, kinematics, frame changes) and RNEA with them, on gait2354 with the
+/// trial's ground reaction forces.
+#[test]
+fn id_tool_frames_do_not_allocate() {
+    let dir = format!("{}/data/opensim_gait2354", env!("CARGO_MANIFEST_DIR"));
+    let model = Model::from_osim(format!("{dir}/subject01_simbody.osim")).expect("gait2354");
+    let loads = gait_dyn::io::ExternalLoads::from_file(
+        format!("{dir}/subject01_walk1_grf.xml"),
+        &model,
+        Default::default(),
+    )
+    .expect("loads");
+    let n = model.nv();
+    let mut data = model.data();
+    let q: Vec<f64> = (0..n).map(|i| 0.2 * (i as f64 + 1.0).sin()).collect();
+    let v: Vec<f64> = (0..n).map(|i| 0.5 * (i as f64 + 2.0).cos()).collect();
+    let a: Vec<f64> = (0..n).map(|i| 0.2 * i as f64 - 0.4).collect();
+    let mut fext = vec![
+        ExternalForce::new(loads_frame(&model), Vector3::zeros(), Vector3::zeros());
+        loads.len()
+    ];
+    let mut out = vec![0.0; n];
+    let mut frame = |t: f64| {
+        loads
+            .forces_into(&model, &mut data, &q, t, &mut fext)
+            .expect("loads at t");
+        rnea_into(&model, &mut data, &q, &v, &a, &fext, &mut out).expect("rnea");
+    };
+    frame(0.5);
+    let allocs = count(|| {
+        for i in 0..73 {
+            frame(0.4 + i as f64 / 60.0);
+        }
+    });
+    assert_eq!(allocs, 0, "73 frames allocated {allocs} times");
+}
+
+fn loads_frame(model: &Model) -> gait_dyn::model::FrameId {
+    model.frame_id("ground").expect("ground")
+}

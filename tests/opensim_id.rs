@@ -224,7 +224,7 @@ fn loads_error(forces: &str, datafile: &str) -> String {
         Ok(d) => d,
         Err(e) => return e.to_string(),
     };
-    match gait_dyn::io::ExternalLoads::new(&spec, &data.table, &model) {
+    match gait_dyn::io::ExternalLoads::new(&spec, &data.table, &model, Default::default()) {
         Ok(_) => panic!("accepted: {forces}"),
         Err(e) => e.to_string(),
     }

@@ -7,7 +7,7 @@
 use gait_dyn::signal::{
     evaluate_columns, id_coordinates, lowpass_iir, lowpass_table, min_time_step, pad_odd,
     pad_table, resample, Butterworth3, ColumnFunction, GcvSpline, IdSignalOptions, SignalError,
-    SimmSpline,
+    SimmSpline, SplineFit,
 };
 use proptest::prelude::*;
 use std::path::Path;
@@ -191,6 +191,7 @@ fn id_trial() -> (gait_dyn::signal::IdCoordinates, Vec<String>) {
         time_range: (0.4, 1.6),
         lowpass_cutoff: Some(6.0),
         in_degrees,
+        splines: SplineFit::OpenSimSearch,
     };
     (
         id_coordinates(&time, &columns, &rotational(&labels), &options).unwrap(),
@@ -524,6 +525,7 @@ fn bad_input_is_an_error_naming_what_is_wrong() {
         time_range: (2.0, 3.0),
         lowpass_cutoff: None,
         in_degrees: false,
+        splines: SplineFit::OpenSimSearch,
     };
     let col = vec![y.to_vec()];
     assert!(matches!(
@@ -534,6 +536,7 @@ fn bad_input_is_an_error_naming_what_is_wrong() {
         time_range: (0.0, 1.0),
         lowpass_cutoff: None,
         in_degrees: false,
+        splines: SplineFit::OpenSimSearch,
     };
     assert!(matches!(
         id_coordinates(&t, &col, &[], &options),
@@ -552,6 +555,7 @@ fn without_a_cutoff_the_frames_are_the_file_rows() {
         time_range: (0.5, 1.0),
         lowpass_cutoff: None,
         in_degrees,
+        splines: SplineFit::OpenSimSearch,
     };
     let id = id_coordinates(&time, &columns, &rotational(&labels), &options).unwrap();
     let first = time.iter().position(|&t| t > 0.5).unwrap() - 1;

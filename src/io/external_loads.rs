@@ -17,7 +17,7 @@
 //!   nothing). Each identifier selects the columns whose label starts with it, in file order;
 //!   there must be exactly three. Each column becomes the function `ExternalForce` builds:
 //!   a constant (1 row), piecewise linear (2–3 rows), else a cubic GCVSPL spline through all rows
-//!   ([`ColumnFunction`]); the data are never filtered. Body names must be bodies of the model or
+//!   ([`ColumnFunction`], fitted as [`SplineFit`] says); the data are never filtered. Body names must be bodies of the model or
 //!   its ground (OpenSim falls back to ground with a warning for an unknown expressed-in body;
 //!   here that is an error).
 //! - **Applying** ([`ExternalLoads::forces_into`]): at time t and configuration q, force and
@@ -32,7 +32,7 @@ use super::motion::{read_storage, IoError, MotionTable};
 use super::osim::{read_tree, Ctx, OsimError, Position};
 use crate::algorithms::{forward_kinematics, ExternalForce};
 use crate::model::{Data, FrameId, Model};
-use crate::signal::{ColumnFunction, SignalError};
+use crate::signal::{ColumnFunction, SignalError, SplineFit};
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -335,21 +335,34 @@ pub struct ExternalLoads {
 }
 
 impl ExternalLoads {
-    /// Reads the XML file and its data file and binds them to `model`.
-    pub fn from_file(path: impl AsRef<Path>, model: &Model) -> Result<Self, ExternalLoadsError> {
+    /// Reads the XML file and its data file and binds them to `model`, the columns' splines
+    /// fitted as `fit` says.
+    pub fn from_file(
+        path: impl AsRef<Path>,
+        model: &Model,
+        fit: SplineFit,
+    ) -> Result<Self, ExternalLoadsError> {
         let spec = ExternalLoadsSpec::from_file(path)?;
         let data = read_storage(&spec.datafile)?;
-        Self::new(&spec, &data.table, model)
+        Self::new(&spec, &data.table, model, fit)
     }
 
-    /// Binds `spec` to `model` with the data file's table `data` (values as written).
+    /// Binds `spec` to `model` with the data file's table `data` (values as written), the
+    /// columns' splines fitted as `fit` says ([`SplineFit::OpenSimSearch`] is OpenSim's own).
     pub fn new(
         spec: &ExternalLoadsSpec,
         data: &MotionTable,
         model: &Model,
+        fit: SplineFit,
     ) -> Result<Self, ExternalLoadsError> {
         let datafile = spec.datafile.display().to_string();
-        let mut forces = Vec::new();
+        // Frames and column indices per force first, then one fit of all used columns.
+        struct Resolved<'s> {
+            spec: &'s ExternalForceSpec,
+            frames: [FrameId; 3],
+            cols: [Option<[usize; 3]>; 3],
+        }
+        let mut resolved = Vec::new();
         for f in spec.forces.iter().filter(|f| f.enabled) {
             let component = format!("ExternalForce '{}'", f.name);
             let unsupported = |k: usize, reason: String| -> ExternalLoadsError {
@@ -379,56 +392,80 @@ impl ExternalLoads {
                     )
                 })
             };
-            let columns = |k: usize, id: &Option<String>, what: &'static str| {
+            let columns = |k: usize, id: &Option<String>| {
                 let Some(id) = id else {
                     return Ok(None);
                 };
                 let found: Vec<usize> = (0..data.names.len())
                     .filter(|&j| data.names[j].starts_with(id.as_str()))
                     .collect();
-                if found.len() != 3 {
-                    let names: Vec<&str> = found.iter().map(|&j| data.names[j].as_str()).collect();
-                    return Err(unsupported(
-                        k,
-                        format!(
-                            "<{}> '{id}' starts {} column label(s) of {datafile} ({}); \
-                             OpenSim needs exactly 3",
-                            FIELDS[k],
-                            found.len(),
-                            if names.is_empty() {
-                                "none".to_string()
-                            } else {
-                                names.join(", ")
-                            }
-                        ),
-                    ));
+                match found[..] {
+                    [a, b, c] => Ok(Some([a, b, c])),
+                    _ => {
+                        let names: Vec<&str> =
+                            found.iter().map(|&j| data.names[j].as_str()).collect();
+                        Err(unsupported(
+                            k,
+                            format!(
+                                "<{}> '{id}' starts {} column label(s) of {datafile} ({}); \
+                                 OpenSim needs exactly 3",
+                                FIELDS[k],
+                                found.len(),
+                                if names.is_empty() {
+                                    "none".to_string()
+                                } else {
+                                    names.join(", ")
+                                }
+                            ),
+                        ))
+                    }
                 }
-                let mut fs = Vec::with_capacity(3);
-                for &j in &found {
-                    fs.push(ColumnFunction::new(&data.time, &data.columns[j]).map_err(
-                        |source| ExternalLoadsError::Signal {
-                            file: datafile.clone(),
-                            force: f.name.clone(),
-                            what,
-                            source,
-                        },
-                    )?);
-                }
-                let [a, b, c]: [ColumnFunction; 3] = fs
-                    .try_into()
-                    .map_err(|_| unsupported(k, "three columns".into()))?;
-                Ok(Some(Triple([a, b, c])))
             };
-            forces.push(BoundForce {
-                name: f.name.clone(),
-                applied: frame(0, &f.applied_to_body)?,
-                force_frame: frame(1, &f.force_expressed_in_body)?,
-                point_frame: frame(2, &f.point_expressed_in_body)?,
-                force: columns(3, &f.force_identifier, "force")?,
-                point: columns(4, &f.point_identifier, "point")?,
-                torque: columns(5, &f.torque_identifier, "torque")?,
+            resolved.push(Resolved {
+                spec: f,
+                frames: [
+                    frame(0, &f.applied_to_body)?,
+                    frame(1, &f.force_expressed_in_body)?,
+                    frame(2, &f.point_expressed_in_body)?,
+                ],
+                cols: [
+                    columns(3, &f.force_identifier)?,
+                    columns(4, &f.point_identifier)?,
+                    columns(5, &f.torque_identifier)?,
+                ],
             });
         }
+        let mut used: Vec<usize> = resolved
+            .iter()
+            .flat_map(|r| r.cols.iter().flatten().flatten().copied())
+            .collect();
+        used.sort_unstable();
+        used.dedup();
+        let picked: Vec<&[f64]> = used.iter().map(|&j| &data.columns[j][..]).collect();
+        let functions = ColumnFunction::many(&data.time, &picked, fit).map_err(|source| {
+            ExternalLoadsError::Signal {
+                file: datafile.clone(),
+                force: resolved
+                    .first()
+                    .map_or(String::new(), |r| r.spec.name.clone()),
+                what: "data",
+                source,
+            }
+        })?;
+        let function = |j: usize| functions[used.binary_search(&j).unwrap_or(0)].clone();
+        let triple = |c: Option<[usize; 3]>| c.map(|c| Triple(c.map(function)));
+        let forces = resolved
+            .into_iter()
+            .map(|r| BoundForce {
+                name: r.spec.name.clone(),
+                applied: r.frames[0],
+                force_frame: r.frames[1],
+                point_frame: r.frames[2],
+                force: triple(r.cols[0]),
+                point: triple(r.cols[1]),
+                torque: triple(r.cols[2]),
+            })
+            .collect();
         let span = match (data.time.first(), data.time.last()) {
             (Some(&a), Some(&b)) => (a, b),
             _ => (f64::NAN, f64::NAN),

@@ -733,7 +733,7 @@ fn parse_storage_with(
         scale,
         time_col,
     };
-    let table = parse_rows(spec, lines, |l| l.split_whitespace().collect())?;
+    let table = parse_rows(spec, lines, |l| l.split_ascii_whitespace().collect())?;
     Ok(StorageFile {
         title: title.unwrap_or_default(),
         in_degrees,

@@ -2,7 +2,7 @@
 //! `ExternalForce` does: never filtered, one function per column through all its rows.
 
 use super::error::{check_columns, check_finite, check_increasing, SignalError};
-use super::gcv_spline::GcvSpline;
+use super::gcv_spline::{GcvSpline, SplineFit};
 
 /// OpenSim's `ROUNDOFF_ERROR` (end-knot snapping of `PiecewiseLinearFunction`).
 const ROUNDOFF: f64 = 0.0000000000002;
@@ -32,6 +32,11 @@ pub enum ColumnFunction {
 impl ColumnFunction {
     /// The function for `values` sampled at `time` (finite; time strictly increasing).
     pub fn new(time: &[f64], values: &[f64]) -> Result<Self, SignalError> {
+        Self::new_with(time, values, SplineFit::OpenSimSearch)
+    }
+
+    /// [`ColumnFunction::new`] with a spline (4 rows or more) fitted as `how` says.
+    pub fn new_with(time: &[f64], values: &[f64], how: SplineFit) -> Result<Self, SignalError> {
         if values.len() != time.len() {
             return Err(SignalError::LengthMismatch {
                 column: 0,
@@ -60,8 +65,32 @@ impl ColumnFunction {
                     slope,
                 })
             }
-            _ => Ok(Self::Spline(GcvSpline::interpolating(3, time, values)?)),
+            _ => Ok(Self::Spline(GcvSpline::interpolating_with(
+                3, time, values, how,
+            )?)),
         }
+    }
+
+    /// One function per column of `columns` (each sampled at `time`), as
+    /// [`ColumnFunction::new_with`] builds them; splines sharing `time` share one factorization
+    /// ([`GcvSpline::interpolating_many`]).
+    pub fn many<C: AsRef<[f64]>>(
+        time: &[f64],
+        columns: &[C],
+        how: SplineFit,
+    ) -> Result<Vec<Self>, SignalError> {
+        check_columns(time, columns)?;
+        if time.len() < 4 {
+            return columns
+                .iter()
+                .map(|c| Self::new_with(time, c.as_ref(), how))
+                .collect();
+        }
+        check_increasing("time", time)?;
+        Ok(GcvSpline::interpolating_many(3, time, columns, how)?
+            .into_iter()
+            .map(Self::Spline)
+            .collect())
     }
 
     /// The value at `t`. A spline refuses `t` outside its data (OpenSim would extrapolate its
@@ -113,11 +142,7 @@ pub fn evaluate_columns<C: AsRef<[f64]>>(
     columns: &[C],
     at: &[f64],
 ) -> Result<Vec<Vec<f64>>, SignalError> {
-    check_columns(time, columns)?;
-    let functions = columns
-        .iter()
-        .map(|c| ColumnFunction::new(time, c.as_ref()))
-        .collect::<Result<Vec<_>, _>>()?;
+    let functions = ColumnFunction::many(time, columns, SplineFit::OpenSimSearch)?;
     at.iter()
         .map(|&t| {
             functions

@@ -27,6 +27,22 @@ pub enum GcvCriterion {
     DegreesOfFreedom(f64),
 }
 
+/// How an interpolating GCVSPL spline (error variance 0, OpenSim's `GCVSpline`) is fitted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SplineFit {
+    /// p = 0 (which GCVSPL raises to 1e-15 / el, as it raises any smaller p): one banded solve,
+    /// and one factorization for all columns sharing abscissae
+    /// ([`GcvSpline::interpolating_many`]). OpenSim's search stops at p of 1e-26 to 1e-18,
+    /// mostly below that floor, so the two give the same spline or differ by rounding (the
+    /// difference in the tool's results is measured in `docs/opensim.md`); this is one fit
+    /// instead of about a hundred.
+    #[default]
+    Direct,
+    /// As OpenSim 4.6: GCVSPL's search for p at error variance 0 (halving, doubling, golden
+    /// section; about a hundred fits). Bit-identical to OpenSim's splines.
+    OpenSimSearch,
+}
+
 /// A fitted GCVSPL spline of odd degree 2m − 1 (m = 1 … 4, OpenSim's degrees 1, 3, 5, 7).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GcvSpline {
@@ -43,6 +59,73 @@ impl GcvSpline {
     /// OpenSim's `GCVSpline(degree, n, x, y)` (error variance 0): the spline the ID tool uses.
     pub fn interpolating(degree: usize, x: &[f64], y: &[f64]) -> Result<Self, SignalError> {
         Self::fit(degree, x, y, GcvCriterion::ErrorVariance(0.0))
+    }
+
+    /// The interpolating spline fitted as `how` says: OpenSim's search ([`GcvSpline::interpolating`])
+    /// or the direct solve at p = 0.
+    pub fn interpolating_with(
+        degree: usize,
+        x: &[f64],
+        y: &[f64],
+        how: SplineFit,
+    ) -> Result<Self, SignalError> {
+        match how {
+            SplineFit::OpenSimSearch => Self::interpolating(degree, x, y),
+            SplineFit::Direct => Self::fit(degree, x, y, GcvCriterion::SmoothingParameter(0.0)),
+        }
+    }
+
+    /// One interpolating spline per column, all at abscissae `x`, fitted as `how` says. With
+    /// [`SplineFit::Direct`] the banded system depends on `x` only, so it is factored once and
+    /// solved per column: the same coefficients as [`GcvSpline::interpolating_with`], bit for
+    /// bit, for a fraction of the work.
+    pub fn interpolating_many<C: AsRef<[f64]>>(
+        degree: usize,
+        x: &[f64],
+        columns: &[C],
+        how: SplineFit,
+    ) -> Result<Vec<Self>, SignalError> {
+        if how == SplineFit::OpenSimSearch || columns.is_empty() {
+            return columns
+                .iter()
+                .map(|c| Self::interpolating(degree, x, c.as_ref()))
+                .collect();
+        }
+        // The checks `fit` makes, on the first column, then on each column's values.
+        let first = Self::interpolating_with(degree, x, columns[0].as_ref(), how)?;
+        let m = first.m;
+        let n = x.len();
+        let mut w = Work::new(m, n);
+        let el = w.basis(x);
+        let el = w.prep(x) / el;
+        w.factor(0.0, 1e-15, el);
+        let mut out = Vec::with_capacity(columns.len());
+        out.push(first);
+        for (j, col) in columns.iter().enumerate().skip(1) {
+            let y = col.as_ref();
+            if y.len() != n {
+                return Err(SignalError::LengthMismatch {
+                    column: j,
+                    len: y.len(),
+                    expected: n,
+                });
+            }
+            check_finite("y", Some(j), y)?;
+            let mut c = vec![0.0; n];
+            w.bansol(y, &mut c);
+            if c.iter().any(|v| !v.is_finite()) {
+                return Err(SignalError::NumericalFailure {
+                    what: "GCVSpline fit",
+                });
+            }
+            out.push(Self {
+                m,
+                x: x.to_vec(),
+                c,
+                smoothing: w.stat[4],
+            });
+        }
+        Ok(out)
     }
 
     /// Fits a spline of odd `degree` (1, 3, 5 or 7) to `(x, y)` with unit weights.
@@ -494,31 +577,9 @@ impl Work {
         c: &mut [f64],
         el: f64,
     ) -> f64 {
-        let (m, n) = (self.m, self.n);
-        let mut dp = p;
-        self.stat[4] = p;
-        let pel = p * el;
-        if pel < eps {
-            dp = eps / el;
-            self.stat[4] = 0.0;
-        }
-        if pel * eps > 1.0 {
-            dp = 1.0 / (el * eps);
-            self.stat[4] = dp;
-        }
-        for i in 1..=n {
-            let km = -(m.min(i - 1));
-            let kp = m.min(n - i);
-            for l in km..=kp {
-                let e = self.ei(l, i);
-                self.bwe[e] = if l.abs() == m {
-                    dp * self.we[e]
-                } else {
-                    self.b[self.bi(l, i)] + dp * self.we[e]
-                };
-            }
-        }
-        self.bandet();
+        let dp = self.factor(p, eps, el);
+        let n = self.n;
+        let m = self.m;
         self.bansol(y, c);
         self.stat[3] = self.trinv() * dp;
         let trn = self.stat[3] / n as f64;
@@ -548,6 +609,37 @@ impl Work {
             self.stat[5] = esn - val * (trn * 2.0 - 1.0);
             self.stat[5]
         }
+    }
+
+    /// SPLC's first half: B + p·WE (p clamped as GCVSPL clamps it; `stat[4]` set) into BWE and
+    /// its LU factors; returns the p used.
+    fn factor(&mut self, p: f64, eps: f64, el: f64) -> f64 {
+        let (m, n) = (self.m, self.n);
+        let mut dp = p;
+        self.stat[4] = p;
+        let pel = p * el;
+        if pel < eps {
+            dp = eps / el;
+            self.stat[4] = 0.0;
+        }
+        if pel * eps > 1.0 {
+            dp = 1.0 / (el * eps);
+            self.stat[4] = dp;
+        }
+        for i in 1..=n {
+            let km = -(m.min(i - 1));
+            let kp = m.min(n - i);
+            for l in km..=kp {
+                let e = self.ei(l, i);
+                self.bwe[e] = if l.abs() == m {
+                    dp * self.we[e]
+                } else {
+                    self.b[self.bi(l, i)] + dp * self.we[e]
+                };
+            }
+        }
+        self.bandet();
+        dp
     }
 
     /// BANDET: LU decomposition of the band matrix BWE in place, without pivoting.

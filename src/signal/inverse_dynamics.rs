@@ -2,9 +2,9 @@
 //! 1–7 of `docs/opensim.md`): from a coordinates table to q, q̇, q̈ at the tool's frames.
 
 use super::error::{check_columns, check_increasing, SignalError};
-use super::gcv_spline::GcvSpline;
+use super::gcv_spline::{GcvSpline, SplineFit};
 use super::pad::pad_table;
-use super::resample::lowpass_table;
+use super::resample::lowpass_table_with;
 
 /// What the ID tool's setup says about the coordinates file.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -18,6 +18,8 @@ pub struct IdSignalOptions {
     pub lowpass_cutoff: Option<f64>,
     /// The file's `inDegrees=yes`: rotational columns are converted to radians after filtering.
     pub in_degrees: bool,
+    /// How the resampling and coordinate splines are fitted.
+    pub splines: SplineFit,
 }
 
 /// q, q̇, q̈ as the ID tool computes them, per frame.
@@ -80,7 +82,7 @@ pub fn id_coordinates(
     let (grid, mut data) = match options.lowpass_cutoff {
         Some(cutoff) => {
             let (t, c) = pad_table(time, columns, time.len() / 2);
-            let filtered = lowpass_table(&t, &c, cutoff)?;
+            let filtered = lowpass_table_with(&t, &c, cutoff, options.splines)?;
             (filtered.time, filtered.columns)
         }
         None => (time.to_vec(), columns.to_vec()),
@@ -92,10 +94,7 @@ pub fn id_coordinates(
             }
         }
     }
-    let splines = data
-        .iter()
-        .map(|c| GcvSpline::interpolating(5, &grid, c))
-        .collect::<Result<Vec<_>, _>>()?;
+    let splines = GcvSpline::interpolating_many(5, &grid, &data, options.splines)?;
 
     let (first, last) = (grid[0], grid[grid.len() - 1]);
     if end < first || start > last {

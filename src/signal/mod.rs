@@ -40,12 +40,14 @@ pub use cubic_spline::{CubicSpline, SplineEnd};
 pub use error::SignalError;
 pub use forces::{evaluate_columns, ColumnFunction};
 pub use fourier::{FourierSeries, FourierSet};
-pub use gcv_spline::{GcvCriterion, GcvSpline};
+pub use gcv_spline::{GcvCriterion, GcvSpline, SplineFit};
 pub use inverse_dynamics::{
     degrees_to_radians, find_index, id_coordinates, IdCoordinates, IdSignalOptions,
 };
 pub use pad::{pad_odd, pad_table};
-pub use resample::{lowpass_table, min_time_step, resample, Resampled};
+pub use resample::{
+    lowpass_table, lowpass_table_with, min_time_step, resample, resample_with, Resampled,
+};
 pub use simm_spline::SimmSpline;
 
 use thiserror::Error;

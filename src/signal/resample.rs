@@ -2,7 +2,7 @@
 
 use super::butterworth::lowpass_iir_into;
 use super::error::{check_columns, check_increasing, SignalError};
-use super::gcv_spline::GcvSpline;
+use super::gcv_spline::{GcvSpline, SplineFit};
 
 /// `SimTK::Eps`, the tolerance `Storage::lowpassIIR` compares time steps with.
 const SIMTK_EPS: f64 = f64::EPSILON;
@@ -45,6 +45,17 @@ pub fn resample(
     dt: f64,
     degree: usize,
 ) -> Result<Resampled, SignalError> {
+    resample_with(time, columns, dt, degree, SplineFit::OpenSimSearch)
+}
+
+/// [`resample`] with the splines fitted as `how` says.
+pub fn resample_with(
+    time: &[f64],
+    columns: &[Vec<f64>],
+    dt: f64,
+    degree: usize,
+    how: SplineFit,
+) -> Result<Resampled, SignalError> {
     check_increasing("time", time)?;
     check_columns(time, columns)?;
     if !(dt > 0.0 && dt.is_finite()) {
@@ -68,10 +79,7 @@ pub fn resample(
     if (last - first) / dt > MAX_RESAMPLE_SIZE {
         dt = (last - first) / MAX_RESAMPLE_SIZE;
     }
-    let splines = columns
-        .iter()
-        .map(|c| GcvSpline::interpolating(degree, time, c))
-        .collect::<Result<Vec<_>, _>>()?;
+    let splines = GcvSpline::interpolating_many(degree, time, columns, how)?;
     let mut grid = Vec::new();
     let mut x = first;
     while x <= last {
@@ -104,6 +112,16 @@ pub fn lowpass_table(
     columns: &[Vec<f64>],
     cutoff: f64,
 ) -> Result<Resampled, SignalError> {
+    lowpass_table_with(time, columns, cutoff, SplineFit::OpenSimSearch)
+}
+
+/// [`lowpass_table`] with the resampling splines fitted as `how` says.
+pub fn lowpass_table_with(
+    time: &[f64],
+    columns: &[Vec<f64>],
+    cutoff: f64,
+    how: SplineFit,
+) -> Result<Resampled, SignalError> {
     check_increasing("time", time)?;
     check_columns(time, columns)?;
     let n = time.len();
@@ -117,7 +135,7 @@ pub fn lowpass_table(
         });
     }
     let mut table = if avg - dtmin > SIMTK_EPS {
-        resample(time, columns, dtmin, 5)?
+        resample_with(time, columns, dtmin, 5, how)?
     } else {
         Resampled {
             time: time.to_vec(),

@@ -33,7 +33,7 @@ use crate::io::external_loads::{ExternalLoads, ExternalLoadsError};
 use crate::io::osim::{read_tree, Component, Ctx, MotionType, OsimError, OsimModel, Position};
 use crate::io::{read_storage, write_csv, IoError, OutputColumn};
 use crate::model::{FrameId, Model};
-use crate::signal::{id_coordinates, IdSignalOptions, SignalError};
+use crate::signal::{id_coordinates, IdSignalOptions, SignalError, SplineFit};
 use nalgebra::Vector3;
 use std::fmt::Write as _;
 use std::io::Write;
@@ -91,6 +91,10 @@ pub struct IdSetup {
     pub coordinates_in_degrees: Option<bool>,
     /// `results_directory` joined with `output_gen_force_file`.
     pub output: Option<PathBuf>,
+    /// How the splines are fitted (not a setup element): [`SplineFit::Direct`] by default,
+    /// [`SplineFit::OpenSimSearch`] for OpenSim's own search (bit-identical splines, ~100×
+    /// the spline work).
+    pub splines: SplineFit,
     /// The setup file and where `forces_to_exclude` and `coordinates_in_degrees` are, for
     /// errors (`None` for a setup made from arguments).
     pub origin: Option<SetupOrigin>,
@@ -121,6 +125,7 @@ impl IdSetup {
             forces_to_exclude: vec!["All".into()],
             coordinates_in_degrees: None,
             output: None,
+            splines: SplineFit::default(),
             origin: None,
         }
     }
@@ -589,6 +594,7 @@ pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdTool
         time_range: setup.time_range,
         lowpass_cutoff: setup.lowpass_cutoff,
         in_degrees: storage.in_degrees,
+        splines: setup.splines,
     };
     let id = id_coordinates(&table.time, &columns, &rotational, &options).map_err(|source| {
         IdToolError::Signal {
@@ -597,7 +603,7 @@ pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdTool
         }
     })?;
     let loads = match &setup.external_loads_file {
-        Some(p) => Some(ExternalLoads::from_file(p, model)?),
+        Some(p) => Some(ExternalLoads::from_file(p, model, setup.splines)?),
         None => None,
     };
 

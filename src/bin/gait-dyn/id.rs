@@ -12,6 +12,25 @@ gait-dyn id: joint torques along a motion (recursive Newton-Euler)
 
 USAGE:
     gait-dyn id MODEL.urdf MOTION [OPTIONS]
+    gait-dyn id --setup SETUP.xml [OPENSIM OPTIONS]
+    gait-dyn id MODEL.osim MOTION.mot [OPENSIM OPTIONS]
+
+OPENSIM MODELS (--setup, or a MODEL ending in .osim) run OpenSim's Inverse Dynamics tool
+exactly (docs/opensim.md): the coordinates file padded, resampled, low-pass filtered and
+fitted with quintic splines as OpenSim 4.6 does; external loads from an ExternalLoads XML;
+one row per frame of generalized forces `<coordinate>_moment` / `_force`, in OpenSim's
+order. Options (they override a setup's values):
+    --setup FILE             an <InverseDynamicsTool> setup (paths relative to it)
+    --external-loads FILE    an ExternalLoads XML (its datafile relative to it)
+    --lowpass HZ             coordinates low-pass cutoff (negative: none; default none)
+    --time-range START END   frames in this range (default: all)
+    --exclude NAMES          forces_to_exclude, comma-separated (default All: the
+                             model's forces are not computed; external loads stay)
+    -o, --output FILE        .sto (OpenSim storage) or .csv; other extensions are refused
+                             (default: the setup's output_gen_force_file in its
+                             results_directory, else .sto on standard output)
+
+URDF MODELS:
 
 MOTION is a CSV file (a time column, one column per joint in radians; a header unit
 suffix _deg or [deg] marks degrees) or an OpenSim .mot/.sto file (inDegrees=yes converts
@@ -53,6 +72,9 @@ impl Fit {
 }
 
 pub(crate) fn inverse(args: &[String]) -> Result<(), CliError> {
+    if crate::id_osim::wants_osim(args) {
+        return crate::id_osim::inverse_osim(args);
+    }
     let a = parse(
         "id",
         args,

@@ -10,6 +10,7 @@ mod args;
 mod fd;
 mod files;
 mod id;
+mod id_osim;
 mod inspect;
 
 use args::{usage, wants_help, CliError};
@@ -23,6 +24,7 @@ gait-dyn: rigid-body dynamics of URDF models for gait biomechanics
 USAGE:
     gait-dyn inspect MODEL.urdf [--json]
     gait-dyn id MODEL.urdf MOTION [OPTIONS]
+    gait-dyn id --setup SETUP.xml | MODEL.osim MOTION.mot [OPTIONS]
     gait-dyn fd MODEL.urdf TORQUES.csv --t-end T [OPTIONS]
     gait-dyn help COMMAND | COMMAND --help
 
