@@ -1,8 +1,9 @@
-//! The engine's error type: every variant names the file, link, joint, frame or vector at fault.
+//! The engine's error type: every variant names the link, joint, frame, coordinate or argument
+//! at fault. Reading a model file has its own error, [`crate::io::LoadError`], which names the
+//! file, line and column and wraps this one for failures of model building.
 
-use std::path::PathBuf;
-
-/// What a name names, in [`Error::UnknownName`] and [`Error::DuplicateName`].
+/// What a name names, in [`Error::UnknownName`], [`Error::DuplicateName`] and
+/// [`crate::io::LoadError::DuplicateName`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum NameKind {
@@ -12,8 +13,10 @@ pub enum NameKind {
     Joint,
     /// A frame (a link's frame, merged links included).
     Frame,
-    /// A coordinate of linear coordinates.
+    /// A coordinate (of linear coordinates, or of an OpenSim joint).
     Coordinate,
+    /// An OpenSim body.
+    Body,
 }
 
 impl std::fmt::Display for NameKind {
@@ -23,69 +26,22 @@ impl std::fmt::Display for NameKind {
             NameKind::Joint => "joint",
             NameKind::Frame => "frame",
             NameKind::Coordinate => "coordinate",
+            NameKind::Body => "body",
         })
     }
 }
 
-/// A place in a model file: 1-based line and column (columns in characters), where the
-/// offending element starts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Position {
-    /// 1-based line.
-    pub line: usize,
-    /// 1-based column (characters).
-    pub column: usize,
-}
-
-/// Errors of the engine layer (URDF loading, model building, algorithms).
+/// Errors of the engine layer (model building and editing, algorithms, linear coordinates).
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// The URDF file could not be read.
-    #[error("cannot read URDF file {path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The underlying I/O error.
-        source: std::io::Error,
-    },
-    /// The XML could not be parsed as URDF.
-    #[error("malformed URDF{}: {message}", location(.line, .column))]
-    Xml {
-        /// What the parser said.
-        message: String,
-        /// 1-based line, when known.
-        line: Option<usize>,
-        /// 1-based column, when known.
-        column: Option<usize>,
-    },
-    /// The input is larger or deeper than the loader accepts.
-    #[error("URDF input too large: {what}")]
-    TooLarge {
-        /// Which bound was exceeded.
-        what: String,
-    },
-    /// A joint names a link that the file does not define.
-    #[error("{}joint '{joint}' names {role} link '{link}', which is not defined", place(.at))]
-    UnknownLink {
-        /// The joint.
-        joint: String,
-        /// "parent" or "child".
-        role: &'static str,
-        /// The missing link.
-        link: String,
-        /// Where in the URDF text the offending element starts, when the error came from a file.
-        at: Option<Position>,
-    },
-    /// Two elements share a name.
-    #[error("{}duplicate {kind} name '{name}'", place(.at))]
+    /// Two things of one kind share a name.
+    #[error("duplicate {kind} name '{name}'")]
     DuplicateName {
         /// What kind of name.
         kind: NameKind,
         /// The name.
         name: String,
-        /// Where in the URDF text the offending element starts, when the error came from a file.
-        at: Option<Position>,
     },
     /// A link is the child of two joints.
     #[error("link '{link}' has two parent joints, '{first}' and '{second}'")]
@@ -104,86 +60,18 @@ pub enum Error {
         link: String,
     },
     /// No root or several roots.
-    #[error("the URDF must have exactly one root link; found {}", roots_text(.roots))]
+    #[error("the model must have exactly one root link; found {}", roots_text(.roots))]
     Roots {
         /// The links without a parent joint.
         roots: Vec<String>,
     },
-    /// A joint type the engine does not handle.
-    #[error("{}joint '{joint}' has unsupported type '{kind}'", place(.at))]
-    Unsupported {
-        /// The joint.
-        joint: String,
-        /// Its type.
-        kind: String,
-        /// Where in the URDF text the offending element starts, when the error came from a file.
-        at: Option<Position>,
-    },
-    /// A joint carries a `<mimic>` element, which plain models do not support.
-    #[error("joint '{joint}' mimics '{mimicked}': <mimic> needs linear coordinates (gait_dyn::linear::LinearCoordinates), not a plain Model")]
-    Mimic {
-        /// The mimicking joint.
-        joint: String,
-        /// The joint it follows.
-        mimicked: String,
-    },
-    /// A moving joint has a zero or non-finite axis.
-    #[error("{}joint '{joint}' has an invalid axis {axis:?}: {reason}", place(.at))]
-    BadAxis {
-        /// The joint.
-        joint: String,
-        /// The axis as written.
-        axis: [f64; 3],
-        /// Why it is rejected.
-        reason: &'static str,
-        /// Where in the URDF text the offending element starts, when the error came from a file.
-        at: Option<Position>,
-    },
-    /// A moving joint has no `<axis>` element (urdf-rs would silently use x).
-    #[error("{}joint '{joint}' of type {kind} has no <axis> element", place(.at))]
-    MissingAxis {
-        /// The joint.
-        joint: String,
-        /// Its type.
-        kind: String,
-        /// Where in the URDF text the offending element starts, when the error came from a file.
-        at: Option<Position>,
-    },
-    /// Joint limits with lower > upper.
-    #[error("{}joint '{joint}' has lower limit {lower} above upper limit {upper}", place(.at))]
-    BadLimits {
-        /// The joint.
-        joint: String,
-        /// Lower limit.
-        lower: f64,
-        /// Upper limit.
-        upper: f64,
-        /// Where in the URDF text the offending element starts, when the error came from a file.
-        at: Option<Position>,
-    },
     /// An inertial that no rigid body can have.
-    #[error("{}link '{link}' has a non-physical inertia: {reason}", place(.at))]
+    #[error("link '{link}' has a non-physical inertia: {reason}")]
     NonPhysicalInertia {
         /// The link.
         link: String,
         /// What is wrong.
         reason: String,
-        /// Where in the URDF text the offending element starts, when the error came from a file.
-        at: Option<Position>,
-    },
-    /// A number in the file is not finite.
-    #[error("{}{element} '{name}': {field} is not finite ({value})", place(.at))]
-    NonFinite {
-        /// "link" or "joint".
-        element: &'static str,
-        /// Its name.
-        name: String,
-        /// The field.
-        field: &'static str,
-        /// The value.
-        value: f64,
-        /// Where in the URDF text the offending element starts, when the error came from a file.
-        at: Option<Position>,
     },
     /// A moving body carries no mass and no moving child carries any either.
     #[error(
@@ -194,6 +82,14 @@ pub enum Error {
         link: String,
         /// Its joint.
         joint: String,
+    },
+    /// The model has more coordinates than [`crate::model::Model::MAX_DOF`].
+    #[error("the model has {coordinates} coordinates (degrees of freedom), more than the {max} the engine accepts (Model::MAX_DOF: a workspace holds nv × nv matrices)")]
+    TooManyCoordinates {
+        /// How many it has.
+        coordinates: usize,
+        /// The bound.
+        max: usize,
     },
     /// The model has no degree of freedom.
     #[error("the model has no moving joint")]
@@ -292,72 +188,6 @@ pub enum Error {
         /// The pivot.
         pivot: f64,
     },
-    /// The document's root element is not `<robot>`.
-    #[error("line {line}, column {column}: the root element is <{found}>, a URDF needs <robot>")]
-    UnknownRoot {
-        /// The root element found.
-        found: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-    },
-    /// An attribute that must hold numbers does not (wrong count, not a number, not finite).
-    #[error("line {line}, column {column}: {element}: {attribute}=\"{text}\" {reason}")]
-    BadNumber {
-        /// The element, with the link or joint it belongs to (e.g. `<origin> of joint 'knee'`).
-        element: String,
-        /// The attribute.
-        attribute: String,
-        /// The attribute's text as written.
-        text: String,
-        /// What is wrong with it.
-        reason: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-    },
-    /// A required child element is absent.
-    #[error("line {line}, column {column}: {element} has no <{missing}> element")]
-    MissingElement {
-        /// The element lacking it (e.g. `joint 'knee'`).
-        element: String,
-        /// The missing child.
-        missing: &'static str,
-        /// 1-based line of the parent element.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-    },
-    /// A required attribute is absent or empty.
-    #[error("line {line}, column {column}: {element} has no {attribute} attribute")]
-    MissingAttribute {
-        /// The element (e.g. `<parent> of joint 'knee'`).
-        element: String,
-        /// The attribute.
-        attribute: &'static str,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-    },
-    /// A child element that may appear once appears again.
-    #[error("line {line}, column {column}: {element} has a second <{child}> element")]
-    DuplicateElement {
-        /// The parent element (e.g. `joint 'knee'`).
-        element: String,
-        /// The repeated child.
-        child: String,
-        /// 1-based line of the repetition.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-    },
-    /// An OpenSim model file that cannot be read, or holds something the engine cannot
-    /// represent exactly (the component is named, with file, line and column).
-    #[error(transparent)]
-    Osim(Box<crate::io::osim::OsimError>),
     /// An argument that is invalid for another reason.
     #[error("invalid {what}: {reason}")]
     Invalid {
@@ -366,55 +196,6 @@ pub enum Error {
         /// Why.
         reason: String,
     },
-}
-
-impl From<crate::io::osim::OsimError> for Error {
-    fn from(e: crate::io::osim::OsimError) -> Self {
-        Error::Osim(Box::new(e))
-    }
-}
-
-impl Error {
-    /// Line and column (1-based) in the URDF text, when the error has them.
-    pub fn location(&self) -> Option<(usize, usize)> {
-        match self {
-            Error::UnknownLink { at: Some(p), .. }
-            | Error::DuplicateName { at: Some(p), .. }
-            | Error::Unsupported { at: Some(p), .. }
-            | Error::BadAxis { at: Some(p), .. }
-            | Error::MissingAxis { at: Some(p), .. }
-            | Error::BadLimits { at: Some(p), .. }
-            | Error::NonPhysicalInertia { at: Some(p), .. }
-            | Error::NonFinite { at: Some(p), .. } => Some((p.line, p.column)),
-            Error::UnknownRoot { line, column, .. }
-            | Error::BadNumber { line, column, .. }
-            | Error::MissingElement { line, column, .. }
-            | Error::MissingAttribute { line, column, .. }
-            | Error::DuplicateElement { line, column, .. } => Some((*line, *column)),
-            Error::Xml {
-                line: Some(l),
-                column,
-                ..
-            } => Some((*l, column.unwrap_or(1))),
-            _ => None,
-        }
-    }
-}
-
-fn location(line: &Option<usize>, column: &Option<usize>) -> String {
-    match (line, column) {
-        (Some(l), Some(c)) => format!(" at line {l}, column {c}"),
-        (Some(l), None) => format!(" at line {l}"),
-        _ => String::new(),
-    }
-}
-
-/// `line L, column C: ` in front of a message whose place is known.
-fn place(at: &Option<Position>) -> String {
-    match at {
-        Some(p) => format!("line {}, column {}: ", p.line, p.column),
-        None => String::new(),
-    }
 }
 
 fn roots_text(roots: &[String]) -> String {

@@ -27,7 +27,6 @@ use nalgebra::{
     DMatrix, DMatrixView, DMatrixViewMut, DVector, Dyn, Matrix3xX, MatrixView, MatrixViewMut, U1,
     U3,
 };
-use std::path::Path;
 
 /// Default relative size, against the largest diagonal entry of `GᵀMG`, below which a
 /// Cholesky pivot counts as singular (the same bound the articulated-body algorithm uses);
@@ -193,7 +192,6 @@ impl LinearCoordinates {
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
                 return Err(Error::DuplicateName {
-                    at: None,
                     kind: NameKind::Coordinate,
                     name: n.clone(),
                 });
@@ -257,46 +255,48 @@ impl LinearCoordinates {
         LinearCoordinates::new(model.clone(), g, q0, names)
     }
 
-    /// Loads a URDF whose `<mimic>` joints follow other joints: a mimic joint `j` of joint `i`
-    /// with multiplier `m` and offset `o` (URDF defaults 1 and 0) moves as `q_j = m·q_i + o`,
-    /// a row of `G` with `m` in `i`'s column and `o` in `q0`. Mimics of mimics are resolved to
-    /// the joint at the end of the chain. The coordinates are the non-mimic moving joints, in
-    /// model order, named after them. A file without mimic joints gives `G = I`.
-    ///
-    /// # Errors
-    /// Everything [`Model::from_urdf_str`] rejects except `<mimic>`, plus ([`Error::Invalid`])
-    /// a mimic of an unknown or fixed joint, a fixed mimic joint, and a cycle of mimics.
-    pub fn from_urdf_str(xml: &str) -> Result<Self> {
-        let (desc, mimics) = crate::io::urdf::parse_description_with_mimic(xml)?;
-        let model = crate::model::build::build(desc)?;
+    /// The coordinates of a model whose `<mimic>` joints follow other joints (the URDF
+    /// loaders, `LinearCoordinates::from_urdf_str`, in `io/urdf.rs`): see there. On failure,
+    /// the mimic joint at fault (empty when none is) and the engine's error.
+    pub(crate) fn with_mimics(
+        model: Model,
+        mimics: &[crate::io::urdf::MimicDesc],
+    ) -> std::result::Result<Self, (String, Error)> {
         let nq = model.nq();
         // Per joint: Some((mimicked joint index, multiplier, offset)).
         let mut follows: Vec<Option<(usize, f64, f64)>> = vec![None; nq];
-        for m in &mimics {
+        for m in mimics {
             let j = model
                 .joint_names
                 .iter()
                 .position(|n| *n == m.joint)
-                .ok_or_else(|| Error::Invalid {
-                    what: format!("mimic joint '{}'", m.joint),
-                    reason: "it is not a moving joint (a fixed joint cannot mimic)".into(),
+                .ok_or_else(|| {
+                    let e = Error::Invalid {
+                        what: format!("mimic joint '{}'", m.joint),
+                        reason: "it is not a moving joint (a fixed joint cannot mimic)".into(),
+                    };
+                    (m.joint.clone(), e)
                 })?;
             let i = model
                 .joint_names
                 .iter()
                 .position(|n| *n == m.mimicked)
-                .ok_or_else(|| Error::Invalid {
-                    what: format!("mimic joint '{}'", m.joint),
-                    reason: format!(
-                        "the joint it mimics, '{}', is not a moving joint of the model",
-                        m.mimicked
-                    ),
+                .ok_or_else(|| {
+                    let e = Error::Invalid {
+                        what: format!("mimic joint '{}'", m.joint),
+                        reason: format!(
+                            "the joint it mimics, '{}', is not a moving joint of the model",
+                            m.mimicked
+                        ),
+                    };
+                    (m.joint.clone(), e)
                 })?;
             if i == j {
-                return Err(Error::Invalid {
+                let e = Error::Invalid {
                     what: format!("mimic joint '{}'", m.joint),
                     reason: "it mimics itself".into(),
-                });
+                };
+                return Err((m.joint.clone(), e));
             }
             follows[j] = Some((i, m.multiplier, m.offset));
         }
@@ -310,10 +310,11 @@ impl LinearCoordinates {
             while let Some((k, m2, o2)) = follows[i] {
                 steps += 1;
                 if steps > nq {
-                    return Err(Error::Invalid {
+                    let e = Error::Invalid {
                         what: format!("mimic joint '{}'", model.joint_names[j]),
                         reason: "its chain of mimicked joints is a cycle".into(),
-                    });
+                    };
+                    return Err((model.joint_names[j].clone(), e));
                 }
                 off += mult * o2;
                 mult *= m2;
@@ -338,35 +339,7 @@ impl LinearCoordinates {
             }
         }
         let names = free.iter().map(|&i| model.joint_names[i].clone()).collect();
-        LinearCoordinates::new(model, g, q0, names)
-    }
-
-    /// [`LinearCoordinates::from_urdf_str`] on a file.
-    ///
-    /// # Errors
-    /// [`Error::Io`] when the file cannot be read, [`Error::TooLarge`] above
-    /// [`Model::MAX_URDF_BYTES`], and those of [`LinearCoordinates::from_urdf_str`].
-    pub fn from_urdf(path: impl AsRef<Path>) -> Result<Self> {
-        let path = path.as_ref();
-        let meta = std::fs::metadata(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        if meta.len() as usize > crate::io::urdf::MAX_URDF_BYTES {
-            return Err(Error::TooLarge {
-                what: format!(
-                    "{} is {} bytes, above the {} byte bound",
-                    path.display(),
-                    meta.len(),
-                    crate::io::urdf::MAX_URDF_BYTES
-                ),
-            });
-        }
-        let xml = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        LinearCoordinates::from_urdf_str(&xml)
+        LinearCoordinates::new(model, g, q0, names).map_err(|e| (String::new(), e))
     }
 
     /// The underlying joint-space model.

@@ -3,6 +3,7 @@
 
 use gait_dyn::algorithms::{aba, crba, rnea};
 use gait_dyn::error::{Error, NameKind};
+use gait_dyn::io::{AxisProblem, LinkRole, LoadError};
 use gait_dyn::model::Model;
 
 /// The shipped gait skeleton with the thesis's point-mass pelvis (zero rotational inertia).
@@ -41,7 +42,7 @@ fn replace_once(xml: &str, from: &str, to: &str) -> String {
     xml.replacen(from, to, 1)
 }
 
-fn load_err(xml: &str) -> Error {
+fn load_err(xml: &str) -> LoadError {
     match Model::from_urdf_str(xml) {
         Ok(m) => panic!("accepted a bad URDF ({} joints)", m.nq()),
         Err(e) => e,
@@ -68,7 +69,7 @@ fn missing_axis_on_a_moving_joint() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(&e, Error::MissingAxis { joint, kind, .. } if joint == "st_knee" && kind == "revolute"),
+        matches!(&e, LoadError::MissingAxis { joint, kind, .. } if joint == "st_knee" && kind == "revolute"),
         "{e}"
     );
     assert_eq!(
@@ -85,7 +86,7 @@ fn zero_axis_is_refused_and_located() {
     let bad = replace_once(&valid(), r#"<axis xyz="1 0 0"/>"#, r#"<axis xyz="0 0 0"/>"#);
     let e = load_err(&bad);
     assert!(
-        matches!(&e, Error::BadAxis { joint, reason, .. } if joint == "st_ankle_add" && *reason == "zero length"),
+        matches!(&e, LoadError::BadAxis { joint, reason, .. } if joint == "st_ankle_add" && *reason == AxisProblem::ZeroLength),
         "{e}"
     );
     assert_eq!(e.location(), Some(place_of(&bad, r#"<axis xyz="0 0 0"/>"#)));
@@ -101,7 +102,7 @@ fn non_finite_axis_is_refused() {
         );
         let e = load_err(&bad);
         assert!(
-            matches!(&e, Error::BadNumber { attribute, element, .. } if attribute == "xyz" && element.contains("st_ankle_add")),
+            matches!(&e, LoadError::BadNumber { attribute, element, .. } if attribute == "xyz" && element.contains("st_ankle_add")),
             "{e}"
         );
     }
@@ -117,7 +118,7 @@ fn unparsable_numbers_are_refused_with_line_and_column() {
     );
     let e = load_err(&bad);
     match &e {
-        Error::BadNumber {
+        LoadError::BadNumber {
             element,
             attribute,
             text,
@@ -140,7 +141,10 @@ fn unparsable_numbers_are_refused_with_line_and_column() {
             r#"<origin xyz="0 0 0.4344""#,
             &format!(r#"<origin xyz="{text}""#),
         );
-        assert!(matches!(load_err(&bad), Error::BadNumber { .. }), "{text}");
+        assert!(
+            matches!(load_err(&bad), LoadError::BadNumber { .. }),
+            "{text}"
+        );
     }
 }
 
@@ -153,7 +157,7 @@ fn negative_or_nan_mass_and_inertia() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(&e, Error::NonPhysicalInertia { link, .. } if link == "stance_shank"),
+        matches!(&e, LoadError::Build { source: Error::NonPhysicalInertia { link, .. }, .. } if link == "stance_shank"),
         "{e}"
     );
     assert!(e.location().is_some());
@@ -165,21 +169,21 @@ fn negative_or_nan_mass_and_inertia() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(&e, Error::BadNumber { attribute, element, .. } if attribute == "value" && element.contains("stance_shank")),
+        matches!(&e, LoadError::BadNumber { attribute, element, .. } if attribute == "value" && element.contains("stance_shank")),
         "{e}"
     );
 
     let bad = replace_once(&valid(), r#"ixx="0.0369""#, r#"ixx="-0.0369""#);
     assert!(matches!(
         &load_err(&bad),
-        Error::NonPhysicalInertia { link, .. } if link == "stance_shank"
+        LoadError::Build { source: Error::NonPhysicalInertia { link, .. }, .. } if link == "stance_shank"
     ));
 
     // Principal moments violating the triangle inequality (izz > ixx + iyy).
     let bad = replace_once(&valid(), r#"izz="0.475""#, r#"izz="4.75""#);
     assert!(matches!(
         &load_err(&bad),
-        Error::NonPhysicalInertia { link, .. } if link == "torso"
+        LoadError::Build { source: Error::NonPhysicalInertia { link, .. }, .. } if link == "torso"
     ));
 }
 
@@ -188,18 +192,12 @@ fn inertial_without_mass_or_inertia() {
     let bad = replace_once(&valid(), r#"<mass value="3.16"/>"#, "");
     assert!(matches!(
         load_err(&bad),
-        Error::MissingElement {
-            missing: "mass",
-            ..
-        }
+        LoadError::MissingElement { missing, .. } if missing == "mass"
     ));
     let bad = replace_once(&valid(), r#" izz="0.0063""#, "");
     assert!(matches!(
         load_err(&bad),
-        Error::MissingAttribute {
-            attribute: "izz",
-            ..
-        }
+        LoadError::MissingAttribute { attribute, .. } if attribute == "izz"
     ));
 }
 
@@ -212,7 +210,7 @@ fn links_named_by_joints_but_not_defined() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(&e, Error::UnknownLink { joint, role: "child", link, .. } if joint == "st_knee" && link == "stance_thig"),
+        matches!(&e, LoadError::UnknownLink { joint, role: LinkRole::Child, link, .. } if joint == "st_knee" && link == "stance_thig"),
         "{e}"
     );
     assert_eq!(
@@ -227,7 +225,10 @@ fn links_named_by_joints_but_not_defined() {
     );
     assert!(matches!(
         &load_err(&bad),
-        Error::UnknownLink { role: "parent", .. }
+        LoadError::UnknownLink {
+            role: LinkRole::Parent,
+            ..
+        }
     ));
 }
 
@@ -240,7 +241,7 @@ fn duplicate_names() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(&e, Error::DuplicateName { kind: NameKind::Link, name, .. } if name == "torso"),
+        matches!(&e, LoadError::DuplicateName { kind: NameKind::Link, name, .. } if name == "torso"),
         "{e}"
     );
     // The second definition in file order is the one at fault.
@@ -254,7 +255,7 @@ fn duplicate_names() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(&e, Error::DuplicateName { kind: NameKind::Joint, name, .. } if name == "st_knee"),
+        matches!(&e, LoadError::DuplicateName { kind: NameKind::Joint, name, .. } if name == "st_knee"),
         "{e}"
     );
     let second = bad.rfind(r#"<joint name="st_knee""#).unwrap();
@@ -277,7 +278,7 @@ fn lower_limit_above_upper() {
     );
     let e = load_err(&bad);
     assert!(
-        matches!(&e, Error::BadLimits { joint, lower, upper, .. } if joint == "st_ankle_flex" && *lower == 1.5 && *upper == -1.5),
+        matches!(&e, LoadError::BadLimits { joint, lower, upper, .. } if joint == "st_ankle_flex" && *lower == 1.5 && *upper == -1.5),
         "{e}"
     );
     assert_eq!(e.location(), Some(place_of(&bad, r#"<limit lower="1.5""#)));
@@ -290,7 +291,7 @@ fn unknown_root_element() {
         .replace("</robot>", "</sdf>");
     let e = load_err(&bad);
     assert!(
-        matches!(&e, Error::UnknownRoot { found, .. } if found == "sdf"),
+        matches!(&e, LoadError::UnknownRoot { found, .. } if found == "sdf"),
         "{e}"
     );
     assert_eq!(e.location(), Some(place_of(&bad, "<sdf")));
@@ -305,12 +306,12 @@ fn unknown_joint_type_and_missing_parent() {
     );
     assert!(matches!(
         &load_err(&bad),
-        Error::Unsupported { joint, kind, .. } if joint == "st_knee" && kind == "hinge"
+        LoadError::UnsupportedJoint { joint, kind, .. } if joint == "st_knee" && kind == "hinge"
     ));
     let bad = replace_once(&valid(), r#"<parent link="stance_shank"/>"#, "");
     let e = load_err(&bad);
     assert!(
-        matches!(&e, Error::MissingElement { element, missing: "parent", .. } if element.contains("st_knee")),
+        matches!(&e, LoadError::MissingElement { element, missing, .. } if missing == "parent" && element.contains("st_knee")),
         "{e}"
     );
     let bad = replace_once(
@@ -320,7 +321,7 @@ fn unknown_joint_type_and_missing_parent() {
     );
     assert!(matches!(
         load_err(&bad),
-        Error::DuplicateElement { child, .. } if child == "axis"
+        LoadError::DuplicateElement { child, .. } if child == "axis"
     ));
 }
 
@@ -338,7 +339,7 @@ fn package_mesh_paths_load_without_resolving() {
     let broken = bad.replace(r#"<mesh filename="package://x/y.dae"/>"#, "<mesh/>");
     let e = load_err(&broken);
     assert!(
-        matches!(&e, Error::MissingAttribute { attribute: "filename", element, .. } if element.contains("swing_toe")),
+        matches!(&e, LoadError::MissingAttribute { attribute, element, .. } if attribute == "filename" && element.contains("swing_toe")),
         "{e}"
     );
     let broken = bad.replace(
@@ -347,10 +348,7 @@ fn package_mesh_paths_load_without_resolving() {
     );
     assert!(matches!(
         load_err(&broken),
-        Error::MissingElement {
-            missing: "geometry",
-            ..
-        }
+        LoadError::MissingElement { missing, .. } if missing == "geometry"
     ));
 }
 
@@ -365,7 +363,7 @@ fn deep_nesting_is_bounded_without_stack_overflow() {
         xml.push_str("</g>");
     }
     xml.push_str("</robot>");
-    assert!(matches!(load_err(&xml), Error::TooLarge { .. }));
+    assert!(matches!(load_err(&xml), LoadError::TooLarge { .. }));
     // Comments and attribute text containing '<' or '>' do not fool the depth count.
     let ok = replace_once(
         &valid(),
@@ -379,14 +377,14 @@ fn deep_nesting_is_bounded_without_stack_overflow() {
 fn too_large_input_is_refused() {
     let pad = " ".repeat(Model::MAX_URDF_BYTES + 1);
     let xml = format!("{}{pad}", valid());
-    assert!(matches!(load_err(&xml), Error::TooLarge { .. }));
+    assert!(matches!(load_err(&xml), LoadError::TooLarge { .. }));
 }
 
 #[test]
 fn malformed_xml_and_doctype_are_located() {
     let bad = replace_once(&valid(), "</joint>", "</joynt>");
     let e = load_err(&bad);
-    assert!(matches!(&e, Error::Xml { line: Some(_), .. }), "{e}");
+    assert!(matches!(&e, LoadError::Xml { .. }), "{e}");
     let (line, _) = e.location().unwrap();
     assert_eq!(line, place_of(&bad, "</joynt>").0);
 
@@ -395,9 +393,12 @@ fn malformed_xml_and_doctype_are_located() {
         valid().replacen("<?xml version=\"1.0\"?>\n", "", 1)
     );
     let e = load_err(&bad);
-    assert!(matches!(&e, Error::Xml { line: Some(1), .. }), "{e}");
-    assert!(matches!(load_err(""), Error::Xml { .. }));
-    assert!(matches!(load_err("<robot name=\"x\">"), Error::Xml { .. }));
+    assert!(matches!(&e, LoadError::Xml { line: 1, .. }), "{e}");
+    assert!(matches!(load_err(""), LoadError::Xml { .. }));
+    assert!(matches!(
+        load_err("<robot name=\"x\">"),
+        LoadError::Xml { .. }
+    ));
 }
 
 #[test]
@@ -515,23 +516,20 @@ fn mimic_elements_are_checked_before_linear_coordinates_see_them() {
         r#"<mimic joint="st_knee" multiplier="2" offset="0"/>"#,
     ));
     assert!(
-        matches!(&e, Error::Mimic { joint, .. } if joint == "st_ankle_flex"),
+        matches!(&e, LoadError::Mimic { joint, .. } if joint == "st_ankle_flex"),
         "{e}"
     );
     let e = load_err(&with_mimic(r#"<mimic multiplier="2"/>"#));
     assert!(
         matches!(
-            e,
-            Error::MissingAttribute {
-                attribute: "joint",
-                ..
-            }
+            &e,
+            LoadError::MissingAttribute { attribute, .. } if attribute == "joint"
         ),
         "{e}"
     );
     let e = load_err(&with_mimic(r#"<mimic joint="st_knee" multiplier="2 x"/>"#));
     assert!(
-        matches!(&e, Error::BadNumber { attribute, .. } if attribute == "multiplier"),
+        matches!(&e, LoadError::BadNumber { attribute, .. } if attribute == "multiplier"),
         "{e}"
     );
 }

@@ -7,6 +7,7 @@ mod common;
 use common::{random_tree_urdf, rel_err, Rng};
 use gait_dyn::algorithms::*;
 use gait_dyn::error::Error;
+use gait_dyn::io::LoadError;
 use gait_dyn::linear::LinearCoordinates;
 use gait_dyn::model::Model;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -455,7 +456,7 @@ fn mimic_model_loads_and_runs() {
     let xml = mimic_urdf();
     assert!(matches!(
         Model::from_urdf_str(&xml).unwrap_err(),
-        Error::Mimic { .. }
+        LoadError::Mimic { .. }
     ));
     let lc = LinearCoordinates::from_urdf_str(&xml).unwrap();
     assert_eq!(lc.names(), ["j1", "j2"]);
@@ -537,7 +538,7 @@ fn mimic_errors() {
     assert_eq!(lc.nz(), 12);
     assert!(matches!(
         LinearCoordinates::from_urdf("/nonexistent/x.urdf").unwrap_err(),
-        Error::Io { .. }
+        LoadError::Io { .. }
     ));
 }
 

@@ -1,7 +1,9 @@
 //! Every refusal of the .osim reader, on small hand-written files: the error names the
 //! component at fault and the place (file, line, column).
 
-use gait_dyn::io::osim::{parse_osim, OsimError, MAX_OSIM_DEPTH};
+use gait_dyn::error::NameKind;
+use gait_dyn::io::osim::{parse_osim, MAX_OSIM_DEPTH};
+use gait_dyn::io::LoadError;
 
 /// A minimal valid model: one body on a PinJoint to ground; `joint` replaces the joint.
 fn model(joint: &str) -> String {
@@ -39,11 +41,11 @@ fn custom(axes: &str, coords: &str) -> String {
     )
 }
 
-fn err(text: &str) -> OsimError {
+fn err(text: &str) -> LoadError {
     parse_osim(text, "test.osim").expect_err("must be refused")
 }
 
-fn assert_names(e: &OsimError, needles: &[&str]) {
+fn assert_names(e: &LoadError, needles: &[&str]) {
     let msg = e.to_string();
     assert!(msg.starts_with("test.osim:"), "{msg}");
     for n in needles {
@@ -63,7 +65,7 @@ fn the_minimal_model_reads() {
 fn old_or_missing_version_is_refused_with_the_version() {
     let text = model(PIN).replace("Version=\"40000\"", "Version=\"30000\"");
     let e = err(&text);
-    assert!(matches!(e, OsimError::Version { ref version, line: 2, .. } if version == "30000"));
+    assert!(matches!(e, LoadError::Version { ref version, line: 2, .. } if version == "30000"));
     assert_names(&e, &["Version 30000", "OpenSim 4"]);
     let e = err(&model(PIN).replace(" Version=\"40000\"", ""));
     assert_names(&e, &["Version (none)"]);
@@ -74,7 +76,7 @@ fn not_an_opensim_document() {
     let e = err("<robot name=\"r\"/>");
     assert!(matches!(
         e,
-        OsimError::NotAModel {
+        LoadError::NotAModel {
             line: 1,
             column: 1,
             ..
@@ -88,21 +90,21 @@ fn not_an_opensim_document() {
 #[test]
 fn malformed_xml_has_a_place() {
     let e = err("<OpenSimDocument Version=\"40000\">\n<Model name=\"m\">\n</Mode>\n");
-    assert!(matches!(e, OsimError::Xml { line: 3, .. }), "{e}");
+    assert!(matches!(e, LoadError::Xml { line: 3, .. }), "{e}");
 }
 
 #[test]
 fn depth_is_bounded() {
     let deep = "<a>".repeat(MAX_OSIM_DEPTH + 1) + &"</a>".repeat(MAX_OSIM_DEPTH + 1);
     let e = err(&deep);
-    assert!(matches!(e, OsimError::TooLarge { .. }), "{e}");
+    assert!(matches!(e, LoadError::TooLarge { .. }), "{e}");
 }
 
 #[test]
 fn unknown_joint_type_is_named() {
     let j = PIN.replace("PinJoint", "EllipsoidJoint");
     let e = err(&model(&j));
-    assert!(matches!(e, OsimError::Unsupported { line: 9, .. }), "{e}");
+    assert!(matches!(e, LoadError::Unsupported { line: 9, .. }), "{e}");
     assert_names(&e, &["EllipsoidJoint 'pin'", "joint type EllipsoidJoint"]);
 }
 
@@ -161,7 +163,7 @@ fn bad_spline_is_named_with_its_axis() {
     let axes = r#"<TransformAxis name="translation2"><coordinates>q</coordinates><axis>0 1 0</axis>
 <SimmSpline name="function"><x>0 1 1</x><y>0 1 2</y></SimmSpline></TransformAxis>"#;
     let e = err(&model(&custom(axes, "<Coordinate name=\"q\"/>")));
-    assert!(matches!(e, OsimError::Function { .. }), "{e}");
+    assert!(matches!(e, LoadError::Function { .. }), "{e}");
     assert_names(
         &e,
         &["CustomJoint 'cj' translation2", "x must increase strictly"],
@@ -185,7 +187,7 @@ fn wrong_coordinate_count_is_refused() {
 fn unknown_frame_is_named() {
     let j = PIN.replace("/bodyset/b<", "/bodyset/nobody<");
     let e = err(&model(&j));
-    assert!(matches!(e, OsimError::BadFrame { line: 11, .. }), "{e}");
+    assert!(matches!(e, LoadError::BadFrame { line: 11, .. }), "{e}");
     assert_names(&e, &["PinJoint 'pin'", "'/bodyset/nobody'"]);
 }
 
@@ -215,7 +217,7 @@ fn same_body_on_both_sides_is_refused() {
 fn non_finite_and_malformed_numbers_are_named() {
     let text = model(PIN).replace("<mass>2</mass>", "<mass>nan</mass>");
     let e = err(&text);
-    assert!(matches!(e, OsimError::BadValue { line: 6, .. }), "{e}");
+    assert!(matches!(e, LoadError::BadValue { line: 6, .. }), "{e}");
     assert_names(&e, &["Body 'b'", "<mass>", "not finite"]);
     let text = model(PIN).replace("<inertia>1 1 1 0 0 0</inertia>", "<inertia>1 1 1</inertia>");
     assert_names(
@@ -246,7 +248,13 @@ fn duplicates_are_named() {
         PIN.replace("\"q\"", "\"q2\"")
     )));
     assert!(
-        matches!(e, OsimError::Duplicate { kind: "joint", .. }),
+        matches!(
+            e,
+            LoadError::DuplicateName {
+                kind: NameKind::Joint,
+                ..
+            }
+        ),
         "{e}"
     );
     let e = err(&model(&format!(
@@ -256,8 +264,8 @@ fn duplicates_are_named() {
     assert!(
         matches!(
             e,
-            OsimError::Duplicate {
-                kind: "coordinate",
+            LoadError::DuplicateName {
+                kind: NameKind::Coordinate,
                 ..
             }
         ),

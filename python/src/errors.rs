@@ -8,7 +8,7 @@ use gait_dyn::gait::inverse::InverseError;
 use gait_dyn::gait::skeleton::SkeletonError;
 use gait_dyn::gait::statics::StaticsError;
 use gait_dyn::gait::GaitError;
-use gait_dyn::io::IoError;
+use gait_dyn::io::{IoError, LoadError};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -86,8 +86,6 @@ impl From<Failure> for PyErr {
 pub fn engine_kind(e: &EngineError) -> Kind {
     use EngineError::*;
     match e {
-        Io { .. } => Kind::File,
-        Osim(o) if matches!(**o, gait_dyn::io::osim::OsimError::Io { .. }) => Kind::File,
         // Python never sees a Data: each Model owns its workspaces, so a mismatch is a bug.
         DataMismatch { .. } => Kind::Internal,
         UnknownName { .. }
@@ -102,6 +100,16 @@ pub fn engine_kind(e: &EngineError) -> Kind {
 impl From<EngineError> for Failure {
     fn from(e: EngineError) -> Self {
         Failure::new(engine_kind(&e), e.to_string())
+    }
+}
+
+impl From<LoadError> for Failure {
+    fn from(e: LoadError) -> Self {
+        let kind = match &e {
+            LoadError::Io { .. } => Kind::File,
+            _ => Kind::Model,
+        };
+        Failure::new(kind, e.to_string())
     }
 }
 
@@ -132,6 +140,7 @@ impl From<InverseError> for Failure {
     fn from(e: InverseError) -> Self {
         let kind = match &e {
             InverseError::Engine(inner) => engine_kind(inner),
+            InverseError::Load(_) => Kind::Model,
             InverseError::InvalidOption { .. } | InverseError::NoCrutchLever { .. } => Kind::Input,
             InverseError::MissingJoint(_) | InverseError::Skeleton(_) => Kind::Model,
             InverseError::Data(_) | InverseError::Clinical(_) | InverseError::Trajectory(_) => {
@@ -146,6 +155,7 @@ impl From<ForwardError> for Failure {
     fn from(e: ForwardError) -> Self {
         let kind = match &e {
             ForwardError::Engine(inner) => engine_kind(inner),
+            ForwardError::Load(_) => Kind::Model,
             ForwardError::InvalidParameter { .. } | ForwardError::UnknownJoint { .. } => {
                 Kind::Input
             }
@@ -162,6 +172,7 @@ impl From<GaitError> for Failure {
     fn from(e: GaitError) -> Self {
         match e {
             GaitError::Engine(e) => e.into(),
+            GaitError::Load(e) => e.into(),
             GaitError::Skeleton(e) => e.into(),
             GaitError::Statics(e) => e.into(),
             GaitError::Forward(e) => e.into(),

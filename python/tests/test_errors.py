@@ -54,9 +54,9 @@ def test_input_errors(skeleton):
 
 
 def test_model_errors(skeleton, tmp_path):
-    with pytest.raises(gd.ModelError, match="line 3"):
+    with pytest.raises(gd.ModelError, match="<string>:3:"):
         gd.Model.from_urdf_string('<robot name="r">\n  <link name="a"/>\n  <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>\n</robot>')
-    with pytest.raises(gd.ModelError, match="malformed URDF"):
+    with pytest.raises(gd.ModelError, match="malformed XML"):
         gd.Model.from_urdf_string("<robot name='r'><link name='a'></robot>")
     # The thesis skeleton's pelvis is a point mass: forward dynamics is singular there.
     z = np.zeros(12)

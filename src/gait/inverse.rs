@@ -98,6 +98,9 @@ pub enum InverseError {
     /// The engine failed (model, frame or joint not found, bad vector).
     #[error("engine: {0}")]
     Engine(#[from] crate::error::Error),
+    /// The skeleton's URDF could not be loaded.
+    #[error("skeleton model: {0}")]
+    Load(#[from] crate::io::LoadError),
     /// The normal-gait data could not be loaded or converted.
     #[error("normal-gait data: {0}")]
     Data(#[from] DataError),

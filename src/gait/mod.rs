@@ -29,6 +29,9 @@ pub enum GaitError {
     /// From the engine (model loading, algorithms).
     #[error(transparent)]
     Engine(#[from] crate::error::Error),
+    /// From reading a model file.
+    #[error(transparent)]
+    Load(#[from] crate::io::LoadError),
     /// From the skeleton parameters.
     #[error(transparent)]
     Skeleton(#[from] skeleton::SkeletonError),

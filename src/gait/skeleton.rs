@@ -39,7 +39,7 @@ pub const THESIS_URDF: &str = include_str!("../../urdf/gait_skeleton.urdf");
 ///
 /// # Errors
 /// None in practice (the embedded file is tested); the engine's loader errors otherwise.
-pub fn thesis_model() -> Result<crate::model::Model, crate::error::Error> {
+pub fn thesis_model() -> Result<crate::model::Model, crate::io::LoadError> {
     crate::model::Model::from_urdf_str(THESIS_URDF)
 }
 

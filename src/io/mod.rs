@@ -7,10 +7,12 @@
 //! | [`osim`] | OpenSim model files (`.osim`) → [`osim::OsimModel`] |
 //! | [`osim_model`](crate::model::Model::from_osim) | [`osim::OsimModel`] → the model description → [`Model`](crate::model::Model) |
 
+mod error;
 mod motion;
 pub mod osim;
 mod osim_model;
 pub(crate) mod urdf;
 mod urdf_scan;
 
+pub use error::{AxisProblem, LinkRole, LoadError, Position};
 pub use motion::*;

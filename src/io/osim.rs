@@ -57,22 +57,23 @@
 //!
 //! # Refusals
 //!
-//! Everything that cannot be represented exactly is an [`OsimError`] naming the component:
+//! Everything that cannot be represented exactly is a [`LoadError`] naming the component:
 //! unknown joint or function types, a transform axis driven by several coordinates, collinear
 //! rotation or translation axes (OpenSim refuses them too), a coordinate listed by a CustomJoint
 //! but used by no axis, a frame path that leads nowhere or in a circle, numbers that are not
 //! finite. Every error carries the file name, line and column.
 
-// `OsimError` carries the file, line, column and component at fault (about 140 bytes): the
+// `LoadError` carries the file, line, column and component at fault (about 140 bytes): the
 // reader runs once per file, so returning it by value costs nothing that matters.
 #![allow(clippy::result_large_err)]
 
+use super::error::LoadError;
+use crate::error::NameKind;
 pub use crate::model::function::{Function, FunctionError};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use quick_xml::events::Event;
 use std::collections::HashMap;
 use std::path::Path;
-use thiserror::Error;
 
 /// Largest `.osim` accepted, in bytes (the largest public full-body models are about 1 MB).
 pub const MAX_OSIM_BYTES: usize = 64 * 1024 * 1024;
@@ -86,166 +87,7 @@ pub const MAX_MAGNITUDE: f64 = 1e9;
 /// Oldest document version read: the OpenSim 4 layout.
 pub const MIN_VERSION: u32 = 30517;
 
-/// Errors of `.osim` reading. `file` is the path (or the name given to [`parse_osim`]), `line`
-/// and `column` are 1-based (columns in characters) and point at the element at fault.
-#[derive(Debug, Error)]
-pub enum OsimError {
-    /// The file could not be read.
-    #[error("{file}: {source}")]
-    Io {
-        /// File.
-        file: String,
-        /// Underlying error.
-        #[source]
-        source: std::io::Error,
-    },
-    /// The input exceeds a bound ([`MAX_OSIM_BYTES`], [`MAX_OSIM_DEPTH`], [`MAX_OSIM_ELEMENTS`]).
-    #[error("{file}:{line}:{column}: too large: {what}")]
-    TooLarge {
-        /// File.
-        file: String,
-        /// Line.
-        line: usize,
-        /// Column.
-        column: usize,
-        /// Which bound.
-        what: String,
-    },
-    /// Malformed XML.
-    #[error("{file}:{line}:{column}: malformed XML: {message}")]
-    Xml {
-        /// File.
-        file: String,
-        /// Line.
-        line: usize,
-        /// Column.
-        column: usize,
-        /// What the XML reader said.
-        message: String,
-    },
-    /// The root element is not `<OpenSimDocument>` or holds no `<Model>`.
-    #[error("{file}:{line}:{column}: {message}")]
-    NotAModel {
-        /// File.
-        file: String,
-        /// Line.
-        line: usize,
-        /// Column.
-        column: usize,
-        /// What was found instead.
-        message: String,
-    },
-    /// The document's version is missing, not a number, or older than the OpenSim 4 layout.
-    #[error("{file}:{line}:{column}: OpenSimDocument Version {version}: {reason}")]
-    Version {
-        /// File.
-        file: String,
-        /// Line.
-        line: usize,
-        /// Column.
-        column: usize,
-        /// The version as written.
-        version: String,
-        /// Why it is refused.
-        reason: String,
-    },
-    /// A required element is absent.
-    #[error("{file}:{line}:{column}: {component} has no <{missing}>")]
-    Missing {
-        /// File.
-        file: String,
-        /// Line of the component.
-        line: usize,
-        /// Column.
-        column: usize,
-        /// The component (e.g. `Body 'femur_r'`).
-        component: String,
-        /// The missing element.
-        missing: String,
-    },
-    /// An element's text is not what it must hold (numbers, a boolean, a name).
-    #[error("{file}:{line}:{column}: {component}: <{field}> {reason}")]
-    BadValue {
-        /// File.
-        file: String,
-        /// Line of the element.
-        line: usize,
-        /// Column.
-        column: usize,
-        /// The component.
-        component: String,
-        /// The element.
-        field: String,
-        /// What is wrong, with the element's text (shortened).
-        reason: String,
-    },
-    /// Two components of one kind share a name.
-    #[error("{file}:{line}:{column}: duplicate {kind} name '{name}'")]
-    Duplicate {
-        /// File.
-        file: String,
-        /// Line of the second one.
-        line: usize,
-        /// Column.
-        column: usize,
-        /// Body, joint, coordinate, frame.
-        kind: &'static str,
-        /// The name.
-        name: String,
-    },
-    /// A socket path that names no frame, or frames that refer to each other in a circle.
-    #[error("{file}:{line}:{column}: {component}: {reason}")]
-    BadFrame {
-        /// File.
-        file: String,
-        /// Line.
-        line: usize,
-        /// Column.
-        column: usize,
-        /// The component whose socket it is.
-        component: String,
-        /// What is wrong.
-        reason: String,
-    },
-    /// A function that cannot be built.
-    #[error("{file}:{line}:{column}: {component}: {source}")]
-    Function {
-        /// File.
-        file: String,
-        /// Line of the function element.
-        line: usize,
-        /// Column.
-        column: usize,
-        /// The component owning it (e.g. `CustomJoint 'knee_r' translation1`).
-        component: String,
-        /// Why.
-        #[source]
-        source: FunctionError,
-    },
-    /// Something the engine cannot represent exactly: refused, never approximated.
-    #[error("{file}:{line}:{column}: {component}: not supported: {reason}")]
-    Unsupported {
-        /// File.
-        file: String,
-        /// Line.
-        line: usize,
-        /// Column.
-        column: usize,
-        /// The component (type and name).
-        component: String,
-        /// Why.
-        reason: String,
-    },
-}
-
-/// 1-based line and column of an element's start.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Position {
-    /// Line.
-    pub line: usize,
-    /// Column (characters).
-    pub column: usize,
-}
+pub use super::error::Position;
 
 /// A model read from an `.osim` file.
 #[derive(Clone, Debug, PartialEq)]
@@ -266,6 +108,8 @@ pub struct OsimModel {
     pub constraints: Vec<Component>,
     /// Everything else that was read past: forces, markers, geometry, ….
     pub skipped: Vec<Component>,
+    /// Where the `<Model>` element starts.
+    pub at: Position,
 }
 
 /// A component listed by type and name.
@@ -548,16 +392,16 @@ pub struct OsimJoint {
 
 impl OsimModel {
     /// Reads an `.osim` file.
-    pub fn from_file(path: impl AsRef<Path>) -> Result<OsimModel, OsimError> {
+    pub fn from_file(path: impl AsRef<Path>) -> Result<OsimModel, LoadError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let io = |source| OsimError::Io {
+        let io = |source| LoadError::Io {
             file: file.clone(),
             source,
         };
         let len = std::fs::metadata(path).map_err(io)?.len();
         if len > MAX_OSIM_BYTES as u64 {
-            return Err(OsimError::TooLarge {
+            return Err(LoadError::TooLarge {
                 file,
                 line: 1,
                 column: 1,
@@ -588,13 +432,13 @@ impl OsimModel {
     /// Refuses, by name, a joint whose generalized speeds are not its coordinates' rates
     /// (BallJoint, FreeJoint): an engine with `u = q̇` joints would compute other generalized
     /// forces than OpenSim for them. `file` names the model in the error.
-    pub fn require_coordinate_rates(&self, file: &str) -> Result<(), OsimError> {
+    pub fn require_coordinate_rates(&self, file: &str) -> Result<(), LoadError> {
         match self
             .joints
             .iter()
             .find(|j| j.speeds == Speeds::AngularVelocity)
         {
-            Some(j) => Err(OsimError::Unsupported {
+            Some(j) => Err(LoadError::Unsupported {
                 file: file.to_string(),
                 line: j.at.line,
                 column: j.at.column,
@@ -652,9 +496,9 @@ impl<'a> Lines<'a> {
     }
 }
 
-fn read_tree(xml: &str, file: &str) -> Result<Tree, OsimError> {
+fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
     if xml.len() > MAX_OSIM_BYTES {
-        return Err(OsimError::TooLarge {
+        return Err(LoadError::TooLarge {
             file: file.into(),
             line: 1,
             column: 1,
@@ -665,7 +509,7 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, OsimError> {
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut nodes: Vec<Node> = Vec::new();
     let mut stack: Vec<usize> = Vec::new();
-    let xml_err = |at: Position, message: String| OsimError::Xml {
+    let xml_err = |at: Position, message: String| LoadError::Xml {
         file: file.into(),
         line: at.line,
         column: at.column,
@@ -680,7 +524,7 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, OsimError> {
         match event {
             Event::Start(ref e) | Event::Empty(ref e) => {
                 if nodes.len() >= MAX_OSIM_ELEMENTS {
-                    return Err(OsimError::TooLarge {
+                    return Err(LoadError::TooLarge {
                         file: file.into(),
                         line: at.line,
                         column: at.column,
@@ -688,7 +532,7 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, OsimError> {
                     });
                 }
                 if stack.len() >= MAX_OSIM_DEPTH {
-                    return Err(OsimError::TooLarge {
+                    return Err(LoadError::TooLarge {
                         file: file.into(),
                         line: at.line,
                         column: at.column,
@@ -820,24 +664,24 @@ impl<'t> Ctx<'t> {
         format!("{} '{}'", self.node(i).name, self.name_of(i))
     }
 
-    fn missing(&self, i: usize, component: &str, missing: &str) -> OsimError {
+    fn missing(&self, i: usize, component: &str, missing: &str) -> LoadError {
         let at = self.node(i).at;
-        OsimError::Missing {
+        LoadError::MissingElement {
             file: self.file.into(),
             line: at.line,
             column: at.column,
-            component: component.into(),
+            element: component.into(),
             missing: missing.into(),
         }
     }
 
-    fn bad(&self, i: usize, component: &str, reason: impl Into<String>) -> OsimError {
+    fn bad(&self, i: usize, component: &str, reason: impl Into<String>) -> LoadError {
         let n = self.node(i);
         let mut text: String = n.text.trim().chars().take(80).collect();
         if n.text.trim().chars().count() > 80 {
             text.push('…');
         }
-        OsimError::BadValue {
+        LoadError::BadValue {
             file: self.file.into(),
             line: n.at.line,
             column: n.at.column,
@@ -847,9 +691,9 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn unsupported(&self, i: usize, component: &str, reason: impl Into<String>) -> OsimError {
+    fn unsupported(&self, i: usize, component: &str, reason: impl Into<String>) -> LoadError {
         let at = self.node(i).at;
-        OsimError::Unsupported {
+        LoadError::Unsupported {
             file: self.file.into(),
             line: at.line,
             column: at.column,
@@ -858,9 +702,9 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn bad_frame(&self, i: usize, component: &str, reason: impl Into<String>) -> OsimError {
+    fn bad_frame(&self, i: usize, component: &str, reason: impl Into<String>) -> LoadError {
         let at = self.node(i).at;
-        OsimError::BadFrame {
+        LoadError::BadFrame {
             file: self.file.into(),
             line: at.line,
             column: at.column,
@@ -870,7 +714,7 @@ impl<'t> Ctx<'t> {
     }
 
     /// Whitespace-separated numbers of element `i`: exactly `n` when `n` is `Some`.
-    fn numbers(&self, i: usize, component: &str, n: Option<usize>) -> Result<Vec<f64>, OsimError> {
+    fn numbers(&self, i: usize, component: &str, n: Option<usize>) -> Result<Vec<f64>, LoadError> {
         let text = &self.node(i).text;
         let mut out = Vec::new();
         // OpenSim writes vectors space-separated; some tools put parentheses or commas around
@@ -899,7 +743,7 @@ impl<'t> Ctx<'t> {
     }
 
     /// Like [`Ctx::numbers`], also bounded by [`MAX_MAGNITUDE`] (values the dynamics uses).
-    fn bounded(&self, i: usize, component: &str, n: Option<usize>) -> Result<Vec<f64>, OsimError> {
+    fn bounded(&self, i: usize, component: &str, n: Option<usize>) -> Result<Vec<f64>, LoadError> {
         let v = self.numbers(i, component, n)?;
         if let Some(x) = v.iter().find(|x| x.abs() > MAX_MAGNITUDE) {
             return Err(self.bad(
@@ -911,7 +755,7 @@ impl<'t> Ctx<'t> {
         Ok(v)
     }
 
-    fn vec3(&self, i: usize, component: &str) -> Result<Vector3<f64>, OsimError> {
+    fn vec3(&self, i: usize, component: &str) -> Result<Vector3<f64>, LoadError> {
         let v = self.bounded(i, component, Some(3))?;
         Ok(Vector3::new(v[0], v[1], v[2]))
     }
@@ -922,7 +766,7 @@ impl<'t> Ctx<'t> {
         name: &str,
         component: &str,
         default: Vector3<f64>,
-    ) -> Result<Vector3<f64>, OsimError> {
+    ) -> Result<Vector3<f64>, LoadError> {
         match self.child(i, name) {
             Some(c) => self.vec3(c, component),
             None => Ok(default),
@@ -935,7 +779,7 @@ impl<'t> Ctx<'t> {
         name: &str,
         component: &str,
         default: f64,
-    ) -> Result<f64, OsimError> {
+    ) -> Result<f64, LoadError> {
         match self.child(i, name) {
             Some(c) => Ok(self.bounded(c, component, Some(1))?[0]),
             None => Ok(default),
@@ -948,7 +792,7 @@ impl<'t> Ctx<'t> {
         name: &str,
         component: &str,
         default: bool,
-    ) -> Result<bool, OsimError> {
+    ) -> Result<bool, LoadError> {
         match self.child(i, name) {
             Some(c) => match self.node(c).text.trim() {
                 "true" | "True" | "TRUE" | "1" => Ok(true),
@@ -987,9 +831,9 @@ fn parse_f64(token: &str) -> Option<f64> {
 
 /// Parses one OpenSim function element (`<SimmSpline>`, `<LinearFunction>`, …); `component`
 /// names its owner in errors.
-fn function(ctx: &Ctx<'_>, i: usize, component: &str) -> Result<Function, OsimError> {
+fn function(ctx: &Ctx<'_>, i: usize, component: &str) -> Result<Function, LoadError> {
     let n = ctx.node(i);
-    let fn_err = |source: FunctionError| OsimError::Function {
+    let fn_err = |source: FunctionError| LoadError::Function {
         file: ctx.file.into(),
         line: n.at.line,
         column: n.at.column,
@@ -1063,7 +907,7 @@ fn function(ctx: &Ctx<'_>, i: usize, component: &str) -> Result<Function, OsimEr
 
 /// Parses a lone OpenSim function element, e.g.
 /// `<SimmSpline><x>0 1 2</x><y>0 1 0</y></SimmSpline>` (also inside an `<OpenSimDocument>`).
-pub fn parse_function(xml: &str, file: &str) -> Result<Function, OsimError> {
+pub fn parse_function(xml: &str, file: &str) -> Result<Function, LoadError> {
     let tree = read_tree(xml, file)?;
     let ctx = Ctx { tree: &tree, file };
     let mut i = 0;
@@ -1078,11 +922,11 @@ pub fn parse_function(xml: &str, file: &str) -> Result<Function, OsimError> {
 }
 
 /// Reads `.osim` text; `file` names it in errors.
-pub fn parse_osim(xml: &str, file: &str) -> Result<OsimModel, OsimError> {
+pub fn parse_osim(xml: &str, file: &str) -> Result<OsimModel, LoadError> {
     let tree = read_tree(xml, file)?;
     let ctx = Ctx { tree: &tree, file };
     let root = ctx.node(0);
-    let not_model = |at: Position, message: String| OsimError::NotAModel {
+    let not_model = |at: Position, message: String| LoadError::NotAModel {
         file: file.into(),
         line: at.line,
         column: at.column,
@@ -1098,7 +942,7 @@ pub fn parse_osim(xml: &str, file: &str) -> Result<OsimModel, OsimError> {
         ));
     }
     let version_text = ctx.attr(0, "Version").unwrap_or("").trim().to_string();
-    let version_err = |reason: &str| OsimError::Version {
+    let version_err = |reason: &str| LoadError::Version {
         file: file.into(),
         line: root.at.line,
         column: root.at.column,
@@ -1192,14 +1036,14 @@ impl<'c, 't> Reader<'c, 't> {
         });
     }
 
-    fn add_frame(&mut self, path: String, def: FrameDef, i: usize) -> Result<(), OsimError> {
+    fn add_frame(&mut self, path: String, def: FrameDef, i: usize) -> Result<(), LoadError> {
         if self.frames.insert(path.clone(), def).is_some() {
             let at = self.ctx.node(i).at;
-            return Err(OsimError::Duplicate {
+            return Err(LoadError::DuplicateName {
                 file: self.ctx.file.into(),
                 line: at.line,
                 column: at.column,
-                kind: "frame",
+                kind: NameKind::Frame,
                 name: path,
             });
         }
@@ -1208,7 +1052,7 @@ impl<'c, 't> Reader<'c, 't> {
 
     /// Registers the `PhysicalOffsetFrame`s among `list`'s children under `base`; lists the
     /// other components as skipped.
-    fn offset_frames(&mut self, list: usize, base: &str, owner: &str) -> Result<(), OsimError> {
+    fn offset_frames(&mut self, list: usize, base: &str, owner: &str) -> Result<(), LoadError> {
         let ctx = self.ctx;
         for c in ctx.children(list).collect::<Vec<_>>() {
             if ctx.node(c).name == "PhysicalOffsetFrame" {
@@ -1225,7 +1069,7 @@ impl<'c, 't> Reader<'c, 't> {
         Ok(())
     }
 
-    fn read(mut self) -> Result<OsimModel, OsimError> {
+    fn read(mut self) -> Result<OsimModel, LoadError> {
         let ctx = self.ctx;
         let m = self.model;
         let model_name = ctx.name_of(m);
@@ -1273,21 +1117,21 @@ impl<'c, 't> Reader<'c, 't> {
         for &j in &joint_nodes {
             let joint = self.joint(j)?;
             if joint_names.insert(joint.name.clone(), ()).is_some() {
-                return Err(OsimError::Duplicate {
+                return Err(LoadError::DuplicateName {
                     file: ctx.file.into(),
                     line: joint.at.line,
                     column: joint.at.column,
-                    kind: "joint",
+                    kind: NameKind::Joint,
                     name: joint.name,
                 });
             }
             for c in &joint.coordinates {
                 if coord_names.insert(c.name.clone(), ()).is_some() {
-                    return Err(OsimError::Duplicate {
+                    return Err(LoadError::DuplicateName {
                         file: ctx.file.into(),
                         line: c.at.line,
                         column: c.at.column,
-                        kind: "coordinate",
+                        kind: NameKind::Coordinate,
                         name: c.name.clone(),
                     });
                 }
@@ -1331,6 +1175,7 @@ impl<'c, 't> Reader<'c, 't> {
             joints,
             constraints,
             skipped: self.skipped,
+            at: ctx.node(m).at,
         })
     }
 
@@ -1349,7 +1194,7 @@ impl<'c, 't> Reader<'c, 't> {
         }
     }
 
-    fn body(&mut self, b: usize) -> Result<(), OsimError> {
+    fn body(&mut self, b: usize) -> Result<(), LoadError> {
         let ctx = self.ctx;
         let name = ctx.name_of(b);
         let component = ctx.describe(b);
@@ -1382,11 +1227,11 @@ impl<'c, 't> Reader<'c, 't> {
             .insert(name.clone(), self.bodies.len())
             .is_some()
         {
-            return Err(OsimError::Duplicate {
+            return Err(LoadError::DuplicateName {
                 file: ctx.file.into(),
                 line: at.line,
                 column: at.column,
-                kind: "body",
+                kind: NameKind::Body,
                 name,
             });
         }
@@ -1413,7 +1258,7 @@ impl<'c, 't> Reader<'c, 't> {
         path: &str,
         socket: usize,
         component: &str,
-    ) -> Result<JointFrame, OsimError> {
+    ) -> Result<JointFrame, LoadError> {
         let ctx = self.ctx;
         let written = path.to_string();
         let mut abs = join_path(base, path).ok_or_else(|| {
@@ -1474,7 +1319,7 @@ impl<'c, 't> Reader<'c, 't> {
         }
     }
 
-    fn joint(&mut self, j: usize) -> Result<OsimJoint, OsimError> {
+    fn joint(&mut self, j: usize) -> Result<OsimJoint, LoadError> {
         let ctx = self.ctx;
         let tag = ctx.node(j).name.as_str();
         let name = ctx.name_of(j);
@@ -1501,7 +1346,7 @@ impl<'c, 't> Reader<'c, 't> {
             ));
         }
         let base = format!("/jointset/{name}");
-        let socket = |s: &str| -> Result<JointFrame, OsimError> {
+        let socket = |s: &str| -> Result<JointFrame, LoadError> {
             let c = ctx
                 .child(j, s)
                 .ok_or_else(|| ctx.missing(j, &component, s))?;
@@ -1587,7 +1432,7 @@ impl<'c, 't> Reader<'c, 't> {
         j: usize,
         component: &str,
         listed: &[usize],
-    ) -> Result<(Vec<Coordinate>, SpatialTransform), OsimError> {
+    ) -> Result<(Vec<Coordinate>, SpatialTransform), LoadError> {
         let ctx = self.ctx;
         const AXES: [&str; 6] = [
             "rotation1",
@@ -1707,11 +1552,11 @@ impl<'c, 't> Reader<'c, 't> {
             }
             if listed_by_name.insert(n.clone(), k).is_some() {
                 let at = ctx.node(k).at;
-                return Err(OsimError::Duplicate {
+                return Err(LoadError::DuplicateName {
                     file: ctx.file.into(),
                     line: at.line,
                     column: at.column,
-                    kind: "coordinate",
+                    kind: NameKind::Coordinate,
                     name: n,
                 });
             }
@@ -1779,7 +1624,7 @@ fn compose(offsets: &[FrameOffset]) -> (Matrix3<f64>, Vector3<f64>) {
     (r, p)
 }
 
-fn coordinate(ctx: &Ctx<'_>, k: usize, motion_type: MotionType) -> Result<Coordinate, OsimError> {
+fn coordinate(ctx: &Ctx<'_>, k: usize, motion_type: MotionType) -> Result<Coordinate, LoadError> {
     let name = ctx.name_of(k);
     if name.is_empty() {
         return Err(ctx.bad(k, "Coordinate", "has no name"));

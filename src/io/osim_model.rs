@@ -19,8 +19,9 @@
 //! - Gravity: the model's `<gravity>`. Constraints, forces, markers, geometry: not part of the
 //!   model (listed by `gait-dyn inspect`).
 
-use super::osim::{BodyRef, JointType, MotionType, OsimError, OsimModel, Position};
-use crate::error::{Error, Result};
+use super::osim::{BodyRef, JointType, MotionType, OsimModel, Position};
+use super::LoadError;
+use crate::error::Error;
 use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
 use crate::model::{CoordinateMotion, CustomAxis, CustomCoordinate, CustomJoint, Model};
 use crate::spatial::{Inertia, Transform};
@@ -36,34 +37,63 @@ impl Model {
     /// let model = Model::from_osim("data/opensim_gait2354/subject01_simbody.osim")?;
     /// assert_eq!(model.nv(), 23);
     /// assert_eq!(model.joint_names()[0], "pelvis_tilt");
-    /// # Ok::<(), gait_dyn::error::Error>(())
+    /// # Ok::<(), gait_dyn::io::LoadError>(())
     /// ```
-    pub fn from_osim(path: impl AsRef<Path>) -> Result<Model> {
+    ///
+    /// # Errors
+    /// [`LoadError::Io`] when the file cannot be read, and those of [`Model::from_osim_str`].
+    pub fn from_osim(path: impl AsRef<Path>) -> Result<Model, LoadError> {
         let path = path.as_ref();
         let osim = OsimModel::from_file(path)?;
         from_osim_model(&osim, &path.display().to_string())
     }
 
-    /// Loads an OpenSim model from the text of an `.osim` file.
-    pub fn from_osim_str(xml: &str) -> Result<Model> {
+    /// Loads an OpenSim model from the text of an `.osim` file (named `<string>` in errors).
+    ///
+    /// # Errors
+    /// A [`LoadError`] naming the line, column and component: malformed XML, input above the
+    /// bounds ([`super::osim::MAX_OSIM_BYTES`] …), missing or malformed elements, duplicate
+    /// names, and everything the engine cannot represent exactly ([`LoadError::Unsupported`]:
+    /// Ball and Free joints, loops, unknown joint or function types…); failures of building
+    /// the model ([`LoadError::Build`]: a non-physical inertia, a massless moving leaf…).
+    pub fn from_osim_str(xml: &str) -> Result<Model, LoadError> {
         let osim = super::osim::parse_osim(xml, "<string>")?;
         from_osim_model(&osim, "<string>")
     }
 
     /// Builds the model from an already read [`OsimModel`] (`file` names it in errors).
-    pub fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Model> {
+    ///
+    /// # Errors
+    /// The conversion's refusals of [`Model::from_osim_str`] ([`LoadError::Unsupported`],
+    /// [`LoadError::Build`]).
+    pub fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Model, LoadError> {
         from_osim_model(osim, file)
     }
 }
 
-fn unsupported(file: &str, at: Position, component: String, reason: String) -> Error {
-    Error::from(OsimError::Unsupported {
+fn unsupported(file: &str, at: Position, component: String, reason: String) -> LoadError {
+    LoadError::Unsupported {
         file: file.to_string(),
         line: at.line,
         column: at.column,
         component,
         reason,
-    })
+    }
+}
+
+/// The place of the component an engine error of building names: the body or joint, else the
+/// `<Model>`.
+fn place_of(osim: &OsimModel, e: &Error) -> Position {
+    let body = |name: &str| osim.bodies.iter().find(|b| b.name == name).map(|b| b.at);
+    let joint = |name: &str| osim.joints.iter().find(|j| j.name == name).map(|j| j.at);
+    let at = match e {
+        Error::TwoParents { second, .. } => joint(second),
+        Error::MasslessLeaf { link, joint: j } => joint(j).or_else(|| body(link)),
+        Error::KinematicLoop { link } | Error::NonPhysicalInertia { link, .. } => body(link),
+        Error::DuplicateName { name, .. } => joint(name).or_else(|| body(name)),
+        _ => None,
+    };
+    at.unwrap_or(osim.at)
 }
 
 fn link_of(r: BodyRef) -> usize {
@@ -76,7 +106,7 @@ fn link_of(r: BodyRef) -> usize {
 /// The joints in Simbody's mobilizer order: level by level from ground, within a level in
 /// file order (`MultibodyGraphMaker::growTree`). Joints whose child is already placed (loops,
 /// reversed joints) and bodies not reached are refused.
-fn tree_order(osim: &OsimModel, file: &str) -> Result<Vec<usize>> {
+fn tree_order(osim: &OsimModel, file: &str) -> Result<Vec<usize>, LoadError> {
     let nl = osim.bodies.len() + 1;
     let mut level: Vec<Option<usize>> = vec![None; nl];
     level[0] = Some(0);
@@ -131,7 +161,7 @@ fn motion(m: MotionType) -> CoordinateMotion {
     }
 }
 
-fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Model> {
+fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Model, LoadError> {
     osim.require_coordinate_rates(file)?;
     let mut links = Vec::with_capacity(osim.bodies.len() + 1);
     links.push(LinkDesc {
@@ -140,7 +170,8 @@ fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Model> {
     });
     for b in &osim.bodies {
         let i_com = b.inertia_matrix();
-        build::validate_inertial(&b.name, b.mass, &b.mass_center, &i_com)?;
+        build::validate_inertial(&b.name, b.mass, &b.mass_center, &i_com)
+            .map_err(|e| LoadError::build(file, b.at, e))?;
         links.push(LinkDesc {
             name: b.name.clone(),
             inertia: Inertia::from_com(b.mass, b.mass_center, i_com),
@@ -208,6 +239,8 @@ fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Model> {
         customs,
         joint_order: true,
     };
-    let model = build::build(desc)?;
-    model.with_gravity(osim.gravity)
+    let model = build::build(desc).map_err(|e| LoadError::build(file, place_of(osim, &e), e))?;
+    model
+        .with_gravity(osim.gravity)
+        .map_err(|e| LoadError::build(file, osim.at, e))
 }

@@ -1,36 +1,32 @@
-//! URDF → [`Model`]: urdf-rs parses, we validate everything it lets through, then
-//! [`crate::model::build`] orders the tree and merges fixed joints.
+//! URDF → [`Model`]: the reader ([`super::urdf_scan`]) checks and records every element the
+//! model is built from, this file turns the records into the model description that
+//! [`crate::model::build`] orders into a tree, merging fixed joints.
 
-use super::urdf_scan as scan;
-use crate::error::{Error, NameKind, Result};
+use super::error::{AxisProblem, LoadError, Position};
+use super::urdf_scan::{self as scan, to_position, JointRec, PoseRec, Scan};
+use crate::linear::LinearCoordinates;
 use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
-use crate::model::{CustomCoordinate, CustomJoint};
+use crate::model::{CustomCoordinate, CustomJoint, LoadOptions};
 use crate::model::{JointKind, Model};
 use crate::spatial::rotation::Rot;
 use crate::spatial::{Inertia, Transform};
-use nalgebra::{Matrix3, Rotation3, Vector3};
-use std::collections::HashMap;
+use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
+use std::io::Read;
 use std::path::Path;
 
-/// Largest URDF accepted, in bytes (a human or robot model is far below: the gait skeleton is
-/// 7 kB, large robot descriptions a few MB).
-pub const MAX_URDF_BYTES: usize = 16 * 1024 * 1024;
-/// Deepest XML element nesting accepted. urdf-rs parses recursively, so this bound (checked by
-/// a non-recursive pre-pass first) is what keeps hostile input from overflowing the stack; a
-/// URDF needs 5 levels (robot/link/visual/geometry/box).
-pub const MAX_XML_DEPTH: usize = 64;
-/// Most XML elements accepted (bounds urdf-rs's in-memory tree).
-pub const MAX_XML_ELEMENTS: usize = 200_000;
-/// Largest magnitude accepted for a finite number in the file (SI units: no body part is
-/// 10⁹ m away or heavy), so that no product the algorithms form can overflow.
-pub const MAX_MAGNITUDE: f64 = 1e9;
+pub use super::urdf_scan::{MAX_URDF_BYTES, MAX_XML_DEPTH, MAX_XML_ELEMENTS};
+
+type Result<T> = std::result::Result<T, LoadError>;
+
+/// The name of URDF text in errors.
+const STRING: &str = "<string>";
 
 impl Model {
-    /// Largest URDF accepted, in bytes ([`Error::TooLarge`] above).
+    /// Largest URDF accepted, in bytes ([`LoadError::TooLarge`] above).
     pub const MAX_URDF_BYTES: usize = MAX_URDF_BYTES;
-    /// Deepest XML element nesting accepted ([`Error::TooLarge`] deeper).
+    /// Deepest XML element nesting accepted ([`LoadError::TooLarge`] deeper).
     pub const MAX_XML_DEPTH: usize = MAX_XML_DEPTH;
-    /// Most XML elements accepted ([`Error::TooLarge`] above).
+    /// Most XML elements accepted ([`LoadError::TooLarge`] above).
     pub const MAX_XML_ELEMENTS: usize = MAX_XML_ELEMENTS;
 
     /// Loads a model from a URDF file.
@@ -39,61 +35,140 @@ impl Model {
     /// planar joints as [`CustomJoint`]s of 6 (3) coordinates named `<joint>_tx`, `_ty`, `_tz`,
     /// `_rx`, `_ry`, `_rz` (planar: `_tx`, `_ty`, `_rz`), translations first, then body-fixed
     /// rotations (OpenSim's FreeJoint/PlanarJoint motion, with `u = q̇`); spherical joints give
-    /// [`Error::Unsupported`], `<mimic>` gives [`Error::Mimic`].
+    /// [`LoadError::UnsupportedJoint`], `<mimic>` gives [`LoadError::Mimic`].
+    ///
+    /// # Errors
+    /// [`LoadError::Io`] when the file cannot be read, [`LoadError::TooLarge`] above
+    /// [`Model::MAX_URDF_BYTES`] (counted while reading, so `/dev/zero` is refused too), and
+    /// those of [`Model::from_urdf_str`], naming this file.
     pub fn from_urdf(path: impl AsRef<Path>) -> Result<Model> {
         let path = path.as_ref();
-        let meta = std::fs::metadata(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        if meta.len() as usize > MAX_URDF_BYTES {
-            return Err(Error::TooLarge {
-                what: format!(
-                    "{} is {} bytes, above the {} byte bound",
-                    path.display(),
-                    meta.len(),
-                    MAX_URDF_BYTES
-                ),
-            });
-        }
-        let xml = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Model::from_urdf_str(&xml)
+        let file = path.display().to_string();
+        let xml = read_bounded(path, &file, MAX_URDF_BYTES)?;
+        from_text(&xml, &file)
     }
 
-    /// Loads a model from URDF text.
+    /// Loads a model from URDF text (named `<string>` in errors).
+    ///
+    /// # Errors
+    /// A [`LoadError`] with line and column: malformed XML ([`LoadError::Xml`]), bounds
+    /// ([`LoadError::TooLarge`]), a root other than `<robot>`, missing or repeated elements and
+    /// attributes, numbers that do not parse exactly or exceed 10⁹
+    /// ([`LoadError::BadNumber`], bound [`super::urdf_scan::MAX_MAGNITUDE`]), spellings URDF readers disagree on
+    /// ([`LoadError::Spelling`]), duplicate names, undefined links, unsupported joint types,
+    /// missing or invalid axes, inverted limits, `<mimic>`; and the engine's refusals to build
+    /// the model ([`LoadError::Build`]: a non-physical inertia, two parents, a loop, several
+    /// roots, a massless moving leaf, more than [`Model::MAX_DOF`] coordinates).
     pub fn from_urdf_str(xml: &str) -> Result<Model> {
-        build::build(parse_description(xml)?)
+        from_text(xml, STRING)
+    }
+
+    /// Loads a model from a URDF file with options (e.g. `collapse: false`).
+    ///
+    /// # Errors
+    /// Those of [`Model::from_urdf`].
+    pub fn from_urdf_with(path: impl AsRef<Path>, options: LoadOptions) -> Result<Model> {
+        let m = Model::from_urdf(path)?;
+        Ok(if options.collapse { m } else { m.uncollapsed() })
+    }
+
+    /// Loads a model from URDF text with options.
+    ///
+    /// # Errors
+    /// Those of [`Model::from_urdf_str`].
+    pub fn from_urdf_str_with(xml: &str, options: LoadOptions) -> Result<Model> {
+        let m = Model::from_urdf_str(xml)?;
+        Ok(if options.collapse { m } else { m.uncollapsed() })
     }
 }
 
-fn finite3(element: &'static str, name: &str, field: &'static str, v: &[f64; 3]) -> Result<()> {
-    for &value in v {
-        if !value.is_finite() {
-            return Err(Error::NonFinite {
-                at: None,
-                element,
-                name: name.to_string(),
-                field,
-                value,
-            });
-        }
+impl LinearCoordinates {
+    /// Loads a URDF whose `<mimic>` joints follow other joints: a mimic joint `j` of joint `i`
+    /// with multiplier `m` and offset `o` (URDF defaults 1 and 0) moves as `q_j = m·q_i + o`,
+    /// a row of `G` with `m` in `i`'s column and `o` in `q0`. Mimics of mimics are resolved to
+    /// the joint at the end of the chain. The coordinates are the non-mimic moving joints, in
+    /// model order, named after them. A file without mimic joints gives `G = I`.
+    ///
+    /// # Errors
+    /// Everything [`Model::from_urdf_str`] rejects except `<mimic>`, plus
+    /// ([`LoadError::Build`] of [`crate::error::Error::Invalid`], at the mimic joint) a mimic
+    /// of an unknown or fixed joint, a fixed mimic joint, and a cycle of mimics.
+    pub fn from_urdf_str(xml: &str) -> Result<Self> {
+        linear_from_text(xml, STRING)
     }
-    Ok(())
+
+    /// [`LinearCoordinates::from_urdf_str`] on a file.
+    ///
+    /// # Errors
+    /// [`LoadError::Io`] when the file cannot be read, [`LoadError::TooLarge`] above
+    /// [`Model::MAX_URDF_BYTES`], and those of [`LinearCoordinates::from_urdf_str`].
+    pub fn from_urdf(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let xml = read_bounded(path, &file, MAX_URDF_BYTES)?;
+        linear_from_text(&xml, &file)
+    }
 }
 
-/// URDF `rpy` is fixed-axis roll, pitch, yaw: `R = Rz(y) Ry(p) Rx(r)`.
-fn pose_rotation(rpy: &[f64; 3]) -> Matrix3<f64> {
-    *Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).matrix()
+/// Reads at most `max` bytes of a file as text: the bound counts the bytes actually read
+/// (`Read::take`), so a device or pipe that reports size 0 (`/dev/zero`) is refused at the
+/// bound instead of read until memory runs out.
+pub(crate) fn read_bounded(path: &Path, file: &str, max: usize) -> Result<String> {
+    let io = |source| LoadError::Io {
+        file: file.to_string(),
+        source,
+    };
+    let f = std::fs::File::open(path).map_err(io)?;
+    let mut bytes = Vec::new();
+    f.take(max as u64 + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() > max {
+        return Err(LoadError::TooLarge {
+            file: file.to_string(),
+            line: 1,
+            column: 1,
+            what: format!("more than {max} bytes, above the {max} byte bound"),
+        });
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        io(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        ))
+    })
 }
 
-/// Parses and validates URDF text into a description (no tree building yet). With
-/// [`parse_description_with_mimic`] the only entries of URDF parsing; both go through
-/// [`parse_description_inner`].
-pub(crate) fn parse_description(xml: &str) -> Result<Description> {
-    parse_description_inner(xml, None)
+fn from_text(xml: &str, file: &str) -> Result<Model> {
+    let scan = scan::scan(xml, file)?;
+    let desc = describe(&scan, file, None)?;
+    build::build(desc).map_err(|e| LoadError::build(file, place_of(&scan, &e), e))
+}
+
+fn linear_from_text(xml: &str, file: &str) -> Result<LinearCoordinates> {
+    let scan = scan::scan(xml, file)?;
+    let mut mimics = Vec::new();
+    let desc = describe(&scan, file, Some(&mut mimics))?;
+    let model = build::build(desc).map_err(|e| LoadError::build(file, place_of(&scan, &e), e))?;
+    LinearCoordinates::with_mimics(model, &mimics).map_err(|(joint, e)| {
+        let at = if joint.is_empty() {
+            to_position(scan.at)
+        } else {
+            scan.joint_at(&joint)
+        };
+        LoadError::build(file, at, e)
+    })
+}
+
+/// The element an engine error of building names: the joint or link, else `<robot>`.
+fn place_of(scan: &Scan, e: &crate::error::Error) -> Position {
+    use crate::error::Error;
+    match e {
+        Error::TwoParents { second, .. } => scan.joint_at(second),
+        Error::MasslessLeaf { joint, .. } => scan.joint_at(joint),
+        Error::KinematicLoop { link } => scan.link_at(link, false),
+        Error::NonPhysicalInertia { link, .. } => scan.link_at(link, true),
+        Error::DuplicateName { name, .. } => scan.joint_at(name),
+        _ => to_position(scan.at),
+    }
 }
 
 /// A URDF `<mimic>` relation: `q[joint] = multiplier · q[mimicked] + offset`.
@@ -105,242 +180,191 @@ pub(crate) struct MimicDesc {
     pub offset: f64,
 }
 
-/// Like [`parse_description`], but keeps mimic joints as moving joints and returns their
-/// relations (for `LinearCoordinates::from_urdf_str`).
-pub(crate) fn parse_description_with_mimic(xml: &str) -> Result<(Description, Vec<MimicDesc>)> {
-    let mut mimics = Vec::new();
-    let desc = parse_description_inner(xml, Some(&mut mimics))?;
-    Ok((desc, mimics))
+/// A pose's rotation: URDF `rpy` is fixed-axis roll, pitch, yaw, `R = Rz(y) Ry(p) Rx(r)`;
+/// `quat_xyzw` a quaternion (normalised; the reader refused a zero one).
+fn pose_rotation(p: &PoseRec) -> Matrix3<f64> {
+    match p.quat {
+        Some([x, y, z, w]) => *UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z))
+            .to_rotation_matrix()
+            .matrix(),
+        None => *Rotation3::from_euler_angles(p.rpy[0], p.rpy[1], p.rpy[2]).matrix(),
+    }
 }
 
-/// The [`scan`] pre-pass first; then urdf-rs and per-element validation, whose errors that
-/// name a link or joint are given the place where it starts.
-fn parse_description_inner(xml: &str, mimics: Option<&mut Vec<MimicDesc>>) -> Result<Description> {
-    let scan = scan::scan(xml)?;
-    describe(xml, mimics).map_err(|e| scan.locate(e))
-}
-
-/// urdf-rs parsing and per-element validation of text the pre-pass accepted.
-fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Description> {
-    let robot = urdf_rs::read_from_string(xml).map_err(|e| Error::Xml {
-        message: e.to_string(),
-        line: None,
-        column: None,
-    })?;
-    let mut link_index: HashMap<&str, usize> = HashMap::new();
-    let mut links = Vec::with_capacity(robot.links.len());
-    for (i, l) in robot.links.iter().enumerate() {
-        if link_index.insert(l.name.as_str(), i).is_some() {
-            return Err(Error::DuplicateName {
-                at: None,
-                kind: NameKind::Link,
-                name: l.name.clone(),
-            });
-        }
-        let inr = &l.inertial;
-        finite3("link", &l.name, "inertial origin xyz", &inr.origin.xyz.0)?;
-        finite3("link", &l.name, "inertial origin rpy", &inr.origin.rpy.0)?;
-        let mass = inr.mass.value;
-        let t = &inr.inertia;
-        let i_frame = Matrix3::new(
-            t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
-        );
-        // The inertia is given in the inertial frame, rotated by its rpy: Ī_link = R Ī Rᵀ.
-        let r = pose_rotation(&inr.origin.rpy.0);
-        let com = Vector3::from(inr.origin.xyz.0);
-        let rt = r.transpose();
-        let i_com = Rot::dense(&rt).congruence_t(&i_frame);
-        build::validate_inertial(&l.name, mass, &com, &i_frame)?;
-        let inertia = Inertia::from_com(mass, com, i_com);
-        if inertia.to_matrix().iter().any(|x| !x.is_finite()) {
-            return Err(Error::NonPhysicalInertia {
-                at: None,
-                link: l.name.clone(),
-                reason: "the spatial inertia overflows".into(),
-            });
-        }
+/// The records of the reader → the model description, with the semantic checks (inertias,
+/// axes, links of joints) located at the element they concern. With `mimics`, `<mimic>` joints
+/// stay moving joints and their relations are returned there; without, they are refused.
+fn describe(
+    scan: &Scan,
+    file: &str,
+    mut mimics: Option<&mut Vec<MimicDesc>>,
+) -> Result<Description> {
+    let at = |p: (usize, usize)| to_position(p);
+    let mut links = Vec::with_capacity(scan.links.len());
+    for l in &scan.links {
+        let inertia = match &l.inertial {
+            None => Inertia::zero(),
+            Some(inr) => {
+                let [ixx, ixy, ixz, iyy, iyz, izz] = inr.inertia;
+                let i_frame = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+                // The inertia is given in the inertial frame, rotated by its origin: Ī = R Ī' Rᵀ.
+                let r = pose_rotation(&inr.origin);
+                let com = Vector3::from(inr.origin.xyz);
+                let i_com = Rot::dense(&r.transpose()).congruence_t(&i_frame);
+                build::validate_inertial(&l.name, inr.mass, &com, &i_frame)
+                    .map_err(|e| LoadError::build(file, at(inr.at), e))?;
+                let inertia = Inertia::from_com(inr.mass, com, i_com);
+                if inertia.to_matrix().iter().any(|x| !x.is_finite()) {
+                    let e = crate::error::Error::NonPhysicalInertia {
+                        link: l.name.clone(),
+                        reason: "the spatial inertia overflows".into(),
+                    };
+                    return Err(LoadError::build(file, at(inr.at), e));
+                }
+                inertia
+            }
+        };
         links.push(LinkDesc {
             name: l.name.clone(),
             inertia,
         });
     }
-    let mut joint_names: HashMap<&str, ()> = HashMap::new();
-    let mut joints = Vec::with_capacity(robot.joints.len());
+    let mut joints = Vec::with_capacity(scan.joints.len());
     let mut customs = Vec::new();
-    for j in &robot.joints {
-        if joint_names.insert(j.name.as_str(), ()).is_some() {
-            return Err(Error::DuplicateName {
-                at: None,
-                kind: NameKind::Joint,
-                name: j.name.clone(),
-            });
-        }
-        let parent = *link_index
-            .get(j.parent.link.as_str())
-            .ok_or_else(|| Error::UnknownLink {
-                at: None,
-                joint: j.name.clone(),
-                role: "parent",
-                link: j.parent.link.clone(),
-            })?;
-        let child = *link_index
-            .get(j.child.link.as_str())
-            .ok_or_else(|| Error::UnknownLink {
-                at: None,
-                joint: j.name.clone(),
-                role: "child",
-                link: j.child.link.clone(),
-            })?;
-        if parent == child {
-            return Err(Error::KinematicLoop {
-                link: j.child.link.clone(),
-            });
-        }
-        if let Some(m) = &j.mimic {
-            let Some(list) = mimics.as_deref_mut() else {
-                return Err(Error::Mimic {
-                    joint: j.name.clone(),
-                    mimicked: m.joint.clone(),
-                });
-            };
-            let (multiplier, offset) = (m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0));
-            for (field, value) in [("mimic multiplier", multiplier), ("mimic offset", offset)] {
-                if !value.is_finite() {
-                    return Err(Error::NonFinite {
-                        at: None,
-                        element: "joint",
-                        name: j.name.clone(),
-                        field,
-                        value,
-                    });
-                }
-            }
-            list.push(MimicDesc {
-                joint: j.name.clone(),
-                mimicked: m.joint.clone(),
-                multiplier,
-                offset,
-            });
-        }
-        let kind = match j.joint_type {
-            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-                DescKind::Moving(JointKind::Revolute)
-            }
-            urdf_rs::JointType::Prismatic => DescKind::Moving(JointKind::Prismatic),
-            urdf_rs::JointType::Fixed => DescKind::Fixed,
-            // Placeholders: replaced by the custom joint once the axis is checked.
-            urdf_rs::JointType::Floating | urdf_rs::JointType::Planar => {
-                DescKind::Custom(usize::MAX)
-            }
-            ref other => {
-                return Err(Error::Unsupported {
-                    at: None,
-                    joint: j.name.clone(),
-                    kind: format!("{other:?}").to_lowercase(),
-                })
-            }
-        };
-        finite3("joint", &j.name, "origin xyz", &j.origin.xyz.0)?;
-        finite3("joint", &j.name, "origin rpy", &j.origin.rpy.0)?;
-        let origin = Transform::from_placement(
-            &pose_rotation(&j.origin.rpy.0),
-            &Vector3::from(j.origin.xyz.0),
-        );
-        let mut axis = Vector3::from(j.axis.xyz.0);
-        let (mut lower, mut upper) = (f64::NEG_INFINITY, f64::INFINITY);
-        if let DescKind::Moving(_) | DescKind::Custom(_) = kind {
-            let raw = j.axis.xyz.0;
-            if raw.iter().any(|x| !x.is_finite()) {
-                return Err(Error::BadAxis {
-                    at: None,
-                    joint: j.name.clone(),
-                    axis: raw,
-                    reason: "not finite",
-                });
-            }
-            let n = axis.norm();
-            if n < 1e-9 {
-                return Err(Error::BadAxis {
-                    at: None,
-                    joint: j.name.clone(),
-                    axis: raw,
-                    reason: "zero length",
-                });
-            }
-            axis /= n;
-            // Snap exact unit axes so the specialised kernels apply.
-            for k in 0..3 {
-                if (axis[k].abs() - 1.0).abs() < 1e-15 {
-                    axis = Vector3::zeros();
-                    axis[k] = raw[k].signum();
-                }
-            }
-            if j.joint_type != urdf_rs::JointType::Continuous {
-                lower = j.limit.lower;
-                upper = j.limit.upper;
-                if lower.is_nan() || upper.is_nan() {
-                    return Err(Error::NonFinite {
-                        at: None,
-                        element: "joint",
-                        name: j.name.clone(),
-                        field: "limit",
-                        value: f64::NAN,
-                    });
-                }
-                if lower > upper {
-                    return Err(Error::BadLimits {
-                        at: None,
-                        joint: j.name.clone(),
-                        lower,
-                        upper,
-                    });
-                }
-                // urdf-rs reads an absent <limit> as 0..0; a revolute joint locked at zero is
-                // never what such a file means, so treat 0..0 as unlimited.
-                if lower == 0.0 && upper == 0.0 {
-                    lower = f64::NEG_INFINITY;
-                    upper = f64::INFINITY;
-                }
-            }
-        }
-        let kind = match kind {
-            DescKind::Custom(_) => {
-                let cj = free_or_planar(&j.name, &j.joint_type, &axis);
-                let cj = cj.clone().validated().map_err(|p| Error::BadAxis {
-                    at: None,
-                    joint: j.name.clone(),
-                    axis: j.axis.xyz.0,
-                    reason: if p == crate::model::custom_joint::CustomJointProblem::Axis(0) {
-                        "zero length"
-                    } else {
-                        "cannot make a plane"
-                    },
-                })?;
-                customs.push(cj);
-                DescKind::Custom(customs.len() - 1)
-            }
-            k => k,
-        };
-        joints.push(JointDesc {
-            name: j.name.clone(),
-            kind,
-            parent,
-            child,
-            origin,
-            axis,
-            lower,
-            upper,
-        });
+    for j in &scan.joints {
+        joints.push(joint(scan, file, j, &mut customs, mimics.as_deref_mut())?);
     }
     if links.is_empty() {
-        return Err(Error::Roots { roots: vec![] });
+        let e = crate::error::Error::Roots { roots: vec![] };
+        return Err(LoadError::build(file, at(scan.at), e));
     }
     Ok(Description {
-        name: robot.name.clone(),
+        name: scan.name.clone(),
         links,
         joints,
         customs,
         joint_order: false,
+    })
+}
+
+fn joint(
+    scan: &Scan,
+    file: &str,
+    j: &JointRec,
+    customs: &mut Vec<CustomJoint>,
+    mimics: Option<&mut Vec<MimicDesc>>,
+) -> Result<JointDesc> {
+    let (line, column) = j.at;
+    // The reader checked that both links exist.
+    let parent = scan.link_index.get(&j.parent).copied().unwrap_or(0);
+    let child = scan.link_index.get(&j.child).copied().unwrap_or(0);
+    if parent == child {
+        let e = crate::error::Error::KinematicLoop {
+            link: j.child.clone(),
+        };
+        return Err(LoadError::build(file, to_position(j.at), e));
+    }
+    if let Some(m) = &j.mimic {
+        let Some(list) = mimics else {
+            return Err(LoadError::Mimic {
+                file: file.to_string(),
+                line,
+                column,
+                joint: j.name.clone(),
+                mimicked: m.joint.clone(),
+            });
+        };
+        list.push(MimicDesc {
+            joint: j.name.clone(),
+            mimicked: m.joint.clone(),
+            multiplier: m.multiplier.unwrap_or(1.0),
+            offset: m.offset.unwrap_or(0.0),
+        });
+    }
+    let kind = match j.kind.as_str() {
+        "revolute" | "continuous" => DescKind::Moving(JointKind::Revolute),
+        "prismatic" => DescKind::Moving(JointKind::Prismatic),
+        "fixed" => DescKind::Fixed,
+        // Placeholders: replaced by the custom joint once the axis is checked.
+        "floating" | "planar" => DescKind::Custom(usize::MAX),
+        other => {
+            return Err(LoadError::UnsupportedJoint {
+                file: file.to_string(),
+                line,
+                column,
+                joint: j.name.clone(),
+                kind: other.to_string(),
+            })
+        }
+    };
+    let origin = Transform::from_placement(&pose_rotation(&j.origin), &Vector3::from(j.origin.xyz));
+    // URDF's default axis is x (used by floating joints, which need none).
+    let (raw, axis_at) = j.axis.unwrap_or(([1.0, 0.0, 0.0], j.at));
+    let bad_axis = |reason| LoadError::BadAxis {
+        file: file.to_string(),
+        line: axis_at.0,
+        column: axis_at.1,
+        joint: j.name.clone(),
+        axis: raw,
+        reason,
+    };
+    let mut axis = Vector3::from(raw);
+    let (mut lower, mut upper) = (f64::NEG_INFINITY, f64::INFINITY);
+    if let DescKind::Moving(_) | DescKind::Custom(_) = kind {
+        if raw.iter().any(|x| !x.is_finite()) {
+            return Err(bad_axis(AxisProblem::NotFinite));
+        }
+        let n = axis.norm();
+        if !(n >= 1e-9) {
+            return Err(bad_axis(AxisProblem::ZeroLength));
+        }
+        axis /= n;
+        // Snap exact unit axes so the specialised kernels apply.
+        for k in 0..3 {
+            if (axis[k].abs() - 1.0).abs() < 1e-15 {
+                axis = Vector3::zeros();
+                axis[k] = raw[k].signum();
+            }
+        }
+        if j.kind != "continuous" {
+            if let Some(l) = &j.limit {
+                lower = l.lower;
+                upper = l.upper;
+            }
+            // An absent <limit> (and URDF's 0..0 default): a revolute joint locked at zero is
+            // never what such a file means, so treat 0..0 as unlimited.
+            if lower == 0.0 && upper == 0.0 {
+                lower = f64::NEG_INFINITY;
+                upper = f64::INFINITY;
+            }
+        }
+    }
+    let kind = match kind {
+        DescKind::Custom(_) => {
+            let cj = free_or_planar(&j.name, j.kind == "floating", &axis);
+            let cj = cj.clone().validated().map_err(|p| {
+                bad_axis(
+                    if p == crate::model::custom_joint::CustomJointProblem::Axis(0) {
+                        AxisProblem::ZeroLength
+                    } else {
+                        AxisProblem::NoPlane
+                    },
+                )
+            })?;
+            customs.push(cj);
+            DescKind::Custom(customs.len() - 1)
+        }
+        k => k,
+    };
+    Ok(JointDesc {
+        name: j.name.clone(),
+        kind,
+        parent,
+        child,
+        origin,
+        axis,
+        lower,
+        upper,
     })
 }
 
@@ -350,7 +374,7 @@ fn describe(xml: &str, mut mimics: Option<&mut Vec<MimicDesc>>) -> Result<Descri
 /// `<joint>_rx, _ry, _rz`, body-fixed X-Y-Z rotations; `planar` (normal `n` = the axis):
 /// `<joint>_tx, _ty` along two in-plane axes `e₁, e₂` with `e₁ × e₂ = n` (x and y for n = z),
 /// then `<joint>_rz` about `n`.
-fn free_or_planar(name: &str, kind: &urdf_rs::JointType, axis: &Vector3<f64>) -> CustomJoint {
+fn free_or_planar(name: &str, floating: bool, axis: &Vector3<f64>) -> CustomJoint {
     use crate::model::CoordinateMotion::{Rotational, Translational};
     let coord = |suffix: &str, motion| CustomCoordinate {
         name: format!("{name}_{suffix}"),
@@ -359,7 +383,7 @@ fn free_or_planar(name: &str, kind: &urdf_rs::JointType, axis: &Vector3<f64>) ->
         motion,
     };
     let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
-    if *kind == urdf_rs::JointType::Floating {
+    if floating {
         let coords = ["tx", "ty", "tz"]
             .map(|s| coord(s, Translational))
             .into_iter()

@@ -1,111 +1,166 @@
-//! The pre-pass: one non-recursive pass of `quick-xml` over the text, before urdf-rs sees it.
+//! The URDF reader: one non-recursive pass of `quick-xml` over the text, which checks every
+//! element and attribute it reads and records what the model is built from.
 //!
-//! urdf-rs 0.10 checks almost nothing (the design notes list what it lets through): it
-//! drops unparsable numbers from lists (`xyz="1 abc 2 3"` becomes `[1, 2, 3]`), defaults a
-//! missing `<axis>` to x, accepts joints naming undefined links and any root element, and
-//! recurses once per nesting level. This pass bounds size, depth and element count, checks the
-//! structure that the rest of the loader relies on, parses every number urdf-rs will parse (so
-//! the values it later returns are exactly the ones written) and records where each link and
-//! joint starts, so that later, semantic errors can be located too.
+//! What the model is built from is exactly what this pass checked: there is no second parser
+//! (urdf-rs, used before, matched local names, so `<x:joint>`, `x:xyz="…"` and attributes
+//! written as child elements, `<origin><xyz>…</xyz></origin>`, reached the model past every
+//! check). The pass bounds size, depth and element count; refuses namespace prefixes, child
+//! elements and text where URDF has none; parses every number it reads (exactly as written:
+//! `xyz="1 abc 2 3"` is an error, not `[1, 2, 3]`); and records where each link and joint
+//! starts so that later, semantic errors are located too. Line and column are counted
+//! incrementally (each byte once), attribute duplicates through a hash set.
 
-use super::urdf::{MAX_MAGNITUDE, MAX_URDF_BYTES, MAX_XML_DEPTH, MAX_XML_ELEMENTS};
-use crate::error::{Error, NameKind, Position, Result};
+use super::error::{excerpt, LinkRole, LoadError, Position};
+use crate::error::NameKind;
 use quick_xml::events::{BytesStart, Event};
 use std::collections::{HashMap, HashSet};
+
+/// Largest URDF accepted, in bytes (a human or robot model is far below: the gait skeleton is
+/// 7 kB, large robot descriptions a few MB).
+pub const MAX_URDF_BYTES: usize = 16 * 1024 * 1024;
+/// Deepest XML element nesting accepted: the pass itself does not recurse, the bound keeps its
+/// stack of open elements small; a URDF needs 5 levels (robot/link/visual/geometry/box).
+pub const MAX_XML_DEPTH: usize = 64;
+/// Most XML elements accepted.
+pub const MAX_XML_ELEMENTS: usize = 200_000;
+/// Largest magnitude accepted for a finite number in the file (SI units: no body part is
+/// 10⁹ m away or heavy), so that no product the algorithms form can overflow.
+pub const MAX_MAGNITUDE: f64 = 1e9;
+
+type Result<T> = std::result::Result<T, LoadError>;
 
 /// 1-based line and column.
 pub(super) type Pos = (usize, usize);
 
-/// Where a link's parts start.
-#[derive(Clone, Debug, Default)]
-pub(super) struct LinkPos {
-    pub at: Pos,
-    pub inertial: Option<Pos>,
+pub(super) fn to_position((line, column): Pos) -> Position {
+    Position { line, column }
 }
 
-/// Where a joint's parts start.
+/// An `<origin>` as written (absent attributes are zero).
 #[derive(Clone, Debug, Default)]
-pub(super) struct JointPos {
-    pub at: Pos,
-    pub origin: Option<Pos>,
-    pub axis: Option<Pos>,
-    pub limit: Option<Pos>,
+pub(super) struct PoseRec {
+    pub xyz: [f64; 3],
+    pub rpy: [f64; 3],
+    /// `quat_xyzw`, when given instead of `rpy`.
+    pub quat: Option<[f64; 4]>,
 }
 
-/// What the pre-pass learned.
+/// A link's `<inertial>`.
+#[derive(Clone, Debug, Default)]
+pub(super) struct InertialRec {
+    pub at: Pos,
+    pub origin: PoseRec,
+    pub mass: f64,
+    /// ixx, ixy, ixz, iyy, iyz, izz.
+    pub inertia: [f64; 6],
+}
+
+/// A `<link>`.
+#[derive(Clone, Debug, Default)]
+pub(super) struct LinkRec {
+    pub name: String,
+    pub at: Pos,
+    pub inertial: Option<InertialRec>,
+}
+
+/// A joint's `<limit>`: lower and upper as written (absent: 0, URDF's default).
+#[derive(Clone, Debug, Default)]
+pub(super) struct LimitRec {
+    pub lower: f64,
+    pub upper: f64,
+}
+
+/// A joint's `<mimic>`.
+#[derive(Clone, Debug, Default)]
+pub(super) struct MimicRec {
+    pub joint: String,
+    pub multiplier: Option<f64>,
+    pub offset: Option<f64>,
+}
+
+/// A `<joint>`.
+#[derive(Clone, Debug, Default)]
+pub(super) struct JointRec {
+    pub name: String,
+    pub kind: String,
+    pub at: Pos,
+    pub origin: PoseRec,
+    pub parent: String,
+    pub child: String,
+    /// The axis and where its element starts.
+    pub axis: Option<([f64; 3], Pos)>,
+    pub limit: Option<LimitRec>,
+    pub mimic: Option<MimicRec>,
+}
+
+/// What the pass read: the robot's name, links and joints in file order.
 #[derive(Debug, Default)]
 pub(super) struct Scan {
-    pub links: HashMap<String, LinkPos>,
-    pub joints: HashMap<String, JointPos>,
+    pub name: String,
+    /// Where `<robot>` starts.
+    pub at: Pos,
+    pub links: Vec<LinkRec>,
+    pub joints: Vec<JointRec>,
+    pub link_index: HashMap<String, usize>,
+    pub joint_index: HashMap<String, usize>,
 }
 
 impl Scan {
-    /// Gives an error naming a link or joint the place where that element starts.
-    pub(super) fn locate(&self, e: Error) -> Error {
-        let pos = match &e {
-            Error::UnknownLink { joint, .. } | Error::Unsupported { joint, .. } => {
-                self.joints.get(joint).map(|j| j.at)
+    /// Where the link `name` starts (its `<inertial>` with `inertial`), else the robot.
+    pub(super) fn link_at(&self, name: &str, inertial: bool) -> Position {
+        let p = self.link_index.get(name).map(|&i| {
+            let l = &self.links[i];
+            match (&l.inertial, inertial) {
+                (Some(inr), true) => inr.at,
+                _ => l.at,
             }
-            Error::BadAxis { joint, .. } | Error::MissingAxis { joint, .. } => {
-                self.joints.get(joint).map(|j| j.axis.unwrap_or(j.at))
-            }
-            Error::BadLimits { joint, .. } => {
-                self.joints.get(joint).map(|j| j.limit.unwrap_or(j.at))
-            }
-            Error::NonPhysicalInertia { link, .. } => {
-                self.links.get(link).map(|l| l.inertial.unwrap_or(l.at))
-            }
-            Error::NonFinite { element, name, .. } => match *element {
-                "joint" => self.joints.get(name).map(|j| j.origin.unwrap_or(j.at)),
-                _ => self.links.get(name).map(|l| l.inertial.unwrap_or(l.at)),
-            },
-            Error::DuplicateName { kind, name, .. } => match *kind {
-                NameKind::Joint => self.joints.get(name).map(|j| j.at),
-                _ => self.links.get(name).map(|l| l.at),
-            },
-            _ => None,
-        };
-        let Some((line, column)) = pos else {
-            return e;
-        };
-        let mut e = e;
-        match &mut e {
-            Error::UnknownLink { at, .. }
-            | Error::Unsupported { at, .. }
-            | Error::BadAxis { at, .. }
-            | Error::MissingAxis { at, .. }
-            | Error::BadLimits { at, .. }
-            | Error::NonPhysicalInertia { at, .. }
-            | Error::NonFinite { at, .. }
-            | Error::DuplicateName { at, .. } => *at = Some(Position { line, column }),
-            _ => {}
-        }
-        e
+        });
+        to_position(p.unwrap_or(self.at))
+    }
+    /// Where the joint `name` starts, else the robot.
+    pub(super) fn joint_at(&self, name: &str) -> Position {
+        let p = self.joint_index.get(name).map(|&j| self.joints[j].at);
+        to_position(p.unwrap_or(self.at))
     }
 }
 
-/// Byte offset → line and column.
-struct Lines<'a> {
+/// Byte offset → line and column, counted forward from the last position asked for (the
+/// pass asks in increasing order, so each byte is counted once: linear in the file, also for
+/// a one-line file of millions of elements).
+struct Cursor<'a> {
     text: &'a str,
-    starts: Vec<usize>,
+    offset: usize,
+    line: usize,
+    column: usize,
 }
 
-impl<'a> Lines<'a> {
+impl<'a> Cursor<'a> {
     fn new(text: &'a str) -> Self {
-        let mut starts = vec![0];
-        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
-        Lines { text, starts }
+        Cursor {
+            text,
+            offset: 0,
+            line: 1,
+            column: 1,
+        }
     }
-    fn pos(&self, offset: usize) -> Pos {
+    fn pos(&mut self, offset: usize) -> Pos {
         let offset = offset.min(self.text.len());
-        let line = self.starts.partition_point(|&s| s <= offset).max(1);
-        let start = self.starts[line - 1];
-        let column = self
-            .text
-            .get(start..offset)
-            .map_or(offset - start, |s| s.chars().count())
-            + 1;
-        (line, column)
+        if offset < self.offset {
+            // Backwards (only for an error position): count again from the start.
+            *self = Cursor::new(self.text);
+        }
+        let piece = &self.text.as_bytes()[self.offset..offset];
+        for &b in piece {
+            if b == b'\n' {
+                self.line += 1;
+                self.column = 1;
+            } else if b & 0xC0 != 0x80 {
+                // Columns count characters: skip UTF-8 continuation bytes.
+                self.column += 1;
+            }
+        }
+        self.offset = offset;
+        (self.line, self.column)
     }
 }
 
@@ -119,8 +174,11 @@ const JOINT_TYPES: [&str; 7] = [
     "planar",
     "spherical",
 ];
-/// Joint types that need an `<axis>` (urdf-rs silently uses x without one).
+/// Joint types that need an `<axis>` (URDF's default x is never what a file that omits it
+/// means for these).
 const AXIS_TYPES: [&str; 4] = ["revolute", "continuous", "prismatic", "planar"];
+/// Geometry shapes URDF defines.
+const SHAPES: [&str; 5] = ["box", "cylinder", "capsule", "sphere", "mesh"];
 
 /// The numeric attributes of an element at `path` (names from the root, the element last):
 /// `(attribute, how many numbers, infinities allowed)`.
@@ -154,7 +212,7 @@ fn numeric_attributes(path: &[&str]) -> &'static [(&'static str, usize, bool)] {
             &[("rgba", 4, false)]
         }
         ["robot", "joint", "axis"] => &[("xyz", 3, false)],
-        // Infinite limits mean "no limit" (urdf-rs itself writes them for URDF 1.2).
+        // Infinite limits mean "no limit" (URDF 1.2 writes them so).
         ["robot", "joint", "limit"] => &[
             ("lower", 1, true),
             ("upper", 1, true),
@@ -183,6 +241,7 @@ fn single_children(path: &[&str]) -> &'static [&'static str] {
         ["robot", "link"] => &["inertial"],
         ["robot", "link", "inertial"] => &["origin", "mass", "inertia"],
         ["robot", "link", "visual" | "collision"] => &["origin", "geometry"],
+        ["robot", "link", "visual" | "collision", "geometry"] => &SHAPES,
         ["robot", "joint"] => &[
             "origin",
             "parent",
@@ -198,30 +257,88 @@ fn single_children(path: &[&str]) -> &'static [&'static str] {
     }
 }
 
+/// Whether the element at `path` is one the reader knows (its attributes, children and text
+/// are checked); everything under other elements (`<gazebo>`, `<transmission>`, extensions)
+/// is skipped unread.
+fn known(path: &[&str]) -> bool {
+    match path {
+        ["robot"] | ["robot", "link" | "joint" | "material"] => true,
+        ["robot", "link", "inertial" | "visual" | "collision"] => true,
+        ["robot", "link", "inertial", "origin" | "mass" | "inertia"] => true,
+        ["robot", "link", "visual" | "collision", "origin" | "geometry"] => true,
+        ["robot", "link", "visual", "material"] => true,
+        ["robot", "link", "visual" | "collision", "geometry", shape] => SHAPES.contains(shape),
+        ["robot", "material", "color" | "texture"] => true,
+        ["robot", "link", "visual", "material", "color" | "texture"] => true,
+        ["robot", "joint", part] => matches!(
+            *part,
+            "origin"
+                | "parent"
+                | "child"
+                | "axis"
+                | "limit"
+                | "dynamics"
+                | "mimic"
+                | "safety_controller"
+                | "calibration"
+        ),
+        _ => false,
+    }
+}
+
+/// Whether a known element holds only attributes (no child elements in URDF).
+fn is_leaf(path: &[&str]) -> bool {
+    match path.last() {
+        Some(&"geometry") | Some(&"material") => false,
+        Some(&last) => {
+            known(path)
+                && !matches!(
+                    last,
+                    "robot" | "link" | "joint" | "inertial" | "visual" | "collision"
+                )
+        }
+        None => false,
+    }
+}
+
+/// A number's text as a message shows it (long tokens shortened).
+fn token_text(token: &str) -> String {
+    excerpt(token)
+}
+
 /// Parses a whitespace-separated list of exactly `n` numbers.
 fn parse_numbers(text: &str, n: usize, allow_inf: bool) -> std::result::Result<Vec<f64>, String> {
     let mut out = Vec::with_capacity(n);
     for token in text.split_whitespace() {
         let v: f64 = token
             .parse()
-            .map_err(|_| format!("has '{token}', which is not a number"))?;
+            .map_err(|_| format!("has '{}', which is not a number", token_text(token)))?;
         if v.is_nan() || (!allow_inf && v.is_infinite()) {
-            return Err(format!("has '{token}', which is not finite"));
+            return Err(format!("has '{}', which is not finite", token_text(token)));
         }
         if v.is_finite() && v.abs() > MAX_MAGNITUDE {
             // Finite but absurd: m·c² and the algorithms' products would overflow.
             return Err(format!(
-                "has '{token}', larger in magnitude than {MAX_MAGNITUDE:e}"
+                "has '{}', larger in magnitude than {MAX_MAGNITUDE:e}",
+                token_text(token)
             ));
         }
         out.push(v);
+        if out.len() > n {
+            break;
+        }
     }
     if out.len() != n {
-        return Err(format!(
-            "has {} number{}, expected {n}",
-            out.len(),
-            if out.len() == 1 { "" } else { "s" }
-        ));
+        let count = if out.len() > n {
+            format!("more than {n} numbers")
+        } else {
+            format!(
+                "{} number{}",
+                out.len(),
+                if out.len() == 1 { "" } else { "s" }
+            )
+        };
+        return Err(format!("has {count}, expected {n}"));
     }
     Ok(out)
 }
@@ -237,37 +354,80 @@ struct Open {
 /// The link or joint being read.
 enum Owner {
     None,
-    Link(String),
-    Joint {
-        name: String,
-        kind: String,
-        axis: bool,
-    },
+    Link(LinkRec),
+    Joint(JointRec),
 }
 
 impl Owner {
     fn describe(&self) -> String {
         match self {
             Owner::None => "robot".to_string(),
-            Owner::Link(n) => format!("link '{n}'"),
-            Owner::Joint { name, .. } => format!("joint '{name}'"),
+            Owner::Link(l) => format!("link '{}'", l.name),
+            Owner::Joint(j) => format!("joint '{}'", j.name),
         }
     }
 }
 
-fn attributes(e: &BytesStart<'_>, at: Pos) -> Result<Vec<(String, String)>> {
-    let xml_err = |message: String| Error::Xml {
-        message,
-        line: Some(at.0),
-        column: Some(at.1),
-    };
+/// The reader's state.
+struct Reader<'f> {
+    file: &'f str,
+    out: Scan,
+    stack: Vec<Open>,
+    owner: Owner,
+    seen_root: bool,
+    /// (joint, role, link, place) for the check once every link is known.
+    link_refs: Vec<(String, LinkRole, String, Pos)>,
+}
+
+impl Reader<'_> {
+    fn xml(&self, at: Pos, message: String) -> LoadError {
+        LoadError::Xml {
+            file: self.file.to_string(),
+            line: at.0,
+            column: at.1,
+            message,
+        }
+    }
+
+    fn spelling(&self, at: Pos, element: String, what: String, fix: String) -> LoadError {
+        LoadError::Spelling {
+            file: self.file.to_string(),
+            line: at.0,
+            column: at.1,
+            element,
+            what,
+            fix,
+        }
+    }
+
+    /// The element at the top of the stack, as messages name it.
+    fn parent_description(&self) -> String {
+        match self.stack.len() {
+            0 => "the document".to_string(),
+            1 => "robot".to_string(),
+            2 => self.owner.describe(),
+            _ => format!(
+                "<{}> of {}",
+                self.stack.last().map_or("", |o| o.name.as_str()),
+                self.owner.describe()
+            ),
+        }
+    }
+}
+
+/// An attribute list read with checks: unique keys (hashed, not quadratic), unescaped values.
+fn attributes(r: &Reader<'_>, e: &BytesStart<'_>, at: Pos) -> Result<Vec<(String, String)>> {
     let mut out = Vec::new();
-    for a in e.attributes() {
-        let a = a.map_err(|err| xml_err(err.to_string()))?;
+    let mut keys: HashSet<Vec<u8>> = HashSet::new();
+    for a in e.attributes().with_checks(false) {
+        let a = a.map_err(|err| r.xml(at, err.to_string()))?;
         let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
+        if !keys.insert(a.key.as_ref().to_vec()) {
+            return Err(r.xml(at, format!("attribute {key} appears twice")));
+        }
         let value = a
             .unescape_value()
-            .map_err(|err| xml_err(format!("attribute {key}: {err}")))?
+            .map_err(|err| r.xml(at, format!("attribute {key}: {err}")))?
             .into_owned();
         out.push((key, value));
     }
@@ -281,34 +441,37 @@ fn get<'v>(attrs: &'v [(String, String)], key: &str) -> Option<&'v str> {
         .map(|(_, v)| v.as_str())
 }
 
-/// Runs the pre-pass over `xml`.
-pub(super) fn scan(xml: &str) -> Result<Scan> {
+/// Reads URDF text (`file` names it in errors).
+pub(super) fn scan(xml: &str, file: &str) -> Result<Scan> {
     if xml.len() > MAX_URDF_BYTES {
-        return Err(Error::TooLarge {
+        return Err(LoadError::TooLarge {
+            file: file.to_string(),
+            line: 1,
+            column: 1,
             what: format!("{} bytes, above the {MAX_URDF_BYTES} byte bound", xml.len()),
         });
     }
-    let lines = Lines::new(xml);
+    let mut cursor = Cursor::new(xml);
     let mut reader = quick_xml::Reader::from_str(xml);
-    let mut out = Scan::default();
-    let mut stack: Vec<Open> = Vec::new();
-    let mut owner = Owner::None;
-    let mut seen_root = false;
+    let mut r = Reader {
+        file,
+        out: Scan::default(),
+        stack: Vec::new(),
+        owner: Owner::None,
+        seen_root: false,
+        link_refs: Vec::new(),
+    };
     let mut elements = 0usize;
-    // (joint, role, link, place) for the check once every link is known.
-    let mut link_refs: Vec<(String, &'static str, String, Pos)> = Vec::new();
     loop {
         let offset = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX);
-        let event = reader.read_event().map_err(|e| {
-            let (line, column) =
-                lines.pos(usize::try_from(reader.error_position()).unwrap_or(usize::MAX));
-            Error::Xml {
-                message: e.to_string(),
-                line: Some(line),
-                column: Some(column),
+        let event = match reader.read_event() {
+            Ok(e) => e,
+            Err(e) => {
+                let at = cursor.pos(usize::try_from(reader.error_position()).unwrap_or(usize::MAX));
+                return Err(r.xml(at, excerpt_message(&e.to_string())));
             }
-        })?;
-        let at = lines.pos(offset);
+        };
+        let at = cursor.pos(offset);
         match event {
             Event::Start(_) | Event::Empty(_) => {
                 let (e, empty) = match &event {
@@ -318,256 +481,415 @@ pub(super) fn scan(xml: &str) -> Result<Scan> {
                 };
                 elements += 1;
                 if elements > MAX_XML_ELEMENTS {
-                    return Err(Error::TooLarge {
-                        what: format!(
-                            "more than {MAX_XML_ELEMENTS} elements (line {}, column {})",
-                            at.0, at.1
-                        ),
+                    return Err(LoadError::TooLarge {
+                        file: file.to_string(),
+                        line: at.0,
+                        column: at.1,
+                        what: format!("more than {MAX_XML_ELEMENTS} elements"),
                     });
                 }
-                if stack.len() >= MAX_XML_DEPTH {
-                    return Err(Error::TooLarge {
-                        what: format!(
-                            "elements nested deeper than {MAX_XML_DEPTH} levels (line {}, column {})",
-                            at.0, at.1
-                        ),
+                if r.stack.len() >= MAX_XML_DEPTH {
+                    return Err(LoadError::TooLarge {
+                        file: file.to_string(),
+                        line: at.0,
+                        column: at.1,
+                        what: format!("elements nested deeper than {MAX_XML_DEPTH} levels"),
                     });
                 }
                 let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
-                let attrs = attributes(e, at)?;
-                open(
-                    &mut out,
-                    &mut stack,
-                    &mut owner,
-                    &mut seen_root,
-                    &mut link_refs,
-                    &name,
-                    &attrs,
-                    at,
-                )?;
-                stack.push(Open {
+                let attrs = attributes(&r, e, at)?;
+                open(&mut r, &name, &attrs, at)?;
+                r.stack.push(Open {
                     name,
                     at,
                     seen: HashSet::new(),
                 });
                 if empty {
-                    close(&mut stack, &mut owner)?;
+                    close(&mut r)?;
                 }
             }
-            Event::End(_) => close(&mut stack, &mut owner)?,
+            Event::End(_) => close(&mut r)?,
             Event::DocType(_) => {
-                return Err(Error::Xml {
-                    message: "document type declarations (<!DOCTYPE …>) are not accepted in a URDF"
-                        .into(),
-                    line: Some(at.0),
-                    column: Some(at.1),
-                })
+                return Err(r.xml(
+                    at,
+                    "document type declarations (<!DOCTYPE …>) are not accepted in a URDF".into(),
+                ))
             }
-            Event::Text(t) if stack.is_empty() && !t.iter().all(|b| b.is_ascii_whitespace()) => {
-                return Err(Error::Xml {
-                    message: "text outside the root element".into(),
-                    line: Some(at.0),
-                    column: Some(at.1),
-                });
+            Event::Text(t) if !t.iter().all(|b| b.is_ascii_whitespace()) => {
+                if r.stack.is_empty() {
+                    return Err(r.xml(at, "text outside the root element".into()));
+                }
+                text_inside(&r, at)?;
             }
-            Event::CData(_) | Event::GeneralRef(_) if stack.is_empty() => {
-                return Err(Error::Xml {
-                    message: "text outside the root element".into(),
-                    line: Some(at.0),
-                    column: Some(at.1),
-                })
+            Event::CData(_) | Event::GeneralRef(_) => {
+                if r.stack.is_empty() {
+                    return Err(r.xml(at, "text outside the root element".into()));
+                }
+                text_inside(&r, at)?;
             }
             Event::Eof => break,
             _ => {}
         }
     }
-    if let Some(open) = stack.last() {
-        return Err(Error::Xml {
-            message: format!("element <{}> is never closed", open.name),
-            line: None,
-            column: None,
-        });
+    let end = cursor.pos(xml.len());
+    if let Some(open) = r.stack.last() {
+        return Err(r.xml(end, format!("element <{}> is never closed", open.name)));
     }
-    if !seen_root {
-        return Err(Error::Xml {
-            message: "no root element (empty document)".into(),
-            line: None,
-            column: None,
-        });
+    if !r.seen_root {
+        return Err(r.xml(end, "no root element (empty document)".into()));
     }
-    for (joint, role, link, (line, column)) in link_refs {
-        if !out.links.contains_key(&link) {
-            return Err(Error::UnknownLink {
+    for (joint, role, link, (line, column)) in std::mem::take(&mut r.link_refs) {
+        if !r.out.link_index.contains_key(&link) {
+            return Err(LoadError::UnknownLink {
+                file: file.to_string(),
+                line,
+                column,
                 joint,
                 role,
                 link,
-                at: Some(Position { line, column }),
             });
         }
     }
-    Ok(out)
+    Ok(r.out)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn open(
-    out: &mut Scan,
-    stack: &mut [Open],
-    owner: &mut Owner,
-    seen_root: &mut bool,
-    link_refs: &mut Vec<(String, &'static str, String, Pos)>,
-    name: &str,
-    attrs: &[(String, String)],
-    at: Pos,
-) -> Result<()> {
+/// A parser message on one line (quick-xml's messages may quote the text).
+fn excerpt_message(message: &str) -> String {
+    message.replace('\n', "\\n").replace('\r', "\\r")
+}
+
+/// Text (not whitespace) inside an element: refused where URDF has none (in the elements the
+/// reader knows), skipped elsewhere.
+fn text_inside(r: &Reader<'_>, at: Pos) -> Result<()> {
+    let path: Vec<&str> = r.stack.iter().map(|o| o.name.as_str()).collect();
+    if known(&path) {
+        return Err(r.spelling(
+            at,
+            r.parent_description(),
+            "text".into(),
+            "URDF elements hold attributes and child elements only (e.g. <mass value=\"1\"/>)"
+                .into(),
+        ));
+    }
+    Ok(())
+}
+
+fn open(r: &mut Reader<'_>, name: &str, attrs: &[(String, String)], at: Pos) -> Result<()> {
     let (line, column) = at;
-    if stack.is_empty() {
-        if *seen_root {
-            return Err(Error::Xml {
-                message: format!("a second root element <{name}>"),
-                line: Some(line),
-                column: Some(column),
-            });
+    let file = r.file;
+    if r.stack.is_empty() {
+        if r.seen_root {
+            return Err(r.xml(at, format!("a second root element <{name}>")));
         }
-        *seen_root = true;
+        r.seen_root = true;
         if name != "robot" {
-            return Err(Error::UnknownRoot {
-                found: name.to_string(),
+            return Err(LoadError::UnknownRoot {
+                file: file.to_string(),
                 line,
                 column,
+                found: name.to_string(),
             });
         }
+        check_attribute_spelling(r, "<robot>".into(), attrs, at)?;
+        r.out.name = get(attrs, "name").unwrap_or_default().to_string();
+        r.out.at = at;
         return Ok(());
     }
-    let single = {
-        let parent_path: Vec<&str> = stack.iter().map(|o| o.name.as_str()).collect();
-        single_children(&parent_path)
+    // Owned: the stack changes below (its top records the children seen).
+    let parent_owned: Vec<String> = r.stack.iter().map(|o| o.name.clone()).collect();
+    let parent_path: Vec<&str> = parent_owned.iter().map(String::as_str).collect();
+    if !known(&parent_path) {
+        // Inside an extension (<gazebo>, <transmission>, …): not read.
+        return Ok(());
+    }
+    // Spellings the reader does not read: a prefix, or a child of an attribute-only element.
+    if name.contains(':') {
+        let local = name.rsplit(':').next().unwrap_or(name);
+        return Err(r.spelling(
+            at,
+            r.parent_description(),
+            format!("the namespace-prefixed element <{}>", excerpt(name)),
+            format!(
+                "URDF has no namespaces (readers that match local names would take it for <{}>, others skip it); write <{}> or remove it",
+                excerpt(local),
+                excerpt(local)
+            ),
+        ));
+    }
+    if is_leaf(&parent_path) {
+        let parent = parent_path.last().copied().unwrap_or("");
+        let is_attribute = numeric_attributes(&parent_path)
             .iter()
-            .copied()
-            .find(|&c| c == name)
-    };
+            .any(|(a, _, _)| *a == name)
+            || matches!(name, "name" | "link" | "joint" | "filename" | "value");
+        let fix = if is_attribute {
+            format!(
+                "URDF writes {} as an attribute: <{parent} {}=\"…\"/>",
+                excerpt(name),
+                excerpt(name)
+            )
+        } else {
+            format!("<{parent}> has no child elements in URDF")
+        };
+        return Err(r.spelling(
+            at,
+            r.parent_description(),
+            format!("the child element <{}>", excerpt(name)),
+            fix,
+        ));
+    }
+    let mut path = parent_path.clone();
+    path.push(name);
+    let is_known = known(&path);
     // At most one of some children.
-    let path_len = stack.len();
-    if let (Some(parent), Some(single)) = (stack.last_mut(), single) {
-        {
-            if !parent.seen.insert(single) {
-                let element = if path_len == 2 {
-                    owner.describe()
-                } else {
-                    format!("<{}> of {}", parent.name, owner.describe())
-                };
-                return Err(Error::DuplicateElement {
-                    element,
-                    child: name.to_string(),
+    let single = single_children(&parent_path)
+        .iter()
+        .copied()
+        .find(|&c| c == name);
+    if let Some(single) = single {
+        let element = r.parent_description();
+        let seen_shape = parent_path.last() == Some(&"geometry")
+            && r.stack
+                .last()
+                .is_some_and(|o| SHAPES.iter().any(|s| o.seen.contains(s)));
+        let Some(parent) = r.stack.last_mut() else {
+            return Ok(());
+        };
+        if seen_shape || !parent.seen.insert(single) {
+            return Err(LoadError::DuplicateElement {
+                file: file.to_string(),
+                line,
+                column,
+                element,
+                child: name.to_string(),
+            });
+        }
+    }
+    if !is_known {
+        // An element URDF does not define here (e.g. <contact> in a link): skipped.
+        return Ok(());
+    }
+    let element = format!("<{name}> of {}", r.owner.describe());
+    check_attribute_spelling(r, element.clone(), attrs, at)?;
+    let required = |attribute: &str, element: String| -> Result<String> {
+        match get(attrs, attribute) {
+            Some(v) if !v.trim().is_empty() => Ok(v.to_string()),
+            _ => Err(LoadError::MissingAttribute {
+                file: file.to_string(),
+                line,
+                column,
+                element,
+                attribute: attribute.to_string(),
+            }),
+        }
+    };
+    // Numbers first: every numeric attribute parses, exactly.
+    let mut values: HashMap<&'static str, Vec<f64>> = HashMap::new();
+    for &(attribute, n, allow_inf) in numeric_attributes(&path) {
+        if let Some(text) = get(attrs, attribute) {
+            let v = parse_numbers(text, n, allow_inf).map_err(|reason| LoadError::BadNumber {
+                file: file.to_string(),
+                line,
+                column,
+                element: element.clone(),
+                attribute: attribute.to_string(),
+                text: excerpt(text),
+                reason,
+            })?;
+            values.insert(attribute, v);
+        }
+    }
+    let v3 = |key: &str| -> [f64; 3] { values.get(key).map_or([0.0; 3], |v| [v[0], v[1], v[2]]) };
+    let v1 = |key: &str| -> Option<f64> { values.get(key).map(|v| v[0]) };
+    let pose = || -> Result<PoseRec> {
+        let quat = values.get("quat_xyzw").map(|v| [v[0], v[1], v[2], v[3]]);
+        if quat.is_some() && values.contains_key("rpy") {
+            return Err(LoadError::BadNumber {
+                file: file.to_string(),
+                line,
+                column,
+                element: element.clone(),
+                attribute: "quat_xyzw".into(),
+                text: excerpt(get(attrs, "quat_xyzw").unwrap_or_default()),
+                reason: "is given together with rpy (write one of them)".into(),
+            });
+        }
+        if let Some(q) = quat {
+            let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if !(n > 1e-9) {
+                return Err(LoadError::BadNumber {
+                    file: file.to_string(),
                     line,
                     column,
+                    element: element.clone(),
+                    attribute: "quat_xyzw".into(),
+                    text: excerpt(get(attrs, "quat_xyzw").unwrap_or_default()),
+                    reason: "has zero length, not a rotation".into(),
                 });
             }
         }
-    }
-    let mut path: Vec<&str> = stack.iter().map(|o| o.name.as_str()).collect();
-    path.push(name);
-    let required = |attribute: &'static str, element: String| -> Result<String> {
-        match get(attrs, attribute) {
-            Some(v) if !v.trim().is_empty() => Ok(v.to_string()),
-            _ => Err(Error::MissingAttribute {
-                element,
-                attribute,
-                line,
-                column,
-            }),
-        }
+        Ok(PoseRec {
+            xyz: v3("xyz"),
+            rpy: v3("rpy"),
+            quat,
+        })
     };
     match path.as_slice() {
         ["robot", "link"] => {
             let n = required("name", "<link>".into())?;
-            if out.links.contains_key(&n) {
-                return Err(Error::DuplicateName {
+            if r.out.link_index.contains_key(&n) {
+                return Err(LoadError::DuplicateName {
+                    file: file.to_string(),
+                    line,
+                    column,
                     kind: NameKind::Link,
                     name: n,
-                    at: Some(Position { line, column }),
                 });
             }
-            out.links.insert(n.clone(), LinkPos { at, inertial: None });
-            *owner = Owner::Link(n);
+            r.owner = Owner::Link(LinkRec {
+                name: n,
+                at,
+                inertial: None,
+            });
         }
         ["robot", "joint"] => {
             let n = required("name", "<joint>".into())?;
             let kind = required("type", format!("joint '{n}'"))?;
-            if out.joints.contains_key(&n) {
-                return Err(Error::DuplicateName {
+            if r.out.joint_index.contains_key(&n) {
+                return Err(LoadError::DuplicateName {
+                    file: file.to_string(),
+                    line,
+                    column,
                     kind: NameKind::Joint,
                     name: n,
-                    at: Some(Position { line, column }),
                 });
             }
             if !JOINT_TYPES.contains(&kind.as_str()) {
-                return Err(Error::Unsupported {
+                return Err(LoadError::UnsupportedJoint {
+                    file: file.to_string(),
+                    line,
+                    column,
                     joint: n,
-                    kind,
-                    at: Some(Position { line, column }),
+                    kind: excerpt(&kind),
                 });
             }
-            out.joints.insert(
-                n.clone(),
-                JointPos {
-                    at,
-                    ..JointPos::default()
-                },
-            );
-            *owner = Owner::Joint {
+            r.owner = Owner::Joint(JointRec {
                 name: n,
                 kind,
-                axis: false,
-            };
+                at,
+                ..JointRec::default()
+            });
         }
         ["robot", "link", "inertial"] => {
-            if let Owner::Link(n) = owner {
-                if let Some(l) = out.links.get_mut(n.as_str()) {
-                    l.inertial = Some(at);
-                }
+            if let Owner::Link(l) = &mut r.owner {
+                l.inertial = Some(InertialRec {
+                    at,
+                    ..InertialRec::default()
+                });
+            }
+        }
+        ["robot", "link", "inertial", "origin"] => {
+            let p = pose()?;
+            if let Owner::Link(LinkRec {
+                inertial: Some(inr),
+                ..
+            }) = &mut r.owner
+            {
+                inr.origin = p;
             }
         }
         ["robot", "link", "inertial", "mass"] => {
-            required("value", format!("<mass> of {}", owner.describe()))?;
+            required("value", element.clone())?;
+            if let Owner::Link(LinkRec {
+                inertial: Some(inr),
+                ..
+            }) = &mut r.owner
+            {
+                inr.mass = v1("value").unwrap_or(0.0);
+            }
         }
         ["robot", "link", "inertial", "inertia"] => {
-            for a in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
-                required(a, format!("<inertia> of {}", owner.describe()))?;
+            let keys = ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"];
+            for a in keys {
+                required(a, element.clone())?;
+            }
+            if let Owner::Link(LinkRec {
+                inertial: Some(inr),
+                ..
+            }) = &mut r.owner
+            {
+                for (k, a) in keys.iter().enumerate() {
+                    inr.inertia[k] = v1(a).unwrap_or(0.0);
+                }
+            }
+        }
+        ["robot", "joint", "origin"] => {
+            let p = pose()?;
+            if let Owner::Joint(j) = &mut r.owner {
+                j.origin = p;
             }
         }
         ["robot", "joint", role @ ("parent" | "child")] => {
-            let role: &'static str = if *role == "parent" { "parent" } else { "child" };
-            let link = required("link", format!("<{role}> of {}", owner.describe()))?;
-            if let Owner::Joint { name, .. } = owner {
-                link_refs.push((name.clone(), role, link, at));
+            let role = if *role == "parent" {
+                LinkRole::Parent
+            } else {
+                LinkRole::Child
+            };
+            let link = required("link", element.clone())?;
+            if let Owner::Joint(j) = &mut r.owner {
+                r.link_refs.push((j.name.clone(), role, link.clone(), at));
+                match role {
+                    LinkRole::Parent => j.parent = link,
+                    _ => j.child = link,
+                }
             }
         }
         ["robot", "joint", "axis"] => {
-            required("xyz", format!("<axis> of {}", owner.describe()))?;
-            if let Owner::Joint { name, axis, .. } = owner {
-                *axis = true;
-                if let Some(j) = out.joints.get_mut(name.as_str()) {
-                    j.axis = Some(at);
-                }
+            required("xyz", element.clone())?;
+            if let Owner::Joint(j) = &mut r.owner {
+                j.axis = Some((v3("xyz"), at));
             }
         }
-        ["robot", "joint", part @ ("origin" | "limit")] => {
-            if let Owner::Joint { name, .. } = owner {
-                if let Some(j) = out.joints.get_mut(name.as_str()) {
-                    if *part == "origin" {
-                        j.origin = Some(at);
-                    } else {
-                        j.limit = Some(at);
-                    }
+        ["robot", "joint", "limit"] => {
+            // URDF requires the velocity bound (urdfdom refuses a limit without it).
+            required("velocity", element.clone())?;
+            let (lower, upper) = (v1("lower").unwrap_or(0.0), v1("upper").unwrap_or(0.0));
+            if let Owner::Joint(j) = &mut r.owner {
+                if lower > upper {
+                    return Err(LoadError::BadLimits {
+                        file: file.to_string(),
+                        line,
+                        column,
+                        joint: j.name.clone(),
+                        lower,
+                        upper,
+                    });
                 }
+                j.limit = Some(LimitRec { lower, upper });
             }
         }
         ["robot", "joint", "mimic"] => {
-            required("joint", format!("<mimic> of {}", owner.describe()))?;
+            let joint = required("joint", element.clone())?;
+            if let Owner::Joint(j) = &mut r.owner {
+                j.mimic = Some(MimicRec {
+                    joint,
+                    multiplier: v1("multiplier"),
+                    offset: v1("offset"),
+                });
+            }
         }
-        // Geometry is never used for dynamics, but urdf-rs fails on it without a place.
+        ["robot", "material"] | ["robot", "link", "visual", "material"] => {
+            required("name", element.clone())?;
+        }
+        ["robot", "material", "texture"] | ["robot", "link", "visual", "material", "texture"] => {
+            required("filename", element.clone())?;
+        }
+        ["robot", "material", "color"] | ["robot", "link", "visual", "material", "color"] => {
+            required("rgba", element.clone())?;
+        }
+        // Geometry is never used for dynamics, but a broken one is refused with its place.
         ["robot", "link", "visual" | "collision", "geometry", shape] => {
-            let needed: &[&'static str] = match *shape {
+            let needed: &[&str] = match *shape {
                 "box" => &["size"],
                 "cylinder" | "capsule" => &["radius", "length"],
                 "sphere" => &["radius"],
@@ -575,102 +897,113 @@ fn open(
                 _ => &[],
             };
             for &attribute in needed {
-                required(attribute, format!("<{shape}> of {}", owner.describe()))?;
+                required(attribute, element.clone())?;
             }
         }
         _ => {}
     }
-    let mut values: HashMap<&str, f64> = HashMap::new();
-    for &(attribute, n, allow_inf) in numeric_attributes(&path) {
-        if let Some(text) = get(attrs, attribute) {
-            let v = parse_numbers(text, n, allow_inf).map_err(|reason| Error::BadNumber {
-                element: format!("<{name}> of {}", owner.describe()),
-                attribute: attribute.to_string(),
-                text: text.to_string(),
-                reason,
-                line,
-                column,
-            })?;
-            if n == 1 {
-                values.insert(attribute, v[0]);
-            }
+    Ok(())
+}
+
+/// Refuses prefixed attributes (`x:xyz="…"`) on an element the reader knows; namespace
+/// declarations (`xmlns`, `xmlns:x`) are fine.
+fn check_attribute_spelling(
+    r: &Reader<'_>,
+    element: String,
+    attrs: &[(String, String)],
+    at: Pos,
+) -> Result<()> {
+    for (key, _) in attrs {
+        if key == "xmlns" || key.starts_with("xmlns:") || !key.contains(':') {
+            continue;
         }
-    }
-    if let (["robot", "joint", "limit"], Some(&lower), Some(&upper), Owner::Joint { name, .. }) = (
-        path.as_slice(),
-        values.get("lower"),
-        values.get("upper"),
-        &*owner,
-    ) {
-        if lower > upper {
-            return Err(Error::BadLimits {
-                joint: name.clone(),
-                lower,
-                upper,
-                at: Some(Position { line, column }),
-            });
-        }
+        let local = key.rsplit(':').next().unwrap_or(key);
+        return Err(r.spelling(
+            at,
+            element,
+            format!("the namespace-prefixed attribute {}", excerpt(key)),
+            format!(
+                "URDF has no namespaces (readers that match local names would take it for {}, others skip it); write {}=\"…\" or remove it",
+                excerpt(local),
+                excerpt(local)
+            ),
+        ));
     }
     Ok(())
 }
 
-fn close(stack: &mut Vec<Open>, owner: &mut Owner) -> Result<()> {
-    let Some(open) = stack.pop() else {
+fn close(r: &mut Reader<'_>) -> Result<()> {
+    let Some(open) = r.stack.pop() else {
         return Ok(());
     };
+    let file = r.file;
     let (line, column) = open.at;
-    let is = |names: &[&str]| {
-        stack.len() + 1 == names.len()
-            && stack.iter().zip(names).all(|(o, n)| o.name == *n)
-            && open.name == names[names.len() - 1]
+    let path: Vec<&str> = r
+        .stack
+        .iter()
+        .map(|o| o.name.as_str())
+        .chain(std::iter::once(open.name.as_str()))
+        .collect();
+    let missing = |element: String, missing: &str| LoadError::MissingElement {
+        file: file.to_string(),
+        line,
+        column,
+        element,
+        missing: missing.to_string(),
     };
-    if is(&["robot", "link", "inertial"]) {
-        // urdf-rs needs both and would fail without saying where.
-        for missing in ["mass", "inertia"] {
-            if !open.seen.contains(missing) {
-                return Err(Error::MissingElement {
-                    element: format!("<inertial> of {}", owner.describe()),
-                    missing,
-                    line,
-                    column,
-                });
-            }
-        }
-    } else if is(&["robot", "joint"]) {
-        if let Owner::Joint {
-            name, kind, axis, ..
-        } = &*owner
-        {
-            for missing in ["parent", "child"] {
-                if !open.seen.contains(missing) {
-                    return Err(Error::MissingElement {
-                        element: format!("joint '{name}'"),
-                        missing,
-                        line,
-                        column,
-                    });
+    match path.as_slice() {
+        ["robot", "link", "inertial"] => {
+            for m in ["mass", "inertia"] {
+                if !open.seen.contains(m) {
+                    return Err(missing(format!("<inertial> of {}", r.owner.describe()), m));
                 }
             }
-            if !*axis && AXIS_TYPES.contains(&kind.as_str()) {
-                return Err(Error::MissingAxis {
-                    joint: name.clone(),
-                    kind: kind.clone(),
-                    at: Some(Position { line, column }),
-                });
+        }
+        ["robot", "joint"] => {
+            let owner = std::mem::replace(&mut r.owner, Owner::None);
+            if let Owner::Joint(j) = owner {
+                for m in ["parent", "child"] {
+                    if !open.seen.contains(m) {
+                        return Err(missing(format!("joint '{}'", j.name), m));
+                    }
+                }
+                if j.axis.is_none() && AXIS_TYPES.contains(&j.kind.as_str()) {
+                    return Err(LoadError::MissingAxis {
+                        file: file.to_string(),
+                        line,
+                        column,
+                        joint: j.name,
+                        kind: j.kind,
+                    });
+                }
+                r.out.joint_index.insert(j.name.clone(), r.out.joints.len());
+                r.out.joints.push(j);
             }
         }
-        *owner = Owner::None;
-    } else if is(&["robot", "link", "visual"]) || is(&["robot", "link", "collision"]) {
-        if !open.seen.contains("geometry") {
-            return Err(Error::MissingElement {
-                element: format!("<{}> of {}", open.name, owner.describe()),
-                missing: "geometry",
-                line,
-                column,
-            });
+        ["robot", "link", "visual" | "collision"] => {
+            if !open.seen.contains("geometry") {
+                return Err(missing(
+                    format!("<{}> of {}", open.name, r.owner.describe()),
+                    "geometry",
+                ));
+            }
         }
-    } else if is(&["robot", "link"]) {
-        *owner = Owner::None;
+        ["robot", "link", "visual" | "collision", "geometry"] => {
+            if !SHAPES.iter().any(|s| open.seen.contains(s)) {
+                return Err(missing(
+                    format!("<geometry> of {}", r.owner.describe()),
+                    "box>, <cylinder>, <capsule>, <sphere> or <mesh",
+                ));
+            }
+        }
+        ["robot", "link"] => {
+            let owner = std::mem::replace(&mut r.owner, Owner::None);
+            if let Owner::Link(l) = owner {
+                r.out.link_index.insert(l.name.clone(), r.out.links.len());
+                r.out.links.push(l);
+            }
+        }
+        _ => {}
     }
     Ok(())
 }

@@ -8,6 +8,12 @@ use crate::error::{Error, Result};
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
+/// Most coordinates (degrees of freedom) a model may have. A workspace holds nv × nv matrices
+/// (the mass matrix: 32 MB at this bound) and CRBA walks every coordinate's ancestors (at most
+/// nv²/2 of them, 8 MB here), so the bound keeps memory and time of every model a few tens of
+/// MB and milliseconds; the largest human models have about 100 coordinates.
+pub const MAX_DOF: usize = 2048;
+
 /// A link as described in a URDF: its inertia in its own frame.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct LinkDesc {
@@ -61,7 +67,6 @@ pub(crate) fn validate_inertial(
     i_com: &Matrix3<f64>,
 ) -> Result<()> {
     let bad = |reason: String| Error::NonPhysicalInertia {
-        at: None,
         link: link.to_string(),
         reason,
     };
@@ -425,6 +430,12 @@ pub(crate) fn build_with(desc: Description, collapse: bool) -> Result<Model> {
         });
     }
     let nb = joints.len();
+    if nb > MAX_DOF {
+        return Err(Error::TooManyCoordinates {
+            coordinates: nb,
+            max: MAX_DOF,
+        });
+    }
     // A moving body whose subtree carries no mass makes a motion that moves nothing.
     let mut subtree_mass: Vec<f64> = inertia.iter().map(|i| i.mass).collect();
     for i in (0..nb).rev() {

@@ -229,19 +229,11 @@ pub(crate) struct ModelCustom {
 }
 
 impl Model {
-    /// Loads a model from a URDF file with options (e.g. `collapse: false`).
-    pub fn from_urdf_with(
-        path: impl AsRef<std::path::Path>,
-        options: LoadOptions,
-    ) -> Result<Model> {
-        let m = Model::from_urdf(path)?;
-        Ok(if options.collapse { m } else { m.uncollapsed() })
-    }
-    /// Loads a model from URDF text with options.
-    pub fn from_urdf_str_with(xml: &str, options: LoadOptions) -> Result<Model> {
-        let m = Model::from_urdf_str(xml)?;
-        Ok(if options.collapse { m } else { m.uncollapsed() })
-    }
+    /// Most coordinates (degrees of freedom) a model may have ([`Error::TooManyCoordinates`]
+    /// above): a workspace holds nv × nv matrices (the mass matrix: 32 MB at this bound) and
+    /// CRBA walks every coordinate's ancestors (at most nv²/2), so every model stays within
+    /// tens of MB; the largest human models have about 100 coordinates.
+    pub const MAX_DOF: usize = build::MAX_DOF;
     /// The same model with every joint its own body in the dynamics passes (no collapsed
     /// multi-DOF joints): slower, same results. For comparisons and debugging.
     pub fn uncollapsed(&self) -> Model {

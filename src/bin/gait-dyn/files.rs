@@ -1,24 +1,14 @@
 //! Reading the model and motion files and writing the output, naming the file at fault.
 
 use crate::args::*;
-use gait_dyn::error::Error as ModelError;
 use gait_dyn::io::{self, IoError, MotionTable, OutputColumn, ReadOptions};
 use gait_dyn::model::{CoordinateMotion, JointKind, Model};
 use std::path::Path;
 
-/// Loads a URDF, naming the file (and line and column when known) on failure.
+/// Loads a URDF; the error names the file, line and column (`file:line:column:`, as
+/// compilers write it).
 pub(crate) fn load_model(path: &str) -> Result<Model, CliError> {
-    Model::from_urdf(path).map_err(|e| match (&e, e.location()) {
-        (ModelError::Io { source, .. }, _) => input(format!("{path}: cannot read: {source}")),
-        (_, Some((line, column))) => {
-            // The place goes in front, `file:line:column:`, as compilers write it.
-            let text = e.to_string();
-            let prefix = format!("line {line}, column {column}: ");
-            let text = text.strip_prefix(&prefix).unwrap_or(&text);
-            input(format!("{path}:{line}:{column}: {text}"))
-        }
-        _ => input(format!("{path}: {e}")),
-    })
+    Model::from_urdf(path).map_err(|e| input(e.to_string()))
 }
 
 pub(crate) fn io_error(e: IoError) -> CliError {

@@ -42,6 +42,9 @@ pub enum ForwardError {
     /// The engine failed (model building or an algorithm).
     #[error("engine: {0}")]
     Engine(#[from] crate::error::Error),
+    /// The skeleton's URDF could not be loaded.
+    #[error("skeleton model: {0}")]
+    Load(#[from] crate::io::LoadError),
     /// The skeleton parameters are not physical.
     #[error("skeleton parameters: {0}")]
     Skeleton(#[from] SkeletonError),
