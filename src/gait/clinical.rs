@@ -64,6 +64,7 @@ use nalgebra::{Matrix3, Vector3};
 
 /// Errors of the clinical-angle conversion.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum ClinicalError {
     /// A Cardan decomposition is singular: its middle angle is at ±90°.
     #[error(

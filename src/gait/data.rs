@@ -118,6 +118,7 @@ impl Timing {
 
 /// Errors of loading and converting the normal-gait data.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum DataError {
     /// The file could not be read.
     #[error("{file}: cannot read: {source}")]

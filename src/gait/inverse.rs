@@ -94,6 +94,7 @@ use super::coordinates::SKELETON_JOINTS as JOINTS;
 
 /// Errors of the inverse-dynamics studies.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum InverseError {
     /// The engine failed (model, frame or joint not found, bad vector).
     #[error("engine: {0}")]

@@ -25,6 +25,7 @@ pub mod statics;
 /// Any error of the gait layer (each variant wraps one module's error, which names what is at
 /// fault).
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum GaitError {
     /// From the engine (model loading, algorithms).
     #[error(transparent)]

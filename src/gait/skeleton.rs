@@ -45,6 +45,7 @@ pub fn thesis_model() -> Result<crate::model::Model, crate::io::LoadError> {
 
 /// Errors from building or validating skeleton parameters.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum SkeletonError {
     /// A parameter is NaN or infinite.
     #[error("{segment}: {quantity} is not a finite number ({value})")]

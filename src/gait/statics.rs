@@ -88,6 +88,7 @@ pub const FIGURE_4_20_LOAD_FRACTIONS: [f64; 3] = [0.0, 0.125, 0.25];
 
 /// Errors of the static planar model: non-physical or non-finite input, named.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum StaticsError {
     /// An input is NaN or infinite.
     #[error("{name} must be a finite number, got {value}")]

@@ -44,6 +44,7 @@ use thiserror::Error;
 /// Errors of motion-file reading and table writing. `path` is the file (or the name given to
 /// the `parse_*` functions); `line` and `column` are 1-based.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum IoError {
     /// The file could not be read or written.
     #[error("{path}: {source}")]
@@ -188,6 +189,10 @@ impl MotionTable {
     /// Keeps the columns named in `map`, renamed to their joint names, in the map's order.
     /// A map entry's file column matches a table column by its name with or without a unit
     /// suffix (`hip_flexion_r_deg` and `hip_flexion_r` both match the column `hip_flexion_r`).
+    ///
+    /// # Errors
+    ///
+    /// [`IoError`] when a mapped column is missing from the table (named with the map's line).
     pub fn apply_map(&self, map: &ColumnMap) -> Result<MotionTable, IoError> {
         let mut names = Vec::with_capacity(map.entries.len());
         let mut columns = Vec::with_capacity(map.entries.len());
@@ -217,6 +222,10 @@ impl MotionTable {
     }
 
     /// Writes the table as CSV: `time [s]` then every column with unit `rad`.
+    ///
+    /// # Errors
+    ///
+    /// [`IoError`] when the writer fails.
     pub fn write_csv<W: Write>(&self, out: W) -> Result<(), IoError> {
         let mut cols = vec![OutputColumn {
             name: "time",
@@ -281,6 +290,10 @@ fn read_text(path: &Path) -> Result<String, IoError> {
 }
 
 /// Reads a motion file: `.mot`/`.sto` (case-insensitive) as OpenSim storage, else CSV.
+///
+/// # Errors
+///
+/// [`IoError`] when the file cannot be read or is malformed (file, line and column named).
 pub fn read_motion(path: &Path, opts: &ReadOptions) -> Result<MotionTable, IoError> {
     let text = read_text(path)?;
     let name = path.display().to_string();
@@ -295,6 +308,10 @@ pub fn read_motion(path: &Path, opts: &ReadOptions) -> Result<MotionTable, IoErr
 }
 
 /// Reads a column-map file.
+///
+/// # Errors
+///
+/// [`IoError`] when the file cannot be read or a line is malformed (file and line named).
 pub fn read_map(path: &Path) -> Result<ColumnMap, IoError> {
     let text = read_text(path)?;
     parse_map(&text, &path.display().to_string())
@@ -610,6 +627,12 @@ pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
 }
 
 /// Parses OpenSim `.mot`/`.sto` text (see the module docs); `path` names the source in errors.
+///
+/// # Errors
+///
+/// [`IoError`] for a missing `endheader`, a bad column header, a row with the wrong field
+/// count, a field that is not a finite number, or times that do not increase (line and column
+/// named).
 pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTable, IoError> {
     let mut lines = numbered_lines(text);
     let mut in_degrees = false;
@@ -701,6 +724,11 @@ pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
 }
 
 /// Parses a column map (`file_column,joint_name` per line); `path` names the source in errors.
+///
+/// # Errors
+///
+/// [`IoError`] for a line that is not `file_column joint_name` or a column mapped twice (line
+/// named).
 pub fn parse_map(text: &str, path: &str) -> Result<ColumnMap, IoError> {
     let mut entries: Vec<MapEntry> = Vec::new();
     let mut first = true;
@@ -773,6 +801,10 @@ fn push_number(s: &mut String, v: f64) {
 
 /// Writes columns as CSV with a header `name [unit]` (just `name` for an empty unit). All
 /// columns must have the same length; names must not contain commas, quotes or line breaks.
+///
+/// # Errors
+///
+/// [`IoError`] when the writer fails.
 pub fn write_csv<W: Write>(mut out: W, columns: &[OutputColumn<'_>]) -> Result<(), IoError> {
     let rows = columns.first().map_or(0, |c| c.values.len());
     for c in columns {
@@ -823,6 +855,10 @@ pub fn write_csv<W: Write>(mut out: W, columns: &[OutputColumn<'_>]) -> Result<(
 }
 
 /// [`write_csv`] to a file (created or truncated).
+///
+/// # Errors
+///
+/// [`IoError`] when the file cannot be created or written, or the columns' lengths differ.
 pub fn write_csv_file(path: &Path, columns: &[OutputColumn<'_>]) -> Result<(), IoError> {
     let file = std::fs::File::create(path).map_err(|source| IoError::Io {
         path: path.display().to_string(),

@@ -68,6 +68,11 @@ impl CubicSpline {
     }
 
     /// The interpolating cubic spline through `(x, y)` with the given end conditions.
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError`] for too few points for the end condition, mismatched lengths,
+    /// non-finite samples or abscissae that do not increase strictly.
     pub fn interpolate(x: &[f64], y: &[f64], end: SplineEnd) -> Result<Self, TrajectoryError> {
         check_samples(x, y)?;
         let n = x.len();
@@ -152,6 +157,12 @@ impl CubicSpline {
     /// ends (Silverman 1984's equivalent kernel), so [`CubicSpline::lambda_for_cutoff`] picks `λ`
     /// for a half-gain frequency. `weights` (default all 1) must be positive and finite.
     /// Green & Silverman (1994) §2.3.3: `(R + λQᵀW⁻¹Q)γ = Qᵀy`, `g = y − λW⁻¹Qγ`.
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError`] for fewer than three points, mismatched lengths, non-finite samples,
+    /// abscissae that do not increase strictly, a negative or non-finite `lambda`, or weights that
+    /// are not positive and finite.
     pub fn smoothing(
         x: &[f64],
         y: &[f64],

@@ -41,6 +41,11 @@ pub struct FourierSeries {
 
 impl FourierSeries {
     /// A series from its coefficients (`cos[k−1] = aₖ`, `sin[k−1] = bₖ`).
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError::InvalidParameter`] for a non-positive or non-finite period, coefficient
+    /// lists of different lengths or non-finite coefficients.
     pub fn new(
         period: f64,
         a0: f64,
@@ -77,6 +82,12 @@ impl FourierSeries {
     ///
     /// Needs at least `2·harmonics + 1` samples, strictly increasing finite times, finite values,
     /// and sample phases that determine every coefficient.
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError`] for mismatched lengths, non-finite samples, times that do not increase,
+    /// fewer samples than coefficients, samples that do not determine every coefficient, or a
+    /// non-positive period.
     pub fn fit(
         times: &[f64],
         values: &[f64],
@@ -225,6 +236,10 @@ impl FourierSeries {
 
     /// The series `a·self + b·other` (e.g. the thesis's `KF − HF`). Both must have the same
     /// period; the result has the larger number of harmonics.
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError::InvalidParameter`] when the periods differ.
     pub fn combine(&self, a: f64, other: &Self, b: f64) -> Result<Self, TrajectoryError> {
         if (self.period - other.period).abs() > 1e-12 * self.period {
             return Err(TrajectoryError::InvalidParameter(format!(
@@ -247,6 +262,10 @@ impl FourierSeries {
     }
 
     /// Root-mean-square of `value(tᵢ) − yᵢ` over the samples (lengths must match).
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError`] for mismatched lengths or non-finite samples.
     pub fn rms_error(&self, times: &[f64], values: &[f64]) -> Result<f64, TrajectoryError> {
         check_samples(times, values)?;
         if times.is_empty() {
@@ -280,6 +299,10 @@ pub struct FourierSet {
 
 impl FourierSet {
     /// Collects series of the same period (fewer harmonics are padded with zeros).
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError::InvalidParameter`] for an empty list or series of different periods.
     pub fn new(series: &[FourierSeries]) -> Result<Self, TrajectoryError> {
         let first = series.first().ok_or_else(|| {
             TrajectoryError::InvalidParameter("a Fourier set needs at least one series".into())
@@ -310,6 +333,12 @@ impl FourierSet {
     }
 
     /// Fits one series per column of `columns` (all sampled at `times`).
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError`] for mismatched lengths, non-finite samples, times that do not increase,
+    /// fewer samples than coefficients, samples that do not determine every coefficient, or a
+    /// non-positive period.
     pub fn fit(
         times: &[f64],
         columns: &[&[f64]],
@@ -350,6 +379,10 @@ impl FourierSet {
 
     /// Values, first and second derivatives of every series at `t`, written into `q`, `qd`,
     /// `qdd` (each of length [`FourierSet::len`]). No allocation.
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError::InvalidParameter`] when an output's length is not [`FourierSet::len`].
     pub fn eval_into(
         &mut self,
         t: f64,

@@ -52,6 +52,7 @@ use thiserror::Error;
 
 /// Errors of the trajectory fits.
 #[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
 pub enum TrajectoryError {
     /// Fewer samples than the fit needs.
     #[error("{fit} needs at least {needed} samples, got {got}")]

@@ -27,6 +27,7 @@ pub const THESIS_DRIVEN_JOINTS: [&str; 7] = [
 
 /// Errors of the forward-dynamics studies.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ForwardError {
     /// The normal-gait data could not be loaded or converted.
     #[error("normal-gait data: {0}")]

@@ -40,6 +40,11 @@ pub struct ThesisMap {
 impl ThesisMap {
     /// Builds the skeleton model from the parameters and the map for a swing-leg reading
     /// (`G` is `gait::coordinates::ThesisCoordinates`'s).
+    ///
+    /// # Errors
+    ///
+    /// [`ForwardError`] for invalid skeleton parameters, or a model that lacks the joints and
+    /// frames the thesis's coordinates need.
     pub fn new(
         params: &SkeletonParameters,
         reading: SwingLegReading,
@@ -118,6 +123,10 @@ impl ThesisMap {
     }
 
     /// Generalized force of a world force `f` at the shoulder: `Gᵀ Jᵀ f` (eq. 3.29).
+    ///
+    /// # Errors
+    ///
+    /// [`ForwardError`] when `q` has the wrong length or is not finite.
     pub fn crutch_generalized_force(
         &self,
         data: &mut Data,

@@ -32,6 +32,10 @@ pub(super) fn sagittal_angle(r: &nalgebra::Matrix3<f64>) -> f64 {
 
 impl NormalGaitReference {
     /// Fits the reference from the stride for a timing, with the library's default reading.
+    ///
+    /// # Errors
+    ///
+    /// [`ForwardError`] when the stride cannot be converted or fitted.
     pub fn new(gait: &NormalGait, timing: Timing) -> Result<Self, ForwardError> {
         Self::with_reading(gait, timing, DataReading::default())
     }

@@ -41,6 +41,12 @@ impl ForwardStudy {
     }
 
     /// Runs the study (loads the embedded stride and fits the reference).
+    ///
+    /// # Errors
+    ///
+    /// [`ForwardError`] for an invalid study (each field checked and named), a stride that
+    /// cannot be loaded, or an integration that fails (singular dynamics, non-finite state); a run
+    /// that diverges late still returns its samples with [`StopReason`].
     pub fn run(&self) -> Result<ForwardRun, ForwardError> {
         let gait = NormalGait::embedded()?;
         let reference = NormalGaitReference::with_reading(&gait, self.timing, self.reading)?;
@@ -134,6 +140,10 @@ impl ForwardStudy {
 
     /// Runs the study on a prepared reference (its timing must be the study's; a sweep shares
     /// one reference between runs).
+    ///
+    /// # Errors
+    ///
+    /// As [`ForwardStudy::run`], and when the reference's timing is not the study's.
     pub fn run_with(&self, reference: &NormalGaitReference) -> Result<ForwardRun, ForwardError> {
         self.validate()?;
         if reference.reading() != self.reading {
@@ -338,6 +348,10 @@ pub(super) fn map_indices(map: &ThesisMap) -> MetricJoints {
 /// Runs many studies, in parallel with the `parallel` feature (rayon, on by default) and one
 /// after another without it, calling `progress(done, total)` after each; the reference fits
 /// are made once per timing and reading. Results are in the order of `studies`.
+///
+/// # Errors
+///
+/// The first study's [`ForwardError`] (see [`ForwardStudy::run`]).
 pub fn run_all(
     studies: &[ForwardStudy],
     progress: &(dyn Fn(usize, usize) + Sync),
@@ -400,6 +414,10 @@ pub struct BaselineComparison {
 
 /// [`BaselineComparison`] at `n + 1` evenly spaced instants of single support (no perturbation,
 /// corrected signs).
+///
+/// # Errors
+///
+/// [`ForwardError`] when the stride cannot be loaded or the skeleton built.
 pub fn compare_baselines(
     params: &SkeletonParameters,
     timing: Timing,
