@@ -146,6 +146,8 @@ impl From<InverseError> for Failure {
             InverseError::Data(_) | InverseError::Clinical(_) | InverseError::Trajectory(_) => {
                 Kind::Format
             }
+            // Variants added later: the message still says what is wrong.
+            _ => Kind::Internal,
         };
         Failure::new(kind, e.to_string())
     }
@@ -163,6 +165,8 @@ impl From<ForwardError> for Failure {
             ForwardError::Data(_) | ForwardError::Fit { .. } => Kind::Format,
             // The integrator failing with no partial result: the model's equations cannot be solved.
             ForwardError::Integrator(_) => Kind::Model,
+            // Variants added later: the message still says what is wrong.
+            _ => Kind::Internal,
         };
         Failure::new(kind, e.to_string())
     }
