@@ -584,6 +584,11 @@ fn brent(mut g: impl FnMut(f64) -> f64, a: f64, b: f64, ga: f64, gb: f64, tol: f
 /// `f(t, y, dydt)` writes the derivative into `dydt` (length `y0.len()`); its error is returned
 /// as [`IntegrateError::Rhs`]. `events` are watched at every accepted step (see the module docs).
 /// For a right-hand side that cannot fail use `E = std::convert::Infallible`.
+///
+/// # Errors
+/// [`IntegrateError`] naming the time and what failed: a step size below what f64 resolves, the
+/// step limit, a non-finite state or derivative, or the right-hand side's own error (its
+/// `source()`); the steps taken so far are kept in the error.
 pub fn solve<F, E>(
     mut f: F,
     t0: f64,

@@ -576,6 +576,9 @@ named_struct! {
 impl<T: Copy> SkeletonJoints<T> {
     /// The values in the order of `names` (e.g. `model.joint_names()`); an unknown name is an
     /// error naming it.
+    ///
+    /// # Errors
+    /// [`ClinicalError::UnknownJoint`] for a name that is not one of the skeleton's joints.
     pub fn in_order<S: AsRef<str>>(&self, names: &[S]) -> Result<Vec<T>, ClinicalError> {
         names
             .iter()
@@ -692,6 +695,10 @@ pub fn segments_from_joints(q: &SkeletonJoints<Jet>) -> SegmentOrientations {
 ///
 /// Errors: a non-finite input; a singular decomposition (the stance shank lying along ±Y, a
 /// stance-hip middle angle at ±90°, or the swing hip adduction at ±90°).
+///
+/// # Errors
+/// [`ClinicalError::GimbalLock`] when the angles put a joint at a gimbal lock,
+/// [`ClinicalError`] for non-finite input.
 pub fn clinical_to_joints_jet(c: &ClinicalAngles<Jet>) -> Result<JointSolution, ClinicalError> {
     check_finite(c)?;
     let seg = segments_from_clinical(c);
@@ -749,6 +756,9 @@ pub fn clinical_to_joints_jet(c: &ClinicalAngles<Jet>) -> Result<JointSolution, 
 }
 
 /// Clinical angles → the 12 joint coordinates (values only); see [`clinical_to_joints_jet`].
+///
+/// # Errors
+/// Those of [`clinical_to_joints_jet`].
 pub fn clinical_to_joints(c: &ClinicalAngles<f64>) -> Result<SkeletonJoints<f64>, ClinicalError> {
     Ok(clinical_to_joints_jet(&ClinicalAngles::<Jet>::constant(c))?
         .joints
@@ -758,6 +768,10 @@ pub fn clinical_to_joints(c: &ClinicalAngles<f64>) -> Result<SkeletonJoints<f64>
 /// The 12 joint coordinates (with rates and accelerations) → clinical angles, exactly (every
 /// skeleton pose is a clinical pose with zero stance-shank twist). The ankle flexions and the
 /// trunk rotation, which the skeleton does not have, come out as 0.
+///
+/// # Errors
+/// [`ClinicalError::NotFinite`] for non-finite input, [`ClinicalError::GimbalLock`] at a gimbal
+/// lock.
 pub fn joints_to_clinical_jet(
     q: &SkeletonJoints<Jet>,
 ) -> Result<ClinicalAngles<Jet>, ClinicalError> {
@@ -803,6 +817,9 @@ pub fn joints_to_clinical_jet(
 }
 
 /// The 12 joint coordinates → clinical angles (values only); see [`joints_to_clinical_jet`].
+///
+/// # Errors
+/// Those of [`joints_to_clinical_jet`].
 pub fn joints_to_clinical(q: &SkeletonJoints<f64>) -> Result<ClinicalAngles<f64>, ClinicalError> {
     Ok(joints_to_clinical_jet(&SkeletonJoints::<Jet>::constant(q))?.values())
 }

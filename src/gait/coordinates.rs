@@ -179,6 +179,10 @@ impl ThesisCoordinates {
     /// The thesis's coordinates on `model` (the 12-joint skeleton of docs/model.md; joints and
     /// frames are found by name) with the given swing-leg reading and torso tilt ψ6 (rad;
     /// positive tilts the torso toward −Y, over the stance leg).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for a parameter the map cannot use, [`Error::NonFiniteInput`] for a
+    /// non-finite one, and those of [`LinearCoordinates::new`].
     pub fn new(model: &Model, reading: SwingLegReading, torso_tilt: f64) -> Result<Self> {
         if !torso_tilt.is_finite() {
             return Err(Error::NonFiniteInput {
@@ -244,6 +248,10 @@ impl ThesisCoordinates {
     }
 
     /// The thesis's own setting: code reading, ψ6 = 0.
+    ///
+    /// # Errors
+    /// Those of [`ThesisCoordinates::new`] (none for the thesis's model and parameters:
+    /// tested).
     pub fn thesis(model: &Model) -> Result<Self> {
         ThesisCoordinates::new(model, SwingLegReading::SagittalSwingLeg, 0.0)
     }
@@ -274,6 +282,10 @@ impl ThesisCoordinates {
     }
 
     /// World position of one named point at `z` (runs forward kinematics).
+    ///
+    /// # Errors
+    /// Those of the engine's frame kinematics ([`Error::Dimension`], [`Error::NonFiniteInput`]
+    /// for a bad `z`).
     pub fn point(
         &self,
         ld: &mut LinearData,
@@ -285,6 +297,10 @@ impl ThesisCoordinates {
     }
 
     /// World positions of all named points at `z` (one forward-kinematics pass).
+    ///
+    /// # Errors
+    /// Those of the engine's frame kinematics ([`Error::Dimension`], [`Error::NonFiniteInput`]
+    /// for a bad `z`).
     pub fn points(&self, ld: &mut LinearData, z: &[f64]) -> Result<ThesisPoints> {
         self.linear.forward_kinematics(ld, z)?;
         let p = |k: usize| ld.data().frame_position(self.frames[k]);
@@ -300,6 +316,10 @@ impl ThesisCoordinates {
     }
 
     /// The thesis's generalised forces `Q = Gᵀ·τ` (eqs. 3.46–3.60) from the 12 joint torques.
+    ///
+    /// # Errors
+    /// Those of the engine's Jacobians ([`Error::Dimension`], [`Error::NonFiniteInput`] for a
+    /// bad `z` or force).
     pub fn generalized_forces(&self, tau: &[f64]) -> Result<[f64; NZ]> {
         let mut q = [0.0; NZ];
         self.linear.project_joint_forces(tau, &mut q)?;
@@ -314,6 +334,10 @@ impl ThesisCoordinates {
 
     /// The generalised forces of a crutch force at the shoulder, `Q = (∂r_crutch/∂z)ᵀ·F`
     /// (eq. 3.29).
+    ///
+    /// # Errors
+    /// Those of the engine's Jacobians ([`Error::Dimension`], [`Error::NonFiniteInput`] for a
+    /// bad `z` or force).
     pub fn crutch_generalized_forces(
         &self,
         ld: &mut LinearData,

@@ -583,6 +583,9 @@ pub const SUBJECT01_MASS_KG: f64 = 72.6;
 
 impl NormalGait {
     /// The embedded stride (`data/normal_gait_angles.csv`, `data/normal_gait_moments.csv`).
+    ///
+    /// # Errors
+    /// None in practice (the embedded tables are tested); a [`DataError`] otherwise.
     pub fn embedded() -> Result<Self, DataError> {
         Self::from_strs(
             ANGLES_CSV,
@@ -595,6 +598,9 @@ impl NormalGait {
     /// Load files of the same layout (columns found by header name, any order; extra columns
     /// ignored). The events and mass are those of `subject01_walk1`; overwrite the public fields
     /// for another trial.
+    ///
+    /// # Errors
+    /// [`DataError::Io`] when a file cannot be read, and those of [`NormalGait::from_strs`].
     pub fn from_paths(angles: &Path, moments: &Path) -> Result<Self, DataError> {
         let read = |p: &Path| {
             std::fs::read_to_string(p).map_err(|e| DataError::Io {
@@ -611,6 +617,10 @@ impl NormalGait {
     }
 
     /// Parse CSV texts; the names are used in errors.
+    ///
+    /// # Errors
+    /// [`DataError`] naming the file and line: a missing or duplicate column, a bad number,
+    /// tables whose rows or times do not match.
     pub fn from_strs(
         angles_csv: &str,
         angles_name: &str,
@@ -694,12 +704,19 @@ impl NormalGait {
     }
 
     /// Clinical angles (skeleton conventions, radians) of sample `index`, with default zeros.
+    ///
+    /// # Errors
+    /// [`DataError::OutOfRange`] for a row index out of range.
     pub fn clinical(&self, index: usize) -> Result<ClinicalAngles, DataError> {
         self.check(index)?;
         Ok(OpenSimToSkeleton::default().clinical(&self.angles[index]))
     }
 
     /// Skeleton joint coordinates of sample `index` (rule of `gait::clinical`).
+    ///
+    /// # Errors
+    /// [`DataError::Clinical`] when the angles cannot be converted (gimbal lock), and those of
+    /// `clinical`.
     pub fn joints(&self, index: usize) -> Result<SkeletonJoints, DataError> {
         let c = self.clinical(index)?;
         clinical_to_joints(&c).map_err(|source| DataError::Clinical {
@@ -725,11 +742,18 @@ impl NormalGait {
     }
 
     /// Skeleton joint torques (N·m/kg) of every sample.
+    ///
+    /// # Errors
+    /// Those of [`NormalGait::skeleton_moments`] for any row.
     pub fn skeleton_moment_series(&self) -> Result<Vec<SkeletonJoints>, DataError> {
         (0..self.len()).map(|i| self.skeleton_moments(i)).collect()
     }
 
     /// Skeleton joint torques of sample `index`, N·m/kg (multiply by a body mass for N·m).
+    ///
+    /// # Errors
+    /// [`DataError::Clinical`] when the conversion fails (gimbal lock),
+    /// [`DataError::OutOfRange`] for a row index out of range.
     pub fn skeleton_moments(&self, index: usize) -> Result<SkeletonJoints, DataError> {
         self.check(index)?;
         OpenSimToSkeleton::default()
@@ -751,11 +775,18 @@ pub struct Sagittal2d {
 
 impl Sagittal2d {
     /// The embedded file.
+    ///
+    /// # Errors
+    /// None in practice (the embedded table is tested); a [`DataError`] otherwise.
     pub fn embedded() -> Result<Self, DataError> {
         Self::from_str_named(SAGITTAL_CSV, "data/normal_gait_sagittal_2d.csv")
     }
 
     /// Parse a file of the same layout from a path.
+    ///
+    /// # Errors
+    /// [`DataError::Io`] when the file cannot be read, and those of
+    /// [`Sagittal2d::from_str_named`].
     pub fn from_path(path: &Path) -> Result<Self, DataError> {
         let text = std::fs::read_to_string(path).map_err(|e| DataError::Io {
             file: path.display().to_string(),
@@ -765,6 +796,10 @@ impl Sagittal2d {
     }
 
     /// Parse CSV text; `name` is used in errors.
+    ///
+    /// # Errors
+    /// [`DataError`] naming the file and line: a missing or duplicate column, a bad number, a
+    /// ragged row.
     pub fn from_str_named(text: &str, name: &str) -> Result<Self, DataError> {
         let rows = Sagittal2dSample::from_table(&parse_table(text, name)?, name)?;
         Ok(Self {
@@ -886,6 +921,10 @@ impl OpenSimToSkeleton {
     /// (`st_ankle_flex ← ankle_angle_r_moment`, `st_ankle_add ← −subtalar_angle_r_moment`).
     /// Exact (power-conserving) for the default zeros; with offsets the moment vectors are rebuilt
     /// at the offset pose.
+    ///
+    /// # Errors
+    /// [`ClinicalError::GimbalLock`] when the angles are at a gimbal lock, [`ClinicalError`]
+    /// for non-finite input.
     pub fn moments(
         &self,
         a: &OpenSimAngles,

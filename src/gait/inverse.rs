@@ -513,11 +513,18 @@ pub struct InverseStudy {
 impl InverseStudy {
     /// The thesis's skeleton (`SkeletonParameters::thesis`, point-mass pelvis), the embedded
     /// normal-gait stride and default options (data events, 41 instants, 5 harmonics).
+    ///
+    /// # Errors
+    /// Those of [`InverseStudy::with_options`].
     pub fn thesis() -> Result<Self, InverseError> {
         Self::with_options(InverseOptions::default())
     }
 
     /// The thesis's skeleton and the embedded stride with the given options.
+    ///
+    /// # Errors
+    /// [`InverseError`] for invalid options, and (not in practice: tested) for the embedded
+    /// skeleton or stride failing to load.
     pub fn with_options(options: InverseOptions) -> Result<Self, InverseError> {
         let params = SkeletonParameters::thesis();
         params.validate()?;
@@ -527,6 +534,11 @@ impl InverseStudy {
 
     /// A study on any model with the skeleton's 12 joint names and a `shoulder` frame (e.g. the
     /// pelvis-inertia variant), driven by `gait`.
+    ///
+    /// # Errors
+    /// [`InverseError::InvalidOption`] for invalid options, [`InverseError::MissingJoint`] for
+    /// a model without one of the skeleton's joints or the `shoulder` frame, and the fitting
+    /// errors of the stride.
     pub fn new(
         model: Model,
         gait: NormalGait,
@@ -676,6 +688,10 @@ impl InverseStudy {
 
     /// Joint coordinates, rates and accelerations at model time `t` (exact derivatives of the
     /// Fourier fits through the clinical → joint map).
+    ///
+    /// # Errors
+    /// [`InverseError`] for a non-finite or out-of-range time, or when the fits or the clinical
+    /// conversion fail there.
     pub fn kinematics_at(&self, t: f64) -> Result<JointState, InverseError> {
         let conv = OpenSimToSkeleton::default();
         // The OpenSim → clinical map is linear (signs, degrees → radians) with zero offsets, so
@@ -693,6 +709,10 @@ impl InverseStudy {
     }
 
     /// The data's OpenSim moments mapped to the model's joints at model time `t`, N·m/kg.
+    ///
+    /// # Errors
+    /// [`InverseError`] for a non-finite or out-of-range time, or when the moment conversion
+    /// fails there.
     pub fn data_moments_at(&self, t: f64) -> Result<Vec<f64>, InverseError> {
         let (a, m) = self.opensim_at(t, 0);
         Ok(OpenSimToSkeleton::default()
@@ -715,6 +735,9 @@ impl InverseStudy {
     }
 
     /// Joint torques (N·m, model order) at model time `t` with a crutch force `cf` (N) at β.
+    ///
+    /// # Errors
+    /// Those of [`InverseStudy::kinematics_at`] and of RNEA ([`InverseError::Engine`]).
     pub fn torques_at(&self, t: f64, cf: f64, beta: f64) -> Result<DVector<f64>, InverseError> {
         let s = self.kinematics_at(t)?;
         let mut data = self.model.data();
@@ -731,6 +754,10 @@ impl InverseStudy {
     }
 
     /// `Jᵀd` at `q`: the joint torques one newton of crutch force at β relieves (N·m/N).
+    ///
+    /// # Errors
+    /// [`InverseError::Engine`] when the Jacobian cannot be computed, and those of
+    /// [`InverseStudy::kinematics_at`].
     pub fn crutch_torque_per_newton(
         &self,
         q: &[f64],
@@ -743,6 +770,10 @@ impl InverseStudy {
 
     /// The crutch force (N) at angle β that zeroes the stance abductor torque at model time `t`
     /// (the instant-wise solution of [`InverseStudy::crutch_force_needed`]).
+    ///
+    /// # Errors
+    /// [`InverseError::NoCrutchLever`] when the crutch has no lever about the joint at that
+    /// instant, and those of [`InverseStudy::torques_at`].
     pub fn crutch_force_at(&self, t: f64, beta: f64) -> Result<f64, InverseError> {
         Self::check_beta(beta)?;
         let s = self.kinematics_at(t)?;
@@ -829,12 +860,19 @@ impl InverseStudy {
     }
 
     /// Normal-gait joint torques without a crutch (fig. 4.17, B.1–B.3), beside the data's.
+    ///
+    /// # Errors
+    /// Those of [`InverseStudy::torques_at`] at any instant.
     pub fn normal_gait_torques(&self) -> Result<TorqueSeries, InverseError> {
         Ok(self.series(0.0, |_, _, _| Ok(0.0))?.0)
     }
 
     /// The crutch force needed at angle β (rad) with the stance abductor paralysed (fig. 4.18,
     /// C-3): `CF(t) = τ₀,add / (Jᵀd)_add`, so that the `st_hip_add` torque is 0.
+    ///
+    /// # Errors
+    /// [`InverseError::NoCrutchLever`] at an instant where the crutch has no lever, and those
+    /// of [`InverseStudy::torques_at`].
     pub fn crutch_force_needed(&self, beta: f64) -> Result<CrutchForceSeries, InverseError> {
         Self::check_beta(beta)?;
         let add = self.add_index;
@@ -871,6 +909,10 @@ impl InverseStudy {
     }
 
     /// The stance abductor moment with a constant crutch load at angle β (fig. 4.20 dots, C-4).
+    ///
+    /// # Errors
+    /// [`InverseError::InvalidOption`] for a non-finite or negative crutch force, and those of
+    /// [`InverseStudy::torques_at`].
     pub fn abductor_moment_with_crutch(
         &self,
         load: CrutchMagnitude,
@@ -904,6 +946,9 @@ impl InverseStudy {
     }
 
     /// The standard results of this timing ([`InverseReport`]).
+    ///
+    /// # Errors
+    /// Those of the three series it gathers.
     pub fn report(&self) -> Result<InverseReport, InverseError> {
         let normal = self.normal_gait_torques()?;
         let crutch_needed = [0.0, THESIS_ANGLED_BETA, 12f64.to_radians()]

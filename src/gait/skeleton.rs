@@ -260,6 +260,11 @@ impl SegmentParameters {
     }
 
     /// Checks that the numbers describe a physical rigid body; `segment` names it in errors.
+    ///
+    /// # Errors
+    /// [`SkeletonError`] naming the first segment and quantity at fault: non-finite, negative
+    /// mass or inertia, a non-positive length, a centre of mass outside the segment, rotational
+    /// inertia without mass, principal moments violating the triangle inequality.
     pub fn validate(&self, segment: Segment) -> Result<(), SkeletonError> {
         let name = segment.link_name();
         let finite = |quantity: &'static str, value: f64| {
@@ -480,6 +485,11 @@ impl SkeletonParameters {
     /// torso). Not reproduced, and stated in `docs/model.md`: its L1 = 0.4344 m (its inertias
     /// use 0.434 m), its torso mass, COM fraction 0.5534 (de Leva: 0.5514) and inertias, and
     /// its x/y swap of the shank inertias.
+    ///
+    /// # Errors
+    /// [`SkeletonError::InvalidSubject`] for a non-finite or non-positive mass or height,
+    /// [`SkeletonError::NoTorsoMass`] when the segments leave no mass for the torso, and those
+    /// of `validate`.
     pub fn de_leva(body_mass_kg: f64, height_m: f64, sex: Sex) -> Result<Self, SkeletonError> {
         if !(body_mass_kg.is_finite() && body_mass_kg > 0.0) {
             return Err(SkeletonError::InvalidSubject {
@@ -573,6 +583,9 @@ impl SkeletonParameters {
 
     /// The same skeleton with the pelvis given principal inertias (x, y, z) about its COM,
     /// kg m^2; validated. A non-zero inertia about y removes the full tree's null motion.
+    ///
+    /// # Errors
+    /// [`SkeletonError`] for a non-finite or negative inertia.
     pub fn with_pelvis_inertia(mut self, inertia: [f64; 3]) -> Result<Self, SkeletonError> {
         self.pelvis.inertia = inertia;
         self.pelvis.validate(Segment::Pelvis)?;
@@ -609,6 +622,9 @@ impl SkeletonParameters {
     }
 
     /// Checks every segment ([`SegmentParameters::validate`]).
+    ///
+    /// # Errors
+    /// [`SkeletonError`] naming the first segment and quantity at fault.
     pub fn validate(&self) -> Result<(), SkeletonError> {
         Segment::ALL
             .iter()

@@ -235,6 +235,9 @@ impl CrutchLoad {
     }
 
     /// Checks the load: finite, 0 ≤ load_fraction ≤ 1, |β| < π/2.
+    ///
+    /// # Errors
+    /// [`StaticsError`] naming the first non-finite, negative or out-of-range parameter.
     pub fn validate(&self) -> Result<(), StaticsError> {
         fraction("crutch load fraction", self.load_fraction)?;
         crutch_angle(self.angle)?;
@@ -289,6 +292,9 @@ impl StaticPlanarModel {
 
     /// Checks every parameter: finite; mass, gravity and D1 positive; D3, D4 non-negative;
     /// the supported weight fraction in [0, 1]; D2 any finite value.
+    ///
+    /// # Errors
+    /// [`StaticsError`] naming the first non-finite, negative or out-of-range parameter.
     pub fn validate(&self) -> Result<(), StaticsError> {
         positive("body mass", self.body_mass)?;
         positive("gravity", self.gravity)?;
@@ -301,6 +307,9 @@ impl StaticPlanarModel {
     }
 
     /// Body weight BW = m·g, N.
+    ///
+    /// # Errors
+    /// The parameters' [`StaticsError`] (see `validate`).
     pub fn body_weight(&self) -> Result<f64, StaticsError> {
         self.validate()?;
         Ok(self.body_mass * self.gravity)
@@ -308,6 +317,9 @@ impl StaticPlanarModel {
 
     /// Lever arm of a unit crutch force at angle β about O, m:
     /// cos β·(D2 + D3) + sin β·D4 (the bracket of eq. 4.1).
+    ///
+    /// # Errors
+    /// [`StaticsError`] for non-physical parameters or a crutch angle out of range.
     pub fn crutch_lever_arm(&self, beta: f64) -> Result<f64, StaticsError> {
         self.validate()?;
         let beta = crutch_angle(beta)?;
@@ -317,6 +329,9 @@ impl StaticPlanarModel {
     /// Hip abductor moment M_abd = HAF·D1 needed for static equilibrium, per kg of body
     /// mass, N·m/kg (eq. 4.1 divided by m; eqs. 1.1 and 1.2 as its special cases).
     /// Negative: the crutch over-compensates.
+    ///
+    /// # Errors
+    /// [`StaticsError`] for non-physical parameters, load or angle.
     pub fn abductor_moment_per_kg(&self, crutch: CrutchLoad) -> Result<f64, StaticsError> {
         self.validate()?;
         crutch.validate()?;
@@ -325,11 +340,17 @@ impl StaticPlanarModel {
     }
 
     /// Hip abductor moment M_abd = HAF·D1 needed for static equilibrium, N·m (eq. 4.1).
+    ///
+    /// # Errors
+    /// [`StaticsError`] for non-physical parameters, load or angle.
     pub fn abductor_moment(&self, crutch: CrutchLoad) -> Result<f64, StaticsError> {
         Ok(self.abductor_moment_per_kg(crutch)? * self.body_mass)
     }
 
     /// Hip abductor muscle force HAF = M_abd / D1, N (eq. 4.1 solved for HAF).
+    ///
+    /// # Errors
+    /// [`StaticsError`] for non-physical parameters, load or angle.
     pub fn abductor_force(&self, crutch: CrutchLoad) -> Result<f64, StaticsError> {
         Ok(self.abductor_moment(crutch)? / self.d1)
     }
@@ -338,6 +359,10 @@ impl StaticPlanarModel {
     /// 1 − M_abd(crutch)/M_abd(none). 0.486 for a vertical 10 % BW cane with the thesis's
     /// values (the "almost a 50 % reduction" of section 1.1.2); above 1 when the crutch
     /// over-compensates.
+    ///
+    /// # Errors
+    /// [`StaticsError::ZeroReference`] when the moment without crutch is zero, and those of the
+    /// moments.
     pub fn moment_reduction(&self, crutch: CrutchLoad) -> Result<f64, StaticsError> {
         let reference = self.abductor_moment_per_kg(CrutchLoad::none())?;
         if reference == 0.0 {
@@ -350,6 +375,10 @@ impl StaticPlanarModel {
     /// (5/6)·D2 / (cos β·(D2 + D3) + sin β·D4). Not a number the thesis quotes for the static
     /// model (its 10-DOF inverse model gives ≈ 40 % BW vertical and 30 % at 12°, chapter 5).
     /// The result may exceed 1 (no feasible crutch load) and is returned as computed.
+    ///
+    /// # Errors
+    /// [`StaticsError::NoLeverArm`] when the crutch has no lever arm at that angle, and the
+    /// parameters' errors.
     pub fn full_compensation_load_fraction(&self, beta: f64) -> Result<f64, StaticsError> {
         let arm = self.crutch_lever_arm(beta)?;
         if arm <= 0.0 {
@@ -360,6 +389,9 @@ impl StaticPlanarModel {
 
     /// One line of fig. 4.20: the abductor moment (N·m/kg) against crutch angle for a fixed
     /// load fraction, at the given angles (rad).
+    ///
+    /// # Errors
+    /// [`StaticsError`] for non-physical parameters, load or angles.
     pub fn moment_curve(
         &self,
         load_fraction: f64,
@@ -379,6 +411,9 @@ impl StaticPlanarModel {
     /// The three static-model lines of fig. 4.20 (no crutch, 12.5 % BW, 25 % BW; see
     /// [`FIGURE_4_20_LOAD_FRACTIONS`]) at the given crutch angles (rad). The thesis does not
     /// state the plotted angle range; [`figure_4_20_angles`] gives an even grid.
+    ///
+    /// # Errors
+    /// [`StaticsError`] for non-physical parameters.
     pub fn figure_4_20(&self, angles: &[f64]) -> Result<Vec<MomentSeries>, StaticsError> {
         FIGURE_4_20_LOAD_FRACTIONS
             .iter()
@@ -407,6 +442,10 @@ pub struct MomentSeries {
 
 /// `n` evenly spaced crutch angles from 0 to `beta_max` inclusive, rad (an x-axis for
 /// fig. 4.20). `n` must be at least 2.
+///
+/// # Errors
+/// [`StaticsError::TooFewPoints`] for fewer than 2 points, [`StaticsError::NotPositive`] for a
+/// non-positive range.
 pub fn figure_4_20_angles(beta_max: f64, n: usize) -> Result<Vec<f64>, StaticsError> {
     let beta_max = crutch_angle(beta_max)?;
     if beta_max <= 0.0 {
@@ -426,11 +465,17 @@ pub fn figure_4_20_angles(beta_max: f64, n: usize) -> Result<Vec<f64>, StaticsEr
 /// Largest crutch angle from the vertical before the tip slips, β_max = atan μ, rad, for a
 /// Coulomb friction coefficient μ ≥ 0 between footpad and floor (section 4.2.1: μ = 0.5
 /// gives 0.46 rad, 26.5°).
+///
+/// # Errors
+/// [`StaticsError`] for a non-finite or negative friction coefficient.
 pub fn slip_limit(mu: f64) -> Result<f64, StaticsError> {
     Ok(non_negative("friction coefficient μ", mu)?.atan())
 }
 
 /// Whether a crutch at angle β slips on a floor with friction coefficient μ: |tan β| > μ.
+///
+/// # Errors
+/// [`StaticsError`] for a non-finite or out-of-range angle or friction coefficient.
 pub fn crutch_slips(beta: f64, mu: f64) -> Result<bool, StaticsError> {
     let beta = crutch_angle(beta)?;
     let mu = non_negative("friction coefficient μ", mu)?;

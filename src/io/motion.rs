@@ -567,6 +567,10 @@ fn csv_header<'a>(
 /// (blank and `#` lines skipped, the first other line is the header, rows as long as the
 /// header, finite numbers) but without units, a time column or a minimum number of rows or
 /// columns. `path` names the source in errors.
+///
+/// # Errors
+/// [`IoError`] for a missing or bad header, a row with the wrong field count or a field that is
+/// not a finite number (line and column named).
 pub fn parse_csv_raw(text: &str, path: &str) -> Result<RawTable, IoError> {
     let mut lines = numbered_lines(text);
     let (header_line, header) = csv_header(&mut lines, path)?;
@@ -590,6 +594,11 @@ pub fn parse_csv_raw(text: &str, path: &str) -> Result<RawTable, IoError> {
 }
 
 /// Parses CSV text (see the module docs); `path` names the source in errors.
+///
+/// # Errors
+/// [`IoError`] for a missing or bad header, a missing time column, a row with the wrong field
+/// count, a field that is not a finite number, or times that do not increase (line and column
+/// named).
 pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTable, IoError> {
     let mut lines = numbered_lines(text);
     let (header_line, fields) = csv_header(&mut lines, path)?;
@@ -878,6 +887,10 @@ pub fn write_csv_file(path: &Path, columns: &[OutputColumn<'_>]) -> Result<(), I
 /// translations (`*_tx`, `*_ty`, `*_tz`) is converted from radians to degrees and the header says
 /// `inDegrees=yes`, which is the convention [`parse_mot`] reads back. Column names must not
 /// contain tabs or line breaks.
+///
+/// # Errors
+/// [`IoError::InvalidTable`] for a table that cannot be written (ragged or non-finite),
+/// [`IoError::Io`] when writing fails.
 pub fn write_sto<W: Write>(
     mut out: W,
     table: &MotionTable,
@@ -952,6 +965,10 @@ pub fn write_sto<W: Write>(
 
 /// Writes a table to a file: `.sto`/`.mot` (case-insensitive) as OpenSim storage
 /// ([`write_sto`]), anything else as CSV ([`MotionTable::write_csv`]).
+///
+/// # Errors
+/// [`IoError::Io`] when the file cannot be created or written, and those of the format's
+/// writer.
 pub fn write_motion(path: &Path, table: &MotionTable, in_degrees: bool) -> Result<(), IoError> {
     let file = std::fs::File::create(path).map_err(|source| IoError::Io {
         path: path.display().to_string(),

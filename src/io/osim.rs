@@ -392,6 +392,10 @@ pub struct OsimJoint {
 
 impl OsimModel {
     /// Reads an `.osim` file.
+    ///
+    /// # Errors
+    /// [`LoadError::Io`] when the file cannot be read, [`LoadError::TooLarge`] above
+    /// [`MAX_OSIM_BYTES`] (counted while reading), and those of [`parse_osim`].
     pub fn from_file(path: impl AsRef<Path>) -> Result<OsimModel, LoadError> {
         let path = path.as_ref();
         let file = path.display().to_string();
@@ -432,6 +436,9 @@ impl OsimModel {
     /// Refuses, by name, a joint whose generalized speeds are not its coordinates' rates
     /// (BallJoint, FreeJoint): an engine with `u = q̇` joints would compute other generalized
     /// forces than OpenSim for them. `file` names the model in the error.
+    ///
+    /// # Errors
+    /// [`LoadError::Unsupported`] naming the first BallJoint or FreeJoint.
     pub fn require_coordinate_rates(&self, file: &str) -> Result<(), LoadError> {
         match self
             .joints
@@ -907,6 +914,10 @@ fn function(ctx: &Ctx<'_>, i: usize, component: &str) -> Result<Function, LoadEr
 
 /// Parses a lone OpenSim function element, e.g.
 /// `<SimmSpline><x>0 1 2</x><y>0 1 0</y></SimmSpline>` (also inside an `<OpenSimDocument>`).
+///
+/// # Errors
+/// [`LoadError`] for malformed XML, an unknown function type, or a function that cannot be
+/// built ([`LoadError::Function`]).
 pub fn parse_function(xml: &str, file: &str) -> Result<Function, LoadError> {
     let tree = read_tree(xml, file)?;
     let ctx = Ctx { tree: &tree, file };
@@ -922,6 +933,13 @@ pub fn parse_function(xml: &str, file: &str) -> Result<Function, LoadError> {
 }
 
 /// Reads `.osim` text; `file` names it in errors.
+///
+/// # Errors
+/// A [`LoadError`] with line, column and component: malformed XML, the bounds, a root other
+/// than `<OpenSimDocument>` ([`LoadError::NotAModel`]), an old or missing version
+/// ([`LoadError::Version`]), missing or malformed elements, duplicate names, bad frames,
+/// functions that cannot be built, and anything the engine cannot represent exactly
+/// ([`LoadError::Unsupported`]).
 pub fn parse_osim(xml: &str, file: &str) -> Result<OsimModel, LoadError> {
     let tree = read_tree(xml, file)?;
     let ctx = Ctx { tree: &tree, file };

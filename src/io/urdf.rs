@@ -54,7 +54,7 @@ impl Model {
     /// A [`LoadError`] with line and column: malformed XML ([`LoadError::Xml`]), bounds
     /// ([`LoadError::TooLarge`]), a root other than `<robot>`, missing or repeated elements and
     /// attributes, numbers that do not parse exactly or exceed 10⁹
-    /// ([`LoadError::BadNumber`], bound [`super::urdf_scan::MAX_MAGNITUDE`]), spellings URDF readers disagree on
+    /// ([`LoadError::BadNumber`]), spellings URDF readers disagree on
     /// ([`LoadError::Spelling`]), duplicate names, undefined links, unsupported joint types,
     /// missing or invalid axes, inverted limits, `<mimic>`; and the engine's refusals to build
     /// the model ([`LoadError::Build`]: a non-physical inertia, two parents, a loop, several

@@ -218,6 +218,10 @@ pub struct SimmSpline {
 
 impl SimmSpline {
     /// Builds the spline through `(x[i], y[i])`: at least 2 points, `x` strictly increasing.
+    ///
+    /// # Errors
+    /// [`FunctionError`] for fewer than 2 points, `x` and `y` of different lengths, a
+    /// non-finite value or `x` not strictly increasing.
     pub fn new(x: Vec<f64>, y: Vec<f64>) -> Result<SimmSpline, FunctionError> {
         check_points("SimmSpline", &x, &y, 2)?;
         let (b, c, d) = simm_coefficients(&x, &y);
@@ -353,6 +357,10 @@ pub struct PiecewiseLinear {
 
 impl PiecewiseLinear {
     /// Builds the function through `(x[i], y[i])`: at least 1 point, `x` strictly increasing.
+    ///
+    /// # Errors
+    /// [`FunctionError`] for fewer than 2 points, `x` and `y` of different lengths, a
+    /// non-finite value or `x` not strictly increasing.
     pub fn new(x: Vec<f64>, y: Vec<f64>) -> Result<PiecewiseLinear, FunctionError> {
         check_points("PiecewiseLinearFunction", &x, &y, 1)?;
         let n = x.len();
@@ -414,6 +422,10 @@ pub struct Polynomial {
 
 impl Polynomial {
     /// Builds the polynomial: at least one coefficient, all finite.
+    ///
+    /// # Errors
+    /// [`FunctionError::NoCoefficients`] for an empty list, [`FunctionError::NonFinite`] for a
+    /// non-finite coefficient.
     pub fn new(coefficients: Vec<f64>) -> Result<Polynomial, FunctionError> {
         if coefficients.is_empty() {
             return Err(FunctionError::NoCoefficients);
@@ -457,12 +469,18 @@ impl Polynomial {
 
 impl Function {
     /// OpenSim `Constant`, validated.
+    ///
+    /// # Errors
+    /// [`FunctionError::NonFinite`] for a non-finite value.
     pub fn constant(value: f64) -> Result<Function, FunctionError> {
         finite("Constant", "value", &[value])?;
         Ok(Function::Constant(value))
     }
 
     /// OpenSim `LinearFunction` (`coefficients` = `slope intercept`), validated.
+    ///
+    /// # Errors
+    /// [`FunctionError::NonFinite`] for a non-finite slope or intercept.
     pub fn linear(slope: f64, intercept: f64) -> Result<Function, FunctionError> {
         finite("LinearFunction", "slope", &[slope])?;
         finite("LinearFunction", "intercept", &[intercept])?;
@@ -470,21 +488,33 @@ impl Function {
     }
 
     /// OpenSim `SimmSpline` (see [`SimmSpline::new`]).
+    ///
+    /// # Errors
+    /// Those of [`SimmSpline::new`].
     pub fn simm_spline(x: Vec<f64>, y: Vec<f64>) -> Result<Function, FunctionError> {
         SimmSpline::new(x, y).map(Function::SimmSpline)
     }
 
     /// OpenSim `PiecewiseLinearFunction` (see [`PiecewiseLinear::new`]).
+    ///
+    /// # Errors
+    /// Those of [`PiecewiseLinear::new`].
     pub fn piecewise_linear(x: Vec<f64>, y: Vec<f64>) -> Result<Function, FunctionError> {
         PiecewiseLinear::new(x, y).map(Function::PiecewiseLinear)
     }
 
     /// OpenSim `PolynomialFunction`, coefficients highest power first.
+    ///
+    /// # Errors
+    /// Those of [`Polynomial::new`].
     pub fn polynomial(coefficients: Vec<f64>) -> Result<Function, FunctionError> {
         Polynomial::new(coefficients).map(Function::Polynomial)
     }
 
     /// OpenSim `MultiplierFunction`: `scale · function`.
+    ///
+    /// # Errors
+    /// [`FunctionError::NonFinite`] for a non-finite scale.
     pub fn multiplier(scale: f64, function: Function) -> Result<Function, FunctionError> {
         finite("MultiplierFunction", "scale", &[scale])?;
         Ok(Function::Multiplier {

@@ -354,6 +354,9 @@ impl Model {
         self.gravity
     }
     /// A copy of this model with another gravity vector.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteInput`] for a non-finite component.
     pub fn with_gravity(&self, gravity: Vector3<f64>) -> Result<Model> {
         for (i, g) in gravity.iter().enumerate() {
             if !g.is_finite() {
@@ -378,6 +381,9 @@ impl Model {
         self.inertia.iter().map(|i| i.mass).sum()
     }
     /// The coordinate index of a moving joint.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] when no moving joint has that name.
     pub fn joint_index(&self, name: &str) -> Result<usize> {
         self.joint_names
             .iter()
@@ -388,6 +394,9 @@ impl Model {
             })
     }
     /// The id of a named frame (any URDF link name).
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] when no frame has that name.
     pub fn frame_id(&self, name: &str) -> Result<FrameId> {
         self.frames
             .iter()
@@ -399,6 +408,9 @@ impl Model {
             })
     }
     /// The frame behind an id.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] for an id this model did not give.
     pub fn frame(&self, id: FrameId) -> Result<&Frame> {
         self.frames.get(id.0).ok_or_else(|| Error::UnknownName {
             kind: NameKind::Frame,
@@ -417,6 +429,11 @@ impl Model {
     /// A copy of this model with one link's inertial replaced: `mass` (kg), centre of mass
     /// `com` and rotational inertia `inertia_com` about it, both in the link's own frame.
     /// This is how a segment is edited for a patient without writing a URDF.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] for an unknown link, [`Error::NonPhysicalInertia`] for an
+    /// inertial no rigid body can have, and the build errors of the edited tree (e.g.
+    /// [`Error::MasslessLeaf`]).
     pub fn with_link_inertial(
         &self,
         link: &str,

@@ -14,6 +14,11 @@ impl Model {
     /// with the axes the locked one drove fixed at their values; locking all of them fixes the
     /// joint. An empty list gives back an equivalent model. Locking an unknown joint, a fixed
     /// joint, or the same joint twice is an error; so is a non-finite value.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] for a joint the model does not have, [`Error::NotMoving`] for one
+    /// already fixed or listed twice, [`Error::NonFiniteInput`] for a non-finite value, and the
+    /// build errors of the reduced tree (e.g. [`Error::NoDof`] when every joint is locked).
     pub fn lock_joints(&self, locks: &[(&str, f64)]) -> Result<Model> {
         let mut desc = self.desc.clone();
         for &(name, value) in locks {

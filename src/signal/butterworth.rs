@@ -22,6 +22,11 @@ impl Butterworth3 {
     ///
     /// Refuses a cutoff that is not positive and below the Nyquist frequency 1/(2·dt)
     /// (OpenSim instead lowers such a cutoff to 0.49/dt with a warning).
+    ///
+    /// # Errors
+    /// [`SignalError::InvalidArgument`] for a non-positive or non-finite cutoff or sampling
+    /// rate, [`SignalError::CutoffAboveNyquist`] for a cutoff at or above half the sampling
+    /// rate.
     pub fn new(dt: f64, cutoff: f64) -> Result<Self, SignalError> {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(SignalError::InvalidArgument {
@@ -98,6 +103,9 @@ impl Butterworth3 {
 /// `Signal::LowpassIIR(dt, cutoff, …)`: filters `signal` (uniformly sampled at `dt`) forward,
 /// reverses, filters again, reverses back. Each pass starts by copying its first three input
 /// samples (no steady-state initialisation), so the result is −6 dB at `cutoff`.
+///
+/// # Errors
+/// Those of [`lowpass_iir_into`].
 pub fn lowpass_iir(dt: f64, cutoff: f64, signal: &[f64]) -> Result<Vec<f64>, SignalError> {
     let mut out = vec![0.0; signal.len()];
     let mut scratch = vec![0.0; signal.len()];
@@ -106,6 +114,11 @@ pub fn lowpass_iir(dt: f64, cutoff: f64, signal: &[f64]) -> Result<Vec<f64>, Sig
 }
 
 /// [`lowpass_iir`] into the caller's buffers (`out` and `scratch` as long as `signal`).
+///
+/// # Errors
+/// [`SignalError::TooFewRows`] for too short a signal, [`SignalError::InvalidArgument`] for a
+/// bad cutoff, step or output length, [`SignalError::NumericalFailure`] when the filtered
+/// signal is not finite.
 pub fn lowpass_iir_into(
     dt: f64,
     cutoff: f64,

@@ -31,6 +31,11 @@ pub enum ColumnFunction {
 
 impl ColumnFunction {
     /// The function for `values` sampled at `time` (finite; time strictly increasing).
+    ///
+    /// # Errors
+    /// [`SignalError::TooFewRows`] for too few samples, [`SignalError::LengthMismatch`] for
+    /// columns of different lengths, and the spline errors of the columns (non-finite or
+    /// non-increasing data).
     pub fn new(time: &[f64], values: &[f64]) -> Result<Self, SignalError> {
         if values.len() != time.len() {
             return Err(SignalError::LengthMismatch {
@@ -66,6 +71,9 @@ impl ColumnFunction {
 
     /// The value at `t`. A spline refuses `t` outside its data (OpenSim would extrapolate its
     /// end polynomial); the constant and piecewise-linear functions extrapolate as OpenSim's.
+    ///
+    /// # Errors
+    /// [`SignalError::InvalidArgument`] for a column index out of range or a non-finite time.
     pub fn value(&self, t: f64) -> Result<f64, SignalError> {
         if !t.is_finite() {
             return Err(SignalError::InvalidArgument {
@@ -108,6 +116,9 @@ impl ColumnFunction {
 
 /// Each column of `columns` (sampled at `time`) evaluated at each of `at`, as `ExternalForce`
 /// evaluates its force, point and torque columns: `result[i][j]` is column `j` at `at[i]`.
+///
+/// # Errors
+/// Those of the spline evaluation (a non-finite time, an index out of range).
 pub fn evaluate_columns<C: AsRef<[f64]>>(
     time: &[f64],
     columns: &[C],

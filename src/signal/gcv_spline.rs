@@ -41,6 +41,9 @@ const MAX_HALF_ORDER: usize = 4;
 
 impl GcvSpline {
     /// OpenSim's `GCVSpline(degree, n, x, y)` (error variance 0): the spline the ID tool uses.
+    ///
+    /// # Errors
+    /// Those of [`GcvSpline::fit`].
     pub fn interpolating(degree: usize, x: &[f64], y: &[f64]) -> Result<Self, SignalError> {
         Self::fit(degree, x, y, GcvCriterion::ErrorVariance(0.0))
     }
@@ -49,6 +52,12 @@ impl GcvSpline {
     ///
     /// Needs `x` finite and strictly increasing, `y` finite and as long, and at least
     /// `degree + 1` points (GCVSPL's N ≥ 2M).
+    ///
+    /// # Errors
+    /// [`SignalError::TooFewRows`] for too few points, [`SignalError::LengthMismatch`] for `x`
+    /// and `y` of different lengths, [`SignalError::InvalidArgument`] for a bad degree or
+    /// cutoff, [`SignalError::NumericalFailure`] when the fit does not converge to finite
+    /// coefficients.
     pub fn fit(
         degree: usize,
         x: &[f64],
@@ -139,6 +148,9 @@ impl GcvSpline {
     }
 
     /// The value at `t` (Simbody's `Spline::calcValue`).
+    ///
+    /// # Errors
+    /// Those of [`GcvSpline::derivative`] (order 0).
     pub fn value(&self, t: f64) -> Result<f64, SignalError> {
         self.derivative(0, t)
     }
@@ -146,6 +158,10 @@ impl GcvSpline {
     /// The `order`-th derivative at `t` (0 = value); zero for `order ≥ 2m`.
     ///
     /// `t` must lie within the knots, where Simbody asserts it does.
+    ///
+    /// # Errors
+    /// [`SignalError::OutOfRange`] for a derivative order the spline's degree does not have,
+    /// [`SignalError::NumericalFailure`] for a non-finite result.
     pub fn derivative(&self, order: usize, t: f64) -> Result<f64, SignalError> {
         let (min, max) = self.range();
         if !(t >= min && t <= max) {

@@ -52,6 +52,11 @@ pub fn degrees_to_radians(v: f64) -> f64 {
 /// ([`lowpass_table`]); convert rotational columns to radians when `in_degrees`; fit each
 /// column with a quintic [`GcvSpline`]; take the grid rows in the time range as frames and
 /// evaluate value, first and second derivative there.
+///
+/// # Errors
+/// [`SignalError::InvalidArgument`] for a bad cutoff or table, [`SignalError::EmptyTimeRange`]
+/// when the time range holds no row, and the errors of resampling, filtering and spline
+/// fitting.
 pub fn id_coordinates(
     time: &[f64],
     columns: &[Vec<f64>],

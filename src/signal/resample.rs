@@ -10,6 +10,9 @@ const SIMTK_EPS: f64 = f64::EPSILON;
 const MAX_RESAMPLE_SIZE: f64 = 100_000.0;
 
 /// The smallest step between consecutive times (`Storage::getMinTimeStep`).
+///
+/// # Errors
+/// [`SignalError::TooFewRows`] for fewer than 2 times.
 pub fn min_time_step(time: &[f64]) -> Result<f64, SignalError> {
     if time.len() < 2 {
         return Err(SignalError::TooFewRows {
@@ -39,6 +42,10 @@ pub struct Resampled {
 /// `degree` and evaluates it from the first time in steps of `dt`, accumulated by repeated
 /// addition, while the time is ≤ the last time (so the grid may stop short of the last time by
 /// up to one step, and its points differ from `t₀ + i·dt` by rounding).
+///
+/// # Errors
+/// [`SignalError::TooFewRows`] for too short a table, [`SignalError::InvalidArgument`] for a
+/// non-positive or non-finite step, or one that would make too many rows.
 pub fn resample(
     time: &[f64],
     columns: &[Vec<f64>],
@@ -99,6 +106,10 @@ pub fn resample(
 ///
 /// Where OpenSim logs an error and returns the data unfiltered (smallest step < `SimTK::Eps`,
 /// fewer than 4 rows), this returns the error.
+///
+/// # Errors
+/// [`SignalError::InvalidArgument`] for a bad cutoff, and the errors of resampling and
+/// filtering each column.
 pub fn lowpass_table(
     time: &[f64],
     columns: &[Vec<f64>],

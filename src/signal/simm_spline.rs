@@ -26,6 +26,11 @@ pub struct SimmSpline {
 
 impl SimmSpline {
     /// The spline through `(x, y)`: at least 2 points, `x` finite and strictly increasing.
+    ///
+    /// # Errors
+    /// [`SignalError::TooFewRows`] for too few points, [`SignalError::LengthMismatch`] for `x`
+    /// and `y` of different lengths, [`SignalError::NumericalFailure`] for data that give
+    /// non-finite coefficients.
     pub fn new(x: &[f64], y: &[f64]) -> Result<Self, SignalError> {
         let n = x.len();
         if n < 2 {
@@ -138,11 +143,18 @@ impl SimmSpline {
     }
 
     /// The value at `t` (linear extrapolation outside the knots, as OpenSim).
+    ///
+    /// # Errors
+    /// Those of [`SimmSpline::derivative`] (order 0).
     pub fn value(&self, t: f64) -> Result<f64, SignalError> {
         self.derivative(0, t)
     }
 
     /// The `order`-th derivative (0, 1 or 2) at `t`, as `SimmSpline::calcDerivative`.
+    ///
+    /// # Errors
+    /// [`SignalError::InvalidArgument`] for a derivative order above 2 or a non-finite
+    /// argument.
     pub fn derivative(&self, order: usize, t: f64) -> Result<f64, SignalError> {
         if order > 2 {
             return Err(SignalError::InvalidArgument {

@@ -36,6 +36,10 @@ EXIT CODES:
 ";
 
 /// Runs the tool on its arguments (without the program name).
+///
+/// # Errors
+/// A [`CliError`] with the exit code and message: usage errors, unreadable or invalid input
+/// files, failures of writing the output.
 pub fn run(args: &[String]) -> Result<(), CliError> {
     let Some(command) = args.first() else {
         return Err(usage("no command given: inspect, id or fd"));

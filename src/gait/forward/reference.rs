@@ -41,6 +41,10 @@ impl NormalGaitReference {
     }
 
     /// Fits the reference from the stride for a timing and a [`DataReading`].
+    ///
+    /// # Errors
+    /// [`ForwardError::Fit`] when a curve cannot be fitted, and the conversion errors of the
+    /// stride.
     pub fn with_reading(
         gait: &NormalGait,
         timing: Timing,
