@@ -45,6 +45,23 @@ pub(crate) fn numeric(message: impl Into<String>) -> CliError {
     }
 }
 
+/// Writes `text` to standard output, flushed; a closed pipe or a full disk is
+/// [`EXIT_OUTPUT`], never a panic (`print!` panics on a write error).
+pub(crate) fn emit(text: &str) -> Result<(), CliError> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())
+        .and_then(|()| out.flush())
+        .map_err(|e| CliError {
+            code: EXIT_OUTPUT,
+            message: format!("cannot write output: {e}"),
+        })
+}
+
+/// Options that may be given more than once (each occurrence adds one); any other option given
+/// twice is refused, naming it, rather than one value being silently dropped.
+const REPEATABLE: &[&str] = &["force", "lock"];
+
 /// Parsed options of one subcommand.
 pub(crate) struct Args {
     pub(crate) positional: Vec<String>,
@@ -110,10 +127,20 @@ pub(crate) fn parse(
                     x.clone()
                 }
             };
-            out.values.entry(v).or_default().push(value);
+            let given = out.values.entry(v).or_default();
+            if !given.is_empty() && !REPEATABLE.contains(&v) {
+                return Err(usage(format!(
+                    "{command}: option --{v} given twice (`{}` and `{value}`); give it once",
+                    given[0]
+                )));
+            }
+            given.push(value);
         } else if let Some(&f) = flags.iter().find(|&&f| f == name) {
             if inline.is_some() {
                 return Err(usage(format!("{command}: option {key} takes no value")));
+            }
+            if out.flags.contains(&f) {
+                return Err(usage(format!("{command}: option --{f} given twice")));
             }
             out.flags.push(f);
         } else {

@@ -55,6 +55,7 @@ pub(crate) fn parse_state(
         .filter(|p| !p.is_empty())
         .collect();
     if parts.iter().any(|p| p.contains('=')) {
+        let mut given: Vec<(usize, &str)> = Vec::with_capacity(parts.len());
         for p in parts {
             let (name, value) = p
                 .split_once('=')
@@ -65,6 +66,13 @@ pub(crate) fn parse_state(
                     model.joint_names().join(", ")
                 ))
             })?;
+            if let Some((_, first)) = given.iter().find(|(k, _)| *k == i) {
+                return Err(usage(format!(
+                    "{what}: joint `{}` given twice (`{first}` and `{p}`); give it once",
+                    name.trim()
+                )));
+            }
+            given.push((i, p));
             out[i] = parse_finite(what, value)?;
         }
     } else {

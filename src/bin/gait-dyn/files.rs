@@ -59,6 +59,25 @@ pub(crate) fn model_and_file<'a>(
 }
 
 pub(crate) fn write_output(a: &Args, columns: &[OutputColumn<'_>]) -> Result<(), CliError> {
+    // Output that `gait-dyn fd` (or any reader) cannot read back is refused, not written: a
+    // joint named `time` would repeat the time column's name, a joint `x_v` the velocity
+    // column of joint `x`.
+    for (j, c) in columns.iter().enumerate() {
+        if let Some(k) = columns[..j].iter().position(|d| d.name == c.name) {
+            let what = if k == 0 {
+                "the time column".to_string()
+            } else {
+                format!("output column {}", k + 1)
+            };
+            return Err(input(format!(
+                "output column {} would be named `{}` like {what}: the file could not be read \
+                 back (duplicate column names); rename the joint `{}` in the model",
+                j + 1,
+                c.name,
+                c.name
+            )));
+        }
+    }
     let result = match a.one("output") {
         Some(path) => io::write_csv_file(Path::new(path), columns),
         None => {
@@ -136,7 +155,10 @@ pub(crate) fn match_columns(
         .map(|(_, n)| n.as_str())
         .collect();
     if !unused.is_empty() {
-        eprintln!(
+        use std::io::Write as _;
+        // A note that cannot be written is no reason to fail (eprintln! would panic).
+        let _ = writeln!(
+            std::io::stderr(),
             "gait-dyn: note: {path}: ignoring column{} {}",
             if unused.len() == 1 { "" } else { "s" },
             unused.join(", ")

@@ -115,8 +115,7 @@ pub(crate) fn inspect(args: &[String]) -> Result<(), CliError> {
             code: EXIT_OUTPUT,
             message: e.to_string(),
         })?;
-        println!("{text}");
-        return Ok(());
+        return emit(&format!("{text}\n"));
     }
     let mut s = String::new();
     use std::fmt::Write as _;
@@ -189,6 +188,5 @@ pub(crate) fn inspect(args: &[String]) -> Result<(), CliError> {
     for (n, b, p, w) in &frames {
         let _ = writeln!(s, "  {:<24} {:<20} {:<30} {}", n, b, fmt3(p), fmt3(w));
     }
-    print!("{s}");
-    Ok(())
+    emit(&s)
 }

@@ -12,7 +12,7 @@ mod files;
 mod id;
 mod inspect;
 
-use args::{usage, wants_help, CliError};
+use args::{emit, usage, wants_help, CliError};
 use fd::FD_HELP;
 use id::ID_HELP;
 use inspect::INSPECT_HELP;
@@ -42,14 +42,8 @@ pub fn run(args: &[String]) -> Result<(), CliError> {
     };
     let rest = &args[1..];
     match command.as_str() {
-        "-h" | "--help" => {
-            print!("{MAIN_HELP}");
-            Ok(())
-        }
-        "-V" | "--version" => {
-            println!("gait-dyn {}", env!("CARGO_PKG_VERSION"));
-            Ok(())
-        }
+        "-h" | "--help" => emit(MAIN_HELP),
+        "-V" | "--version" => emit(&format!("gait-dyn {}\n", env!("CARGO_PKG_VERSION"))),
         "help" => {
             let text = match rest.first().map(String::as_str) {
                 None => MAIN_HELP,
@@ -58,21 +52,11 @@ pub fn run(args: &[String]) -> Result<(), CliError> {
                 Some("fd") => FD_HELP,
                 Some(other) => return Err(usage(format!("no command `{other}`"))),
             };
-            print!("{text}");
-            Ok(())
+            emit(text)
         }
-        "inspect" if wants_help(rest) => {
-            print!("{INSPECT_HELP}");
-            Ok(())
-        }
-        "id" if wants_help(rest) => {
-            print!("{ID_HELP}");
-            Ok(())
-        }
-        "fd" if wants_help(rest) => {
-            print!("{FD_HELP}");
-            Ok(())
-        }
+        "inspect" if wants_help(rest) => emit(INSPECT_HELP),
+        "id" if wants_help(rest) => emit(ID_HELP),
+        "fd" if wants_help(rest) => emit(FD_HELP),
         "inspect" => inspect::inspect(rest),
         "id" => id::inverse(rest),
         "fd" => fd::forward(rest),
@@ -85,7 +69,9 @@ fn main() {
     match run(&args) {
         Ok(()) => {}
         Err(e) => {
-            eprintln!("gait-dyn: error: {}", e.message);
+            // Not eprintln!: it panics when stderr cannot be written.
+            use std::io::Write as _;
+            let _ = writeln!(std::io::stderr(), "gait-dyn: error: {}", e.message);
             std::process::exit(e.code);
         }
     }
