@@ -48,8 +48,10 @@ fn solve_tridiagonal(sub: &[f64], diag: &[f64], sup: &[f64], rhs: &mut [f64]) {
 }
 
 impl CubicSpline {
-    /// From knot values `g` and knot second derivatives `m`.
-    fn from_second_derivatives(x: &[f64], g: &[f64], m: &[f64]) -> Self {
+    /// From knot values `g` and knot second derivatives `m`; an error if a coefficient
+    /// overflowed (steps so small, or values so large, that the slopes and curvatures do not fit
+    /// in double precision), naming the smallest step.
+    fn from_second_derivatives(x: &[f64], g: &[f64], m: &[f64]) -> Result<Self, TrajectoryError> {
         let poly = (0..x.len() - 1)
             .map(|i| {
                 let h = x[i + 1] - x[i];
@@ -61,10 +63,28 @@ impl CubicSpline {
                 ]
             })
             .collect();
-        Self {
+        let spline = Self {
             x: x.to_vec(),
             poly,
+        };
+        if spline.poly.iter().flatten().all(|c| c.is_finite()) {
+            return Ok(spline);
         }
+        let (i, h) =
+            x.windows(2)
+                .map(|w| w[1] - w[0])
+                .enumerate()
+                .fold(
+                    (0, f64::INFINITY),
+                    |b, (i, h)| if h < b.1 { (i, h) } else { b },
+                );
+        Err(TrajectoryError::InvalidParameter(format!(
+            "the spline's coefficients overflow double precision: the smallest step is {h:e} \
+             (t[{}] − t[{i}] = {:e} − {:e}); resample the data or rescale time or values",
+            i + 1,
+            x[i + 1],
+            x[i]
+        )))
     }
 
     /// The interpolating cubic spline through `(x, y)` with the given end conditions.
@@ -141,7 +161,7 @@ impl CubicSpline {
                 m
             }
         };
-        Ok(Self::from_second_derivatives(x, y, &m))
+        Self::from_second_derivatives(x, y, &m)
     }
 
     /// The cubic smoothing spline (Reinsch): minimises `Σ wᵢ (yᵢ − g(xᵢ))² + λ ∫ g''² dx`.
@@ -277,7 +297,7 @@ impl CubicSpline {
         }
         let mut m = vec![0.0; n];
         m[1..n - 1].copy_from_slice(&gamma);
-        Ok(Self::from_second_derivatives(x, &g, &m))
+        Self::from_second_derivatives(x, &g, &m)
     }
 
     /// Smoothing parameter giving half gain at frequency `cutoff_hz` for samples every `dt`
@@ -285,8 +305,29 @@ impl CubicSpline {
     ///
     /// Why: the sum `Σ (yᵢ − gᵢ)²` approximates `(1/dt)∫(y − g)²`, so the Euler–Lagrange
     /// equation is `g − y + λ·dt·g'''' = 0`, whose transfer function is `1/(1 + λ·dt·ω⁴)`.
-    pub fn lambda_for_cutoff(dt: f64, cutoff_hz: f64) -> f64 {
-        1.0 / (dt * (2.0 * PI * cutoff_hz).powi(4))
+    ///
+    /// # Errors
+    /// [`TrajectoryError::InvalidParameter`] unless `dt` and `cutoff_hz` are positive and finite
+    /// and `λ` is finite and positive (a cutoff of 0 means no smoothing: use `λ = 0`).
+    pub fn lambda_for_cutoff(dt: f64, cutoff_hz: f64) -> Result<f64, TrajectoryError> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(TrajectoryError::InvalidParameter(format!(
+                "sample step dt = {dt:e} must be positive and finite"
+            )));
+        }
+        if !(cutoff_hz > 0.0 && cutoff_hz.is_finite()) {
+            return Err(TrajectoryError::InvalidParameter(format!(
+                "cutoff frequency {cutoff_hz:e} Hz must be positive and finite"
+            )));
+        }
+        let lambda = 1.0 / (dt * (2.0 * PI * cutoff_hz).powi(4));
+        if !(lambda > 0.0 && lambda.is_finite()) {
+            return Err(TrajectoryError::InvalidParameter(format!(
+                "cutoff {cutoff_hz:e} Hz at step {dt:e} s gives smoothing parameter {lambda:e}, \
+                 outside double precision"
+            )));
+        }
+        Ok(lambda)
     }
 
     /// Knots (the sample times).
@@ -404,7 +445,7 @@ mod tests {
         // Low-pass gain far from the ends: 1/(1 + λΔω⁴) (continuous limit).
         let dt = 1e-3;
         let fc = 5.0;
-        let lambda = CubicSpline::lambda_for_cutoff(dt, fc);
+        let lambda = CubicSpline::lambda_for_cutoff(dt, fc).unwrap();
         let x: Vec<f64> = (0..2001).map(|i| i as f64 * dt).collect();
         for f in [2.0, 5.0, 8.0] {
             let y: Vec<f64> = x.iter().map(|t| (2.0 * PI * f * t).sin()).collect();

@@ -41,6 +41,11 @@ pub struct FourierSeries {
 
 impl FourierSeries {
     /// A series from its coefficients (`cos[k−1] = aₖ`, `sin[k−1] = bₖ`).
+    ///
+    /// # Errors
+    /// [`TrajectoryError::InvalidParameter`] for a non-positive or non-finite period, unequal
+    /// coefficient counts, a non-finite coefficient, or values or derivatives that would
+    /// overflow.
     pub fn new(
         period: f64,
         a0: f64,
@@ -64,19 +69,31 @@ impl FourierSeries {
                 "Fourier coefficients must be finite".into(),
             ));
         }
-        Ok(Self {
+        let series = Self {
             period,
             a0,
             cos,
             sin,
-        })
+        };
+        series.check_derivatives()?;
+        Ok(series)
     }
 
     /// Least-squares fit of `harmonics` harmonics of period `period` to samples `(times, values)`
     /// (the thesis's `Fit[data, CurveParams, t]` with `harmonics = 5`, `period = 1`).
     ///
     /// Needs at least `2·harmonics + 1` samples, strictly increasing finite times, finite values,
-    /// and sample phases that determine every coefficient.
+    /// and sample phases that determine every coefficient. The cost grows as
+    /// `samples × (2·harmonics + 1)²`; fits above [`FourierSeries::MAX_FIT_WORK`] (or storing more
+    /// than [`FourierSeries::MAX_FIT_ENTRIES`] design-matrix entries) are refused, naming the
+    /// largest number of harmonics these samples allow ([`FourierSeries::max_harmonics`]).
+    ///
+    /// # Errors
+    /// [`TrajectoryError::InvalidParameter`] for a non-positive or non-finite period, a period so
+    /// short that the derivatives overflow, or too many harmonics for the cost bound;
+    /// [`TrajectoryError::TooFewSamples`] for fewer samples than coefficients;
+    /// [`TrajectoryError::RankDeficient`] when the sample phases do not determine them; the
+    /// sample errors of the splines (lengths, non-finite values, non-increasing times).
     pub fn fit(
         times: &[f64],
         values: &[f64],
@@ -89,15 +106,30 @@ impl FourierSeries {
             )));
         }
         check_samples(times, values)?;
-        let p = 2 * harmonics + 1;
-        if times.len() < p {
+        let m = times.len();
+        // 2K + 1 coefficients: checked, so a huge K is an error and not an overflow.
+        let Some(p) = harmonics.checked_mul(2).and_then(|x| x.checked_add(1)) else {
+            return Err(TrajectoryError::InvalidParameter(format!(
+                "{harmonics} harmonics: more coefficients than can be counted"
+            )));
+        };
+        if m < p {
             return Err(TrajectoryError::TooFewSamples {
-                fit: "Fourier fit",
+                fit: "Fourier fit (2·harmonics + 1 coefficients)",
                 needed: p,
-                got: times.len(),
+                got: m,
             });
         }
-        let m = times.len();
+        let work = m as f64 * (p as f64) * (p as f64);
+        if work > Self::MAX_FIT_WORK || (m as f64) * (p as f64) > Self::MAX_FIT_ENTRIES {
+            return Err(TrajectoryError::InvalidParameter(format!(
+                "{harmonics} harmonics on {m} samples: a least-squares fit of {p} coefficients \
+                 costs about samples × coefficients² = {work:.1e} operations (limit {:.0e}); \
+                 these samples allow at most {} harmonics",
+                Self::MAX_FIT_WORK,
+                Self::max_harmonics(m)
+            )));
+        }
         let omega = 2.0 * PI / period;
         let mut a = DMatrix::<f64>::zeros(m, p);
         let mut c = vec![0.0; harmonics];
@@ -110,7 +142,13 @@ impl FourierSeries {
                 a[(i, 1 + harmonics + k)] = s[k];
             }
         }
-        let svd = a.svd(true, true);
+        // A = QR first (2mp² operations), then the SVD of the p × p factor R: the same singular
+        // values and least-squares solution as the SVD of A, without its m × p factor U.
+        let qr = a.qr();
+        let r = qr.r();
+        let mut b = DVector::from_column_slice(values);
+        qr.q_tr_mul(&mut b);
+        let svd = r.svd(true, true);
         let smax = svd.singular_values.max();
         // A fit this ill-conditioned (σ_min/σ_max < 1e-10) would turn rounding into
         // coefficients: call it rank deficient.
@@ -119,16 +157,61 @@ impl FourierSeries {
         if rank < p {
             return Err(TrajectoryError::RankDeficient { rank, needed: p });
         }
-        let b = DVector::from_column_slice(values);
         let x = svd
-            .solve(&b, tol)
+            .solve(&b.rows(0, p), tol)
             .map_err(|e| TrajectoryError::InvalidParameter(format!("SVD solve failed: {e}")))?;
-        Ok(Self {
+        let series = Self {
             period,
             a0: x[0],
             cos: x.rows(1, harmonics).iter().copied().collect(),
             sin: x.rows(1 + harmonics, harmonics).iter().copied().collect(),
-        })
+        };
+        series.check_derivatives()?;
+        Ok(series)
+    }
+
+    /// Bound of [`FourierSeries::fit`]'s work, `samples × (2·harmonics + 1)²` (about a second).
+    pub const MAX_FIT_WORK: f64 = 1e9;
+
+    /// Bound of [`FourierSeries::fit`]'s design matrix, `samples × (2·harmonics + 1)` entries
+    /// (160 MB).
+    pub const MAX_FIT_ENTRIES: f64 = 2e7;
+
+    /// The largest number of harmonics [`FourierSeries::fit`] accepts for `samples` samples: at
+    /// most `(samples − 1)/2` (one sample per coefficient) and within the cost bounds.
+    pub fn max_harmonics(samples: usize) -> usize {
+        let m = samples as f64;
+        let p = m
+            .min((Self::MAX_FIT_WORK / m.max(1.0)).sqrt())
+            .min(Self::MAX_FIT_ENTRIES / m.max(1.0))
+            .floor();
+        if p < 1.0 {
+            0
+        } else {
+            ((p as usize) - 1) / 2
+        }
+    }
+
+    /// Every value and derivative [`FourierSeries::eval`] can return is finite: the bound
+    /// `|a₀| + Σ (1 + kω + (kω)²)(|aₖ| + |bₖ|)` is.
+    fn check_derivatives(&self) -> Result<(), TrajectoryError> {
+        let omega = 2.0 * PI / self.period;
+        let mut bound = self.a0.abs();
+        for (k, (a, b)) in self.cos.iter().zip(&self.sin).enumerate() {
+            let w = omega * (k + 1) as f64;
+            bound += (1.0 + w + w * w) * (a.abs() + b.abs());
+        }
+        if bound.is_finite() {
+            Ok(())
+        } else {
+            Err(TrajectoryError::InvalidParameter(format!(
+                "period {:e} with {} harmonics: the second derivative (of order (2πK/period)² × \
+                 the coefficients) overflows double precision; use a period of the order of \
+                 the data's duration",
+                self.period,
+                self.harmonics()
+            )))
+        }
     }
 
     /// Period `T`.

@@ -135,11 +135,11 @@ pub(crate) fn inverse(args: &[String]) -> Result<(), CliError> {
                 }
                 let dt = span / (n - 1) as f64;
                 let lambda = if cutoff == 0.0 {
-                    0.0
+                    Ok(0.0)
                 } else {
                     CubicSpline::lambda_for_cutoff(dt, cutoff)
                 };
-                CubicSpline::smoothing(t, y, lambda, None).map(Fit::Spline)
+                lambda.and_then(|l| CubicSpline::smoothing(t, y, l, None).map(Fit::Spline))
             } else {
                 let p = period.unwrap_or(if n > 1 {
                     span + span / (n - 1) as f64
