@@ -167,7 +167,8 @@ impl fmt::Debug for Event<'_> {
 /// Integration options. `Options::default()` gives the documented defaults.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
-    /// Relative tolerance (default `1e-6`). Must be `≥ 0`; `rtol` and `atol` cannot both be 0.
+    /// Relative tolerance (default `1e-6`). Must be at least [`MIN_RTOL`] (`100·ε`): a
+    /// relative error below that is rounding, which no step size can reduce.
     pub rtol: f64,
     /// Absolute tolerance, in the state's units (default `1e-9`). Must be `≥ 0`.
     pub atol: f64,
@@ -182,7 +183,22 @@ pub struct Options {
     /// Extra output times, non-decreasing, inside `[t0, t_end]`, evaluated on the dense output
     /// (default: none). Times after a terminal event are not produced.
     pub output_times: Vec<f64>,
+    /// Times where the right-hand side may be non-smooth (the sample times of interpolated
+    /// inputs), non-decreasing (default: none): no step crosses one, a step ends exactly on
+    /// it. This keeps the error control honest across kinks without bounding every step by
+    /// the smallest gap between them (a file with one tiny gap would cost 10⁸ steps).
+    pub breakpoints: Vec<f64>,
+    /// Whether the state at every accepted step is kept in the [`Solution`] (default `true`).
+    /// With `false` only the first and the last step point are kept (with the output times and
+    /// events), so memory stays bounded by [`Options::output_times`] however many steps the
+    /// integration takes.
+    pub record_steps: bool,
 }
+
+/// Smallest accepted [`Options::rtol`]: `100·ε ≈ 2.2e-14` (as SciPy's `solve_ivp`). The local
+/// error estimate of a step is itself computed with rounding of about `ε·|y|` per stage, so a
+/// tolerance below this cannot be met and would only shrink the step until the step limit.
+pub const MIN_RTOL: f64 = 100.0 * f64::EPSILON;
 
 impl Default for Options {
     fn default() -> Self {
@@ -194,6 +210,8 @@ impl Default for Options {
             max_steps: 100_000,
             event_tol: 1e-12,
             output_times: Vec::new(),
+            breakpoints: Vec::new(),
+            record_steps: true,
         }
     }
 }
@@ -271,6 +289,16 @@ impl Solution {
         self.y.extend_from_slice(y);
     }
 
+    /// Records an accepted step point; without `record_steps` it replaces the previous one
+    /// (all but `t0`), so only the first and the last are kept.
+    fn push_step(&mut self, t: f64, y: &[f64], record_steps: bool) {
+        if !record_steps && self.t.len() >= 2 {
+            self.t.pop();
+            self.y.truncate(self.y.len() - self.dim);
+        }
+        self.push(t, y);
+    }
+
     fn push_out(&mut self, t: f64, y: &[f64]) {
         self.t_out.push(t);
         self.y_out.extend_from_slice(y);
@@ -296,9 +324,12 @@ impl Solution {
         &self.t
     }
 
-    /// State at step point `i` (panics if `i >= len()`, like slice indexing).
-    pub fn state(&self, i: usize) -> &[f64] {
-        &self.y[i * self.dim..(i + 1) * self.dim]
+    /// State at step point `i` (`None` if `i >= len()`).
+    pub fn state(&self, i: usize) -> Option<&[f64]> {
+        if i >= self.t.len() {
+            return None;
+        }
+        self.y.get(i * self.dim..(i + 1) * self.dim)
     }
 
     /// States at the step points, in order.
@@ -306,9 +337,12 @@ impl Solution {
         self.y.chunks_exact(self.dim.max(1)).take(self.t.len())
     }
 
-    /// Component `j` at every step point.
-    pub fn component(&self, j: usize) -> Vec<f64> {
-        self.states().map(|y| y[j]).collect()
+    /// Component `j` at every step point (`None` if `j >= dim()`).
+    pub fn component(&self, j: usize) -> Option<Vec<f64>> {
+        if j >= self.dim {
+            return None;
+        }
+        Some(self.states().map(|y| y[j]).collect())
     }
 
     /// Last recorded time (`None` if empty).
@@ -318,11 +352,7 @@ impl Solution {
 
     /// Last recorded state (`None` if empty).
     pub fn final_state(&self) -> Option<&[f64]> {
-        if self.t.is_empty() {
-            None
-        } else {
-            Some(self.state(self.t.len() - 1))
-        }
+        self.state(self.t.len().checked_sub(1)?)
     }
 
     /// The requested output times actually produced.
@@ -330,9 +360,19 @@ impl Solution {
         &self.t_out
     }
 
-    /// State at the `i`-th produced output time.
-    pub fn output_state(&self, i: usize) -> &[f64] {
-        &self.y_out[i * self.dim..(i + 1) * self.dim]
+    /// State at the `i`-th produced output time (`None` if `i >= output_times().len()`).
+    pub fn output_state(&self, i: usize) -> Option<&[f64]> {
+        if i >= self.t_out.len() {
+            return None;
+        }
+        self.y_out.get(i * self.dim..(i + 1) * self.dim)
+    }
+
+    /// States at the produced output times, in order.
+    pub fn output_states(&self) -> impl Iterator<Item = &[f64]> + '_ {
+        self.y_out
+            .chunks_exact(self.dim.max(1))
+            .take(self.t_out.len())
     }
 
     /// Events that fired, in time order.
@@ -358,6 +398,14 @@ pub enum IntegrateError<E: std::error::Error + 'static> {
     /// Bad arguments or options (nothing was integrated).
     #[error("invalid integration input: {0}")]
     InvalidInput(String),
+    /// [`Options::rtol`] is below what double precision can deliver ([`MIN_RTOL`]).
+    #[error("relative tolerance rtol = {rtol:e} is below {minimum:e} (100 × the double-precision epsilon): rounding alone exceeds it, so no step size could meet it")]
+    ToleranceBelowPrecision {
+        /// The tolerance asked for.
+        rtol: f64,
+        /// The smallest accepted ([`MIN_RTOL`]).
+        minimum: f64,
+    },
     /// The right-hand side returned an error at time `t`.
     #[error("the right-hand side failed at t = {t}")]
     Rhs {
@@ -423,7 +471,7 @@ impl<E: std::error::Error + 'static> IntegrateError<E> {
     /// The trajectory computed before the failure (`None` for [`IntegrateError::InvalidInput`]).
     pub fn partial(&self) -> Option<&Solution> {
         match self {
-            Self::InvalidInput(_) => None,
+            Self::InvalidInput(_) | Self::ToleranceBelowPrecision { .. } => None,
             Self::Rhs { partial, .. }
             | Self::NonFiniteState { partial, .. }
             | Self::NonFiniteDerivative { partial, .. }
@@ -435,7 +483,7 @@ impl<E: std::error::Error + 'static> IntegrateError<E> {
     /// The time reached (`None` for [`IntegrateError::InvalidInput`]).
     pub fn time(&self) -> Option<f64> {
         match self {
-            Self::InvalidInput(_) => None,
+            Self::InvalidInput(_) | Self::ToleranceBelowPrecision { .. } => None,
             Self::Rhs { t, .. }
             | Self::NonFiniteState { t, .. }
             | Self::NonFiniteDerivative { t, .. }
@@ -451,7 +499,7 @@ impl<E: std::error::Error + 'static> IntegrateError<E> {
             | Self::NonFiniteDerivative { index, .. }
             | Self::StepSizeUnderflow { index, .. }
             | Self::MaxSteps { index, .. } => Some(*index),
-            Self::InvalidInput(_) | Self::Rhs { .. } => None,
+            Self::InvalidInput(_) | Self::ToleranceBelowPrecision { .. } | Self::Rhs { .. } => None,
         }
     }
 }
@@ -656,6 +704,7 @@ where
     h = h.min(opts.max_step).min(t_end - t0);
 
     let mut t = t0;
+    let mut next_bp = 0usize;
     let mut steps = 0usize;
     let mut just_rejected = false;
     let mut reject = Reject::None;
@@ -668,8 +717,24 @@ where
                 index: worst
             });
         }
-        // Land exactly on t_end when within a hair of it.
-        let last = t + h >= t_end || t_end - (t + h) <= 10.0 * f64::EPSILON * t_end.abs();
+        // Land exactly on the next breakpoint, or on t_end, when the step reaches it or stops
+        // within a hair of it. Breakpoints within a hair of t count as passed.
+        while next_bp < opts.breakpoints.len()
+            && opts.breakpoints[next_bp] <= t + 10.0 * f64::EPSILON * t.abs()
+        {
+            next_bp += 1;
+        }
+        let bp = opts
+            .breakpoints
+            .get(next_bp)
+            .copied()
+            .filter(|&b| b < t_end);
+        let on_bp = bp.filter(|&b| t + h >= b || b - (t + h) <= 10.0 * f64::EPSILON * b.abs());
+        if let Some(b) = on_bp {
+            h = b - t;
+        }
+        let last = on_bp.is_none()
+            && (t + h >= t_end || t_end - (t + h) <= 10.0 * f64::EPSILON * t_end.abs());
         if last {
             h = t_end - t;
         }
@@ -723,7 +788,11 @@ where
                 break;
             }
         }
-        let t_new = if last { t_end } else { t + h };
+        let t_new = match (last, on_bp) {
+            (true, _) => t_end,
+            (false, Some(b)) => b,
+            (false, None) => t + h,
+        };
         if bad.is_none() {
             for i in 0..n {
                 let k = &w.k;
@@ -880,12 +949,12 @@ where
         }
         if let Some((te, i, _)) = stop {
             let y_e = sol.events.last().map(|e| e.y.clone()).unwrap_or_default();
-            sol.push(te, &y_e);
+            sol.push_step(te, &y_e, opts.record_steps);
             sol.status = Status::Terminated { event: i };
             return Ok(sol);
         }
 
-        sol.push(t_new, &w.y_new);
+        sol.push_step(t_new, &w.y_new, opts.record_steps);
         std::mem::swap(&mut w.y, &mut w.y_new);
         w.k.swap(0, 6); // FSAL
         std::mem::swap(&mut w.g_old, &mut w.g_new);
@@ -920,8 +989,11 @@ fn validate<E: std::error::Error + 'static>(
             opts.rtol, opts.atol
         ));
     }
-    if opts.rtol == 0.0 && opts.atol == 0.0 {
-        return bad("rtol and atol cannot both be zero".into());
+    if opts.rtol < MIN_RTOL {
+        return Err(IntegrateError::ToleranceBelowPrecision {
+            rtol: opts.rtol,
+            minimum: MIN_RTOL,
+        });
     }
     if opts.max_step.is_nan() || opts.max_step <= 0.0 {
         return bad(format!("max_step = {} must be positive", opts.max_step));
@@ -942,6 +1014,15 @@ fn validate<E: std::error::Error + 'static>(
             ));
         }
         prev = to;
+    }
+    let mut prev = f64::NEG_INFINITY;
+    for (i, &b) in opts.breakpoints.iter().enumerate() {
+        if !(b.is_finite() && b >= prev) {
+            return bad(format!(
+                "breakpoints[{i}] = {b} must be finite and non-decreasing"
+            ));
+        }
+        prev = b;
     }
     Ok(())
 }
@@ -1045,10 +1126,11 @@ mod tests {
         let sol = solve(decay, 0.0, &[1.0], 5.0, &opts, &[]).unwrap();
         assert_eq!(sol.output_times(), &[0.0, 0.3, 1.7, 5.0]);
         for (i, &t) in sol.output_times().iter().enumerate() {
-            let e = (sol.output_state(i)[0] - (-t).exp()).abs();
+            let e = (sol.output_state(i).unwrap()[0] - (-t).exp()).abs();
             assert!(e < 1e-6, "t = {t}: error {e:e}");
         }
-        assert_eq!(sol.output_state(3), sol.final_state().unwrap());
+        assert_eq!(sol.output_state(3), sol.final_state());
+        assert_eq!(sol.output_state(4), None);
     }
 
     #[test]

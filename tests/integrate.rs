@@ -108,7 +108,7 @@ fn falling_ball_hits_ground_at_exact_time() {
     // motion is a quadratic, which the 4th-order dense output reproduces).
     assert_eq!(sol.output_times(), &[0.1, 0.5]);
     for (i, &t) in sol.output_times().iter().enumerate() {
-        assert!((sol.output_state(i)[0] - (h0 - 0.5 * g * t * t)).abs() < 1e-12);
+        assert!((sol.output_state(i).unwrap()[0] - (h0 - 0.5 * g * t * t)).abs() < 1e-12);
     }
 }
 
@@ -373,7 +373,7 @@ fn engine_singular_inertia_propagates() {
                 "{source}"
             );
             assert_eq!(partial.len(), 1);
-            assert_eq!(partial.state(0), &y0);
+            assert_eq!(partial.state(0), Some(&y0[..]));
         }
         other => panic!("unexpected {other}"),
     }

@@ -38,6 +38,16 @@ OPTIONS:
 OUTPUT: CSV with header `time [s]` and one column per free joint, `NAME [rad]` or `NAME [m]`.
 ";
 
+/// Most output rows `fd` writes (with `--dt`).
+const MAX_OUTPUT_ROWS: usize = 1_000_000;
+
+/// Most numbers `fd` keeps for its output (rows × (2·nv + 1)): 160 MB.
+const MAX_OUTPUT_VALUES: usize = 20_000_000;
+
+/// Integrator steps allowed beyond four per torque sample interval: a motion that needs more is
+/// reported (exit 4) instead of running for minutes.
+const MAX_STEPS_BASE: usize = 200_000;
+
 /// Parses `--q0`/`--v0`: `name=value,…` (others 0) or all `n` values in coordinate order.
 pub(crate) fn parse_state(
     what: &str,
@@ -185,11 +195,17 @@ pub(crate) fn forward(args: &[String]) -> Result<(), CliError> {
     }
     let tau_cols: Vec<&[f64]> = cols.iter().map(|&k| &table.columns[k][..]).collect();
     let nv = model.nv();
+    // Output rows are bounded so that memory is: every row holds 2·nv + 1 numbers.
+    let max_rows = (MAX_OUTPUT_VALUES / (2 * nv + 1)).min(MAX_OUTPUT_ROWS);
     let mut output_times: Vec<f64> = match dt {
         Some(dt) => {
             let steps = ((t_end - t0) / dt).floor();
-            if steps > 10_000_000.0 {
-                return Err(usage(format!("--dt {dt}: more than 10^7 output rows")));
+            if steps + 1.0 > max_rows as f64 {
+                return Err(usage(format!(
+                    "--dt {dt}: {:.0} output rows from {t0} to {t_end}, more than the {max_rows} \
+                     allowed for {nv} joints (at most {MAX_OUTPUT_VALUES} numbers); use a larger --dt",
+                    steps + 1.0
+                )));
             }
             (0..=steps as usize).map(|k| t0 + k as f64 * dt).collect()
         }
@@ -198,17 +214,21 @@ pub(crate) fn forward(args: &[String]) -> Result<(), CliError> {
     if output_times.last().is_some_and(|&x| x < t_end) {
         output_times.push(t_end);
     }
-    // Torques have kinks at the samples: steps no longer than the sample spacing.
-    let min_spacing = time
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .fold(f64::INFINITY, f64::min);
+    // Torques have kinks at the samples: every sample time is a breakpoint that steps land on
+    // (not a maximum step of the smallest sample gap, which one close pair of rows would make
+    // cost 10⁸ steps). Only the output rows are stored, not every step.
+    let breakpoints: Vec<f64> = time
+        .iter()
+        .copied()
+        .filter(|&x| x > t0 && x < t_end)
+        .collect();
     let opts = Options {
         rtol,
         atol,
-        max_step: min_spacing,
-        max_steps: 10_000_000,
+        max_steps: MAX_STEPS_BASE + 4 * breakpoints.len(),
         output_times,
+        breakpoints,
+        record_steps: false,
         ..Options::default()
     };
     let mut data = model.data();
@@ -237,6 +257,7 @@ pub(crate) fn forward(args: &[String]) -> Result<(), CliError> {
                 numeric(format!("forward dynamics failed at t = {t}: {source}"))
             }
             IntegrateError::InvalidInput(m) => usage(m.clone()),
+            IntegrateError::ToleranceBelowPrecision { .. } => usage(format!("--rtol: {e}")),
             other => match other.index() {
                 Some(i) => numeric(format!("{other} ({})", coordinate(i))),
                 None => numeric(other.to_string()),
@@ -245,9 +266,9 @@ pub(crate) fn forward(args: &[String]) -> Result<(), CliError> {
     })?;
     let rows = sol.output_times().len();
     let mut q_cols: Vec<Vec<f64>> = vec![Vec::with_capacity(rows); 2 * nv];
-    for i in 0..rows {
-        for (k, col) in q_cols.iter_mut().enumerate() {
-            col.push(sol.output_state(i)[k]);
+    for y in sol.output_states() {
+        for (col, &x) in q_cols.iter_mut().zip(y) {
+            col.push(x);
         }
     }
     let vel_names: Vec<String> = model

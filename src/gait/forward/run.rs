@@ -282,8 +282,8 @@ impl ForwardStudy {
         };
         let mut data = model.data();
         let mut samples = Vec::with_capacity(sol.output_times().len() + 1);
-        for (i, &t) in sol.output_times().iter().enumerate() {
-            samples.push(case.sample(&mut data, t, sol.output_state(i), &self.capsules)?);
+        for (&t, y) in sol.output_times().iter().zip(sol.output_states()) {
+            samples.push(case.sample(&mut data, t, y, &self.capsules)?);
         }
         let t_last = sol.final_time().unwrap_or(0.0);
         if let Some(y) = sol.final_state() {
