@@ -366,6 +366,28 @@ pub enum Error {
         /// Why.
         reason: String,
     },
+    /// An algorithm's result overflowed double precision although every input was finite: an
+    /// input is too large for the dynamics (a velocity of 1e200 has no finite square).
+    #[error("{algorithm} overflowed double precision: {result} from finite inputs, the largest of which is {largest}; products of inputs this large do not fit in a double")]
+    Overflow {
+        /// The algorithm.
+        algorithm: &'static str,
+        /// The first non-finite result, named (`τ[2] (joint 'knee') = NaN`).
+        result: String,
+        /// The input of largest magnitude, named (`v[1] = 1e200`).
+        largest: String,
+    },
+    /// A value given to a model edit is larger in magnitude than the bound the file loaders
+    /// apply ([`crate::model::MAX_MAGNITUDE`]).
+    #[error("{what} = {value:e} is larger in magnitude than {bound:e}, the bound model files are held to")]
+    OutOfBounds {
+        /// What (`mass of link 'pole'`).
+        what: String,
+        /// The value.
+        value: f64,
+        /// The bound.
+        bound: f64,
+    },
 }
 
 impl From<crate::io::osim::OsimError> for Error {

@@ -143,8 +143,9 @@ impl LinearCoordinates {
     ///
     /// # Errors
     /// [`Error::Dimension`] for a `G`, `q0` or name list of the wrong size, [`Error::NoDof`]
-    /// for `nz = 0`, [`Error::NonFiniteInput`] for a non-finite entry, [`Error::DuplicateName`]
-    /// for a repeated name.
+    /// for `nz = 0`, [`Error::NonFiniteInput`] for a non-finite entry, [`Error::OutOfBounds`]
+    /// for one larger in magnitude than [`crate::model::MAX_MAGNITUDE`],
+    /// [`Error::DuplicateName`] for a repeated name.
     pub fn new(
         model: Model,
         g: DMatrix<f64>,
@@ -187,9 +188,13 @@ impl LinearCoordinates {
                         value,
                     });
                 }
+                crate::model::check_bound(|| format!("G[({r}, {c})]"), value)?;
             }
         }
         check_vector("q0", q0.as_slice(), nq)?;
+        for (i, &x) in q0.iter().enumerate() {
+            crate::model::check_bound(|| format!("q0[{i}]"), x)?;
+        }
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
                 return Err(Error::DuplicateName {

@@ -198,7 +198,7 @@ fn engine_forward_kinematics_agrees_on(xml: &str) {
         let clin = segments_from_clinical(&c);
         for (name, r) in skel.named() {
             let f = model.frame_id(name).unwrap();
-            let d = data.frame_rotation(f) - r.value();
+            let d = data.frame_rotation(f).unwrap() - r.value();
             assert!(max_abs(&d) < 1e-12, "t={t} {name}: {}", max_abs(&d));
         }
         // Landmarks (docs/model.md lengths) by composing the same rotations.
@@ -221,7 +221,7 @@ fn engine_forward_kinematics_agrees_on(xml: &str) {
             ("shoulder", shoulder),
         ] {
             let f = model.frame_id(name).unwrap();
-            let d = (data.frame_position(f) - x).norm();
+            let d = (data.frame_position(f).unwrap() - x).norm();
             assert!(d < 1e-12, "t={t} {name} position differs by {d}");
         }
         // The pelvis and the swing leg are the measured ones.
@@ -232,7 +232,7 @@ fn engine_forward_kinematics_agrees_on(xml: &str) {
         ] {
             let f = model.frame_id(name).unwrap();
             assert!(
-                max_abs(&(data.frame_rotation(f) - r.value())) < 1e-12,
+                max_abs(&(data.frame_rotation(f).unwrap() - r.value())) < 1e-12,
                 "{name}"
             );
         }

@@ -185,7 +185,7 @@ proptest! {
         let mut data0 = model0.data();
         let frame = model0.frame_id("link").unwrap();
         forward_kinematics(&model0, &mut data0, &q).unwrap();
-        let r: Matrix3<f64> = data0.frame_rotation(frame);
+        let r: Matrix3<f64> = data0.frame_rotation(frame).unwrap();
         let ext = ExternalForce::new(frame, Vector3::zeros(), Vector3::zeros()).with_couple(r * couple_body);
         let zero = [0.0; 3];
         let t = rnea_ext(&model0, &mut data0, &q, &zero, &zero, &[ext]).unwrap();

@@ -426,9 +426,9 @@ fn floating_and_planar_coordinates_are_named_in_order() {
     let q = [0.1, 0.2, 0.3, 0.4, -0.5, 0.6, 0.0, 0.0, 0.0];
     forward_kinematics(&model, &mut data, &q).unwrap();
     let pelvis = model.frame_id("pelvis").unwrap();
-    assert!((data.frame_position(pelvis) - Vector3::new(0.1, 0.2, 0.3)).norm() < 1e-15);
+    assert!((data.frame_position(pelvis).unwrap() - Vector3::new(0.1, 0.2, 0.3)).norm() < 1e-15);
     let r = nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), 0.4)
         * nalgebra::Rotation3::from_axis_angle(&Vector3::y_axis(), -0.5)
         * nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), 0.6);
-    assert!((data.frame_rotation(pelvis) - r.matrix()).norm() < 1e-14);
+    assert!((data.frame_rotation(pelvis).unwrap() - r.matrix()).norm() < 1e-14);
 }

@@ -212,7 +212,7 @@ fn crutch_force_is_jt_f_at_shoulder() {
             .expect("q")
             .to_vec();
         forward_kinematics(model, data, &q).expect("fk");
-        data.frame_position(map.shoulder())
+        data.frame_position(map.shoulder()).unwrap()
     };
     let h = 1e-6;
     for k in 0..6 {

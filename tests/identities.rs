@@ -118,9 +118,9 @@ proptest! {
             qp[k] += h;
             qm[k] -= h;
             forward_kinematics(&model, &mut data, &qp).unwrap();
-            let pp = data.frame_rotation(frame) * point + data.frame_position(frame);
+            let pp = data.frame_rotation(frame).unwrap() * point + data.frame_position(frame).unwrap();
             forward_kinematics(&model, &mut data, &qm).unwrap();
-            let pm = data.frame_rotation(frame) * point + data.frame_position(frame);
+            let pm = data.frame_rotation(frame).unwrap() * point + data.frame_position(frame).unwrap();
             let fd = (pp - pm) / (2.0 * h);
             prop_assert!((fd - j.column(k)).norm() < 1e-7, "column {k}: {fd} vs {}", j.column(k));
         }

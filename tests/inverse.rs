@@ -180,9 +180,9 @@ fn crutch_contribution_is_j_transpose_f_by_finite_differences() -> R {
             qp[k] += h;
             qm[k] -= h;
             forward_kinematics(model, &mut data, &qp)?;
-            let pp: Vector3<f64> = data.frame_position(shoulder);
+            let pp: Vector3<f64> = data.frame_position(shoulder).unwrap();
             forward_kinematics(model, &mut data, &qm)?;
-            let pm: Vector3<f64> = data.frame_position(shoulder);
+            let pm: Vector3<f64> = data.frame_position(shoulder).unwrap();
             let fd = ((pp - pm) / (2.0 * h)).dot(&force);
             let relief = tau0[k] - tau1[k];
             assert!(

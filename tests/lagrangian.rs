@@ -602,7 +602,7 @@ proptest! {
         let v = text_vectors(z[0], 0.0, z[1], theta3, 0.0, psi3, z[4], 0.0, z[5], phi6_abs, psi6_abs);
         // Torso COM from the engine: torso frame origin plus its rotation times (0, 0, a6).
         let torso = model.frame_id("torso").unwrap();
-        let r6 = ld.data().frame_position(torso) + ld.data().frame_rotation(torso) * Vector3::new(0.0, 0.0, A6);
+        let r6 = ld.data().frame_position(torso).unwrap() + ld.data().frame_rotation(torso).unwrap() * Vector3::new(0.0, 0.0, A6);
         let eng = [e.stance_knee, e.stance_hip, e.pelvis_com, e.swing_hip, e.swing_knee, e.swing_toe, e.shoulder, r6];
         let names = ["K_ST (3.2)", "H_ST (3.4)", "r3 (3.5)", "H_SW (3.6)", "K_SW (3.8)", "toe", "crutch (3.28)", "r6 (3.10)"];
         for k in 0..8 {

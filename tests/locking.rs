@@ -123,10 +123,10 @@ proptest! {
             let id_full = full.frame_id(&f.name).unwrap();
             let id_red = reduced.frame_id(&f.name).unwrap();
             let id_fix = fixed_model.frame_id(&f.name).unwrap();
-            let pf = dfull.frame_position(id_full);
-            prop_assert!((pf - dred.frame_position(id_red)).norm() < 1e-12);
-            prop_assert!((pf - dfix.frame_position(id_fix)).norm() < 1e-12);
-            prop_assert!((dfull.frame_rotation(id_full) - dred.frame_rotation(id_red)).norm() < 1e-12);
+            let pf = dfull.frame_position(id_full).unwrap();
+            prop_assert!((pf - dred.frame_position(id_red).unwrap()).norm() < 1e-12);
+            prop_assert!((pf - dfix.frame_position(id_fix).unwrap()).norm() < 1e-12);
+            prop_assert!((dfull.frame_rotation(id_full).unwrap() - dred.frame_rotation(id_red).unwrap()).norm() < 1e-12);
         }
     }
 }

@@ -102,9 +102,9 @@ fn check(label: &str, model_path: &str) -> [f64; 4] {
         forward_kinematics(&model, &mut data, &q).unwrap();
         for (name, pose) in st["body_poses"].as_object().unwrap() {
             let id = model.frame_id(name).unwrap();
-            let p = data.frame_position(id);
+            let p = data.frame_position(id).unwrap();
             let e = (p - vec3(&pose["origin_in_ground"])).norm();
-            let rot = data.frame_rotation(id);
+            let rot = data.frame_rotation(id).unwrap();
             let rref: Vec<f64> = pose["rotation_body_to_ground"]
                 .as_array()
                 .unwrap()

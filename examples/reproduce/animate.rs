@@ -76,10 +76,12 @@ pub fn write(dir: &Path, clips: &[Clip]) -> Result<Vec<String>, String> {
             let p: Vec<[f64; 3]> = ids
                 .iter()
                 .map(|&f| {
-                    let v = data.frame_position(f);
-                    [v.x, v.y, v.z]
+                    let v = data
+                        .frame_position(f)
+                        .ok_or_else(|| e(format!("no frame #{}", f.0)))?;
+                    Ok([v.x, v.y, v.z])
                 })
-                .collect();
+                .collect::<Result<_, String>>()?;
             draw_frame(&root, c, *t, *psi3, &p).map_err(e)?;
             if k == mid {
                 // A still of the middle frame, for documents and reviews.

@@ -529,8 +529,12 @@ pub fn frame_placement<'py>(
             &["q"],
             move |model, data, x, _, out| {
                 alg::forward_kinematics(model, data, x[0])?;
-                let r = data.frame_rotation(id);
-                let p = data.frame_position(id);
+                let unknown = || gait_dyn::error::Error::UnknownName {
+                    kind: gait_dyn::error::NameKind::Frame,
+                    name: format!("#{}", id.0),
+                };
+                let r = data.frame_rotation(id).ok_or_else(unknown)?;
+                let p = data.frame_position(id).ok_or_else(unknown)?;
                 for i in 0..3 {
                     for j in 0..3 {
                         out[4 * i + j] = r[(i, j)];

@@ -25,7 +25,8 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 /// [`Error::DataMismatch`] for a workspace of another model; [`Error::Dimension`] or
 /// [`Error::NonFiniteInput`] for a `q`, `v` or `tau` of the wrong length or with a non-finite
 /// entry; [`Error::SingularInertia`] as above; [`Error::NonFiniteResult`] when a pivot just
-/// above the tolerance still makes an acceleration overflow.
+/// above the tolerance still makes an acceleration overflow; [`Error::Overflow`] when the
+/// inputs themselves are too large (a velocity whose square overflows).
 pub fn aba<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -62,6 +63,56 @@ pub fn aba_ext<'a>(
 /// # Errors
 /// As [`aba_ext`], plus [`Error::Dimension`] naming `out` when it is not of length nv.
 pub fn aba_into(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    fext: &[ExternalForce],
+    out: &mut [f64],
+) -> Result<()> {
+    let inputs = || [("q", q), ("v", v), ("τ", tau)];
+    match aba_passes(model, data, q, v, tau, fext, out) {
+        // A pivot that is infinite or NaN, or a tolerance that is (a bound of the inertia
+        // moved that overflowed), is overflow from finite inputs, not a massless motion.
+        Err(Error::SingularInertia {
+            joint,
+            pivot,
+            tolerance,
+            ..
+        }) if !pivot.is_finite() || !tolerance.is_finite() => Err(Error::Overflow {
+            algorithm: "aba",
+            result: format!("the articulated inertia pivot of joint '{joint}' = {pivot}"),
+            largest: super::largest_input(model, &inputs(), fext),
+        }),
+        Err(e) => Err(e),
+        Ok(()) => {
+            let Some(index) = out.iter().position(|x| !x.is_finite()) else {
+                return Ok(());
+            };
+            // Velocity products and bias forces depend on no pivot: non-finite there is
+            // overflow of the inputs. Otherwise a pivot just above the tolerance overflowed.
+            let finite = |m: &[Motion]| m.iter().all(|x| x.to_vector().iter().all(|c| c.is_finite()));
+            let forces_finite = data
+                .seg_f
+                .iter()
+                .all(|x| x.to_vector().iter().all(|c| c.is_finite()));
+            if !(finite(&data.seg_v) && finite(&data.seg_c) && forces_finite) {
+                return Err(super::overflow("aba", "q̈", index, out, model, &inputs(), fext));
+            }
+            Err(Error::NonFiniteResult {
+                algorithm: "aba",
+                what: "q̈",
+                index,
+                joint: model.joints[index].name.clone(),
+                value: out[index],
+            })
+        }
+    }
+}
+
+/// The three passes of [`aba_into`], without the check of the result.
+fn aba_passes(
     model: &Model,
     data: &mut Data,
     q: &[f64],
@@ -212,16 +263,6 @@ pub fn aba_into(
         }
         let sq = segment_subspace_motion(model, data, k, out);
         data.seg_a[k] = ap + sq;
-    }
-    // Every result finite or an error: a pivot just above the tolerance can still overflow.
-    if let Some((index, &value)) = out.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-        return Err(Error::NonFiniteResult {
-            algorithm: "aba",
-            what: "q̈",
-            index,
-            joint: model.joints[index].name.clone(),
-            value,
-        });
     }
     Ok(())
 }

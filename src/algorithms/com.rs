@@ -18,5 +18,7 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vecto
         h += data.o_rot[i] * inr.h + data.o_pos[i] * inr.mass;
         m += inr.mass;
     }
-    Ok(if m > 0.0 { h / m } else { Vector3::zeros() })
+    let c = if m > 0.0 { h / m } else { Vector3::zeros() };
+    super::check_output("center_of_mass", "c", c.as_slice(), model, &[("q", q)], &[])?;
+    Ok(c)
 }

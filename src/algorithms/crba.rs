@@ -26,6 +26,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixV
         &mut data.mass_matrix,
         model.nv(),
     );
+    let nv = model.nv();
+    super::check_matrix("crba", "M", nv, data.mass_matrix.iter().copied(), model, &[("q", q)])?;
     Ok(data.mass_matrix())
 }
 
@@ -56,7 +58,7 @@ pub fn crba_into(
         fill_mass_matrix(model, &data.coord_os, &data.seg_ic, m, nv);
         out.copy_from(&DMatrixView::from_slice(m, nv, nv));
     }
-    Ok(())
+    super::check_matrix("crba", "M", nv, out.iter().copied(), model, &[("q", q)])
 }
 
 /// The checks, segment transforms, world placements, world subspace columns and composite

@@ -36,6 +36,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
         data.v[i] = vi;
         t += 0.5 * vi.dot(&model.inertia[i].mul_motion(&vi));
     }
+    super::check_output("kinetic_energy", "T", &[t], model, &[("q", q), ("v", v)], &[])?;
     Ok(t)
 }
 
@@ -52,5 +53,6 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64
         let h_world = data.o_rot[i] * inr.h + data.o_pos[i] * inr.mass;
         v -= model.gravity.dot(&h_world);
     }
+    super::check_output("potential_energy", "V", &[v], model, &[("q", q)], &[])?;
     Ok(v)
 }

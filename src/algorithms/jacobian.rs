@@ -60,7 +60,9 @@ pub fn frame_jacobian_into(
             out[(r, b)] = w[r];
             out[(r + 3, b)] = v[r];
         }
-    })
+    })?;
+    let p = point.as_slice();
+    super::check_matrix("frame_jacobian", "J", 6, out.iter().copied(), model, &[("q", q), ("point", p)])
 }
 
 /// The 3 × nv Jacobian of the world position of a point fixed on `frame` (point given in the
@@ -112,7 +114,9 @@ pub fn frame_point_jacobian_into(
         for r in 0..3 {
             out[(r, b)] = v[r];
         }
-    })
+    })?;
+    let p = point.as_slice();
+    super::check_matrix("frame_point_jacobian", "J", 3, out.iter().copied(), model, &[("q", q), ("point", p)])
 }
 
 /// Runs forward kinematics and hands `column(body, ω-column, ṗ-column)` the non-zero columns:

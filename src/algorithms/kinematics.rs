@@ -237,7 +237,15 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
             }
         }
     }
-    Ok(())
+    // Every result finite or an error (prismatic travel of ~1e308 overflows a position).
+    super::check_matrix(
+        "forward_kinematics",
+        "frame positions",
+        3,
+        data.frame_pos.iter().flat_map(|p| p.iter().copied()),
+        model,
+        &[("q", q)],
+    )
 }
 
 #[cfg(test)]

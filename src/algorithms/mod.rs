@@ -45,3 +45,104 @@ pub use rnea::{
 };
 
 pub use crate::model::DEFAULT_PIVOT_TOLERANCE;
+
+use crate::error::{Error, Result};
+use crate::model::Model;
+
+/// Every result finite or an error: the cheap check of an entry point's output (`out`), run
+/// after the kernel. A non-finite entry from finite inputs is an overflow, reported with the
+/// input of largest magnitude (`inputs`, the model's gravity, the external forces).
+#[inline]
+pub(crate) fn check_output(
+    algorithm: &'static str,
+    what: &'static str,
+    out: &[f64],
+    model: &Model,
+    inputs: &[(&'static str, &[f64])],
+    fext: &[ExternalForce],
+) -> Result<()> {
+    match out.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(overflow(algorithm, what, index, out, model, inputs, fext)),
+    }
+}
+
+#[cold]
+#[inline(never)]
+pub(crate) fn overflow(
+    algorithm: &'static str,
+    what: &'static str,
+    index: usize,
+    out: &[f64],
+    model: &Model,
+    inputs: &[(&'static str, &[f64])],
+    fext: &[ExternalForce],
+) -> Error {
+    let value = out.get(index).copied().unwrap_or(f64::NAN);
+    let result = if out.len() == model.nv() && out.len() > 1 {
+        format!("{what}[{index}] (joint '{}') = {value}", model.joints()[index].name)
+    } else if out.len() == 1 {
+        format!("{what} = {value}")
+    } else {
+        format!("{what}[{index}] = {value}")
+    };
+    Error::Overflow {
+        algorithm,
+        result,
+        largest: largest_input(model, inputs, fext),
+    }
+}
+
+/// The input entry of largest magnitude, named (`v[1] = 1e200`).
+pub(crate) fn largest_input(
+    model: &Model,
+    inputs: &[(&'static str, &[f64])],
+    fext: &[ExternalForce],
+) -> String {
+    let g = model.gravity();
+    let mut best = ("gravity".to_string(), g.amax());
+    let mut consider = |name: String, x: f64| {
+        if x.abs() > best.1 {
+            best = (name, x.abs());
+        }
+    };
+    for (name, xs) in inputs {
+        for (i, x) in xs.iter().enumerate() {
+            consider(format!("{name}[{i}] = {x:e}"), *x);
+        }
+    }
+    for (k, f) in fext.iter().enumerate() {
+        for (what, v) in [("point", f.point), ("force", f.force), ("couple", f.couple)] {
+            for i in 0..3 {
+                consider(format!("external force {k}'s {what}[{i}] = {:e}", v[i]), v[i]);
+            }
+        }
+    }
+    if best.0 == "gravity" {
+        format!("gravity magnitude {:e}", best.1)
+    } else {
+        best.0
+    }
+}
+
+/// [`check_output`] for matrix results (`values` column-major; the error names the entry).
+pub(crate) fn check_matrix(
+    algorithm: &'static str,
+    what: &'static str,
+    rows: usize,
+    values: impl Iterator<Item = f64>,
+    model: &Model,
+    inputs: &[(&'static str, &[f64])],
+) -> Result<()> {
+    for (i, x) in values.enumerate() {
+        if !x.is_finite() {
+            let (r, c) = (i % rows.max(1), i / rows.max(1));
+            return Err(Error::Overflow {
+                algorithm,
+                result: format!("{what}[({r}, {c})] = {x}"),
+                largest: largest_input(model, inputs, &[]),
+            });
+        }
+    }
+    Ok(())
+}

@@ -42,6 +42,17 @@ use crate::linear::{LinearCoordinates, LinearData};
 use crate::model::{FrameId, Model};
 use nalgebra::{DMatrix, DVector, Vector3};
 
+/// The world position of a frame after forward kinematics, an error for an id the model does
+/// not have.
+fn frame_position(ld: &LinearData, frame: FrameId) -> Result<Vector3<f64>> {
+    ld.data()
+        .frame_position(frame)
+        .ok_or_else(|| Error::UnknownName {
+            kind: crate::error::NameKind::Frame,
+            name: format!("#{}", frame.0),
+        })
+}
+
 /// Number of thesis coordinates.
 pub const NZ: usize = 6;
 
@@ -281,21 +292,21 @@ impl ThesisCoordinates {
         point: ThesisPoint,
     ) -> Result<Vector3<f64>> {
         self.linear.forward_kinematics(ld, z)?;
-        Ok(ld.data().frame_position(self.frame(point)))
+        frame_position(ld, self.frame(point))
     }
 
     /// World positions of all named points at `z` (one forward-kinematics pass).
     pub fn points(&self, ld: &mut LinearData, z: &[f64]) -> Result<ThesisPoints> {
         self.linear.forward_kinematics(ld, z)?;
-        let p = |k: usize| ld.data().frame_position(self.frames[k]);
+        let p = |k: usize| frame_position(ld, self.frames[k]);
         Ok(ThesisPoints {
-            stance_knee: p(0),
-            stance_hip: p(1),
-            pelvis_com: p(2),
-            swing_hip: p(3),
-            swing_knee: p(4),
-            swing_toe: p(5),
-            shoulder: p(6),
+            stance_knee: p(0)?,
+            stance_hip: p(1)?,
+            pelvis_com: p(2)?,
+            swing_hip: p(3)?,
+            swing_knee: p(4)?,
+            swing_toe: p(5)?,
+            shoulder: p(6)?,
         })
     }
 

@@ -252,32 +252,24 @@ impl Data {
     }
 
     /// World placement of a frame as of the last [`crate::algorithms::forward_kinematics`]
-    /// (or any algorithm that runs it). Out-of-range ids give the identity.
-    pub fn frame_placement(&self, frame: super::FrameId) -> Isometry3<f64> {
-        match (self.frame_rot.get(frame.0), self.frame_pos.get(frame.0)) {
-            (Some(r), Some(p)) => Isometry3::from_parts(
-                Translation3::from(*p),
-                UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r)),
-            ),
-            _ => Isometry3::identity(),
-        }
+    /// (or any algorithm that runs it); `None` for an id the model does not have.
+    pub fn frame_placement(&self, frame: super::FrameId) -> Option<Isometry3<f64>> {
+        let (r, p) = (self.frame_rot.get(frame.0)?, self.frame_pos.get(frame.0)?);
+        Some(Isometry3::from_parts(
+            Translation3::from(*p),
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r)),
+        ))
     }
 
     /// World rotation matrix of a frame (exact; [`Data::frame_placement`] goes through a
-    /// quaternion).
-    pub fn frame_rotation(&self, frame: super::FrameId) -> Matrix3<f64> {
-        self.frame_rot
-            .get(frame.0)
-            .copied()
-            .unwrap_or_else(Matrix3::identity)
+    /// quaternion); `None` for an id the model does not have.
+    pub fn frame_rotation(&self, frame: super::FrameId) -> Option<Matrix3<f64>> {
+        self.frame_rot.get(frame.0).copied()
     }
 
-    /// World position of a frame's origin.
-    pub fn frame_position(&self, frame: super::FrameId) -> Vector3<f64> {
-        self.frame_pos
-            .get(frame.0)
-            .copied()
-            .unwrap_or_else(Vector3::zeros)
+    /// World position of a frame's origin; `None` for an id the model does not have.
+    pub fn frame_position(&self, frame: super::FrameId) -> Option<Vector3<f64>> {
+        self.frame_pos.get(frame.0).copied()
     }
 
     /// World rotation of each moving body after forward kinematics.

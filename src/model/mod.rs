@@ -362,6 +362,10 @@ impl Model {
         self.gravity
     }
     /// A copy of this model with another gravity vector.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteInput`] for a non-finite component, [`Error::OutOfBounds`] for one
+    /// larger in magnitude than [`MAX_MAGNITUDE`] (the bound of model files).
     pub fn with_gravity(&self, gravity: Vector3<f64>) -> Result<Model> {
         for (i, g) in gravity.iter().enumerate() {
             if !g.is_finite() {
@@ -371,6 +375,7 @@ impl Model {
                     value: *g,
                 });
             }
+            check_bound(|| format!("gravity[{i}]"), *g)?;
         }
         let mut m = self.clone();
         m.gravity = gravity;
@@ -425,6 +430,12 @@ impl Model {
     /// A copy of this model with one link's inertial replaced: `mass` (kg), centre of mass
     /// `com` and rotational inertia `inertia_com` about it, both in the link's own frame.
     /// This is how a segment is edited for a patient without writing a URDF.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] for a link the model does not have,
+    /// [`Error::NonPhysicalInertia`] for a non-finite, negative or non-physical inertial, and
+    /// [`Error::OutOfBounds`] for a number larger in magnitude than [`MAX_MAGNITUDE`] (the
+    /// bound of model files, so an edit cannot make what a file could not).
     pub fn with_link_inertial(
         &self,
         link: &str,
@@ -442,6 +453,15 @@ impl Model {
                 name: link.to_string(),
             })?;
         build::validate_inertial(link, mass, &com, &inertia_com)?;
+        // An edit is held to the bound of the files a model is loaded from.
+        check_bound(|| format!("mass of link '{link}'"), mass)?;
+        for (i, x) in com.iter().enumerate() {
+            check_bound(|| format!("centre of mass[{i}] of link '{link}'"), *x)?;
+        }
+        for (i, x) in inertia_com.iter().enumerate() {
+            let (r, c) = (i % 3, i / 3);
+            check_bound(|| format!("inertia[({r}, {c})] of link '{link}'"), *x)?;
+        }
         desc.links[idx].inertia = Inertia::from_com(mass, com, inertia_com);
         let mut m = build::build_with(desc, self.collapse)?;
         m.gravity = self.gravity;
@@ -451,6 +471,25 @@ impl Model {
     pub(crate) fn check_q(&self, what: &'static str, x: &[f64]) -> Result<()> {
         check_vector(what, x, self.nq())
     }
+}
+
+/// Largest magnitude of a number a model holds (lengths in m, masses in kg, inertias in
+/// kg·m², gravity in m/s², joint values): the bound the URDF and OpenSim readers apply to every
+/// number they read, and the edits ([`Model::with_link_inertial`], [`Model::with_gravity`],
+/// [`Model::lock_joints`]) to theirs. Far beyond any body, small enough that the dynamics'
+/// products (mass × length² × velocity²) stay finite.
+pub const MAX_MAGNITUDE: f64 = 1e9;
+
+/// `Err(Error::OutOfBounds)` when `|value| > MAX_MAGNITUDE`.
+pub(crate) fn check_bound(what: impl FnOnce() -> String, value: f64) -> Result<()> {
+    if value.abs() > MAX_MAGNITUDE {
+        return Err(Error::OutOfBounds {
+            what: what(),
+            value,
+            bound: MAX_MAGNITUDE,
+        });
+    }
+    Ok(())
 }
 
 /// Checks the length of an output buffer of an `_into` function.

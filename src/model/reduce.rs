@@ -24,6 +24,7 @@ impl Model {
                     value,
                 });
             }
+            super::check_bound(|| format!("lock value of joint '{name}'"), value)?;
             // A custom joint's coordinate: its axes driven by it become constants; the last
             // coordinate locked makes the joint fixed at its transform.
             if let Some((j, ci, c)) =

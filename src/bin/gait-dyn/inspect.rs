@@ -46,7 +46,10 @@ pub(crate) fn inspect(args: &[String]) -> Result<(), CliError> {
         .enumerate()
         .map(|(k, f)| {
             let in_body = f.placement.inv_apply_point(&Vector3::zeros());
-            let world = data.frame_position(gait_dyn::model::FrameId(k));
+            // Every index of model.frames() is a frame of the model.
+            let world = data
+                .frame_position(gait_dyn::model::FrameId(k))
+                .unwrap_or_else(Vector3::zeros);
             (f.name.clone(), body_name(f.body), in_body, world)
         })
         .collect();

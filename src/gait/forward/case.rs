@@ -113,14 +113,21 @@ impl Case<'_> {
         let base = self.baseline(data, t)?;
         let tau = base.component_mul(&self.strength);
         forward_kinematics(&self.map.model, data, q.as_slice())?;
-        let p = |f: FrameId| data.frame_position(f);
-        let ankle = p(self.map.f_shank);
-        let knee = p(self.map.f_thigh);
-        let hip = p(self.map.f_pelvis);
-        let sw_hip = p(self.map.f_sw_thigh);
-        let sw_knee = p(self.map.f_sw_shank);
-        let toe = p(self.map.toe);
-        let pelvis = data.frame_placement(self.map.f_pelvis) * Point3::from(self.map.pelvis_com);
+        let unknown = |f: FrameId| crate::error::Error::UnknownName {
+            kind: crate::error::NameKind::Frame,
+            name: format!("#{}", f.0),
+        };
+        let p = |f: FrameId| data.frame_position(f).ok_or_else(|| unknown(f));
+        let ankle = p(self.map.f_shank)?;
+        let knee = p(self.map.f_thigh)?;
+        let hip = p(self.map.f_pelvis)?;
+        let sw_hip = p(self.map.f_sw_thigh)?;
+        let sw_knee = p(self.map.f_sw_shank)?;
+        let toe = p(self.map.toe)?;
+        let pelvis = data
+            .frame_placement(self.map.f_pelvis)
+            .ok_or_else(|| unknown(self.map.f_pelvis))?
+            * Point3::from(self.map.pelvis_com);
         let (d, d_axis) = leg_distance(
             [ankle, knee, hip],
             [sw_hip, sw_knee, toe],

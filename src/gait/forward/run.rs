@@ -222,7 +222,7 @@ impl ForwardStudy {
             };
             let mut d = ev_data.borrow_mut();
             match forward_kinematics(model, &mut d, &q) {
-                Ok(()) => d.frame_position(map.toe).z,
+                Ok(()) => d.frame_position(map.toe).map_or(f64::NAN, |p| p.z),
                 Err(_) => f64::NAN,
             }
         };
@@ -232,7 +232,9 @@ impl ForwardStudy {
             };
             let mut d = ev_data.borrow_mut();
             match forward_kinematics(model, &mut d, &q) {
-                Ok(()) => (d.frame_placement(map.f_pelvis) * Point3::from(map.pelvis_com)).z,
+                Ok(()) => d
+                    .frame_placement(map.f_pelvis)
+                    .map_or(f64::NAN, |x| (x * Point3::from(map.pelvis_com)).z),
                 Err(_) => f64::NAN,
             }
         };
