@@ -10,6 +10,7 @@
 //! | [`statics`] | the static planar crutch model (eqs. 1.1, 1.2, 4.1) and the slip limit |
 //! | [`forward`] (and [`forward::metrics`]) | the 6-DOF forward-dynamics studies and their measures |
 //! | [`inverse`] | the 10-DOF inverse-dynamics studies (torques, crutch force needed) |
+//! | [`swing`] | chapter 1's swing-leg double pendulum (eqs. 1.3, 1.4; figs. 1.13–1.15), forward and inverse |
 //!
 //! Each module has its own error enum; [`GaitError`] gathers them so that a caller can use `?`
 //! across modules.
@@ -21,6 +22,7 @@ pub mod forward;
 pub mod inverse;
 pub mod skeleton;
 pub mod statics;
+pub mod swing;
 
 /// Any error of the gait layer (each variant wraps one module's error, which names what is at
 /// fault).
@@ -50,4 +52,7 @@ pub enum GaitError {
     /// From the 10-DOF inverse studies.
     #[error(transparent)]
     Inverse(#[from] inverse::InverseError),
+    /// From the swing-leg double pendulum.
+    #[error(transparent)]
+    Swing(#[from] swing::SwingError),
 }
