@@ -16,6 +16,7 @@ mod inverse_study;
 mod plot;
 mod statics_study;
 mod summary;
+mod swing_study;
 
 use plot::Figure;
 use rayon::prelude::*;
@@ -110,6 +111,7 @@ fn run() -> Result<(), String> {
     };
     let studies: Vec<Study> = vec![
         ("static planar model", statics_study::run),
+        ("swing-leg double pendulum (chapter 1)", swing_study::run),
         ("normal-gait inputs and Fourier fits", inputs::run),
         ("forward dynamics, thesis set-up", forward_study::run_thesis),
         (

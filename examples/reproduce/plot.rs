@@ -555,7 +555,7 @@ where
     // The legend goes in a strip under the chart, never over the data.
     let entries = legend_entries(p);
     let legend_cols = if px.0 >= 600 { 2 } else { 1 };
-    let legend_h = 20 * entries.len().div_ceil(legend_cols) as u32 + 8;
+    let legend_h = legend_layout(&entries, legend_cols, px.0).1 as u32 + 8;
     let (chart_area, legend_area) = area.split_vertically(px.1.saturating_sub(legend_h));
     draw_legend(&legend_area, &entries, legend_cols, px.0)?;
     let px = (px.0, px.1.saturating_sub(legend_h));
@@ -827,6 +827,28 @@ fn legend_entries(p: &Panel) -> Vec<Entry> {
     v
 }
 
+/// Legend rows: each label wrapped (never cut) to its column; returns the per-entry line lists
+/// with the y of each entry's first line, and the total height in pixels.
+fn legend_layout(entries: &[Entry], cols: usize, width: u32) -> (Vec<(Vec<String>, i32)>, i32) {
+    let colw = (width as i32 - 90) / cols as i32;
+    let max_chars = ((colw - 50) as f64 / 6.6).max(10.0) as usize;
+    let mut out = Vec::with_capacity(entries.len());
+    let mut y = 10;
+    for row in entries.chunks(cols) {
+        let mut tallest = 1;
+        for e in row {
+            let label = match e {
+                Entry::Band(l) | Entry::Line(l, ..) | Entry::Points(l, _) | Entry::Mark(l, _) => l,
+            };
+            let lines = wrap(label, max_chars);
+            tallest = tallest.max(lines.len());
+            out.push((lines, y));
+        }
+        y += 17 * tallest as i32 + 4;
+    }
+    (out, y - 10)
+}
+
 fn draw_legend<DB: DrawingBackend>(
     a: &DrawingArea<DB, Shift>,
     entries: &[Entry],
@@ -838,13 +860,10 @@ where
 {
     let colw = (width as i32 - 90) / cols as i32;
     let font = ("sans-serif", 13).into_font().color(&BLACK);
-    let max_chars = ((colw - 50) as f64 / 6.6).max(10.0) as usize;
-    for (k, e) in entries.iter().enumerate() {
+    let (layout, _) = legend_layout(entries, cols, width);
+    for (k, (e, (lines, y))) in entries.iter().zip(&layout).enumerate() {
         let x = 80 + colw * (k % cols) as i32;
-        let y = 10 + 20 * (k / cols) as i32;
-        let label = match e {
-            Entry::Band(l) | Entry::Line(l, ..) | Entry::Points(l, _) | Entry::Mark(l, _) => l,
-        };
+        let y = *y;
         match e {
             Entry::Band(_) => {
                 a.draw(&Rectangle::new(
@@ -870,16 +889,10 @@ where
             }
             Entry::Mark(_, i) => mark_symbol_at(a, (x + 17, y), *i)?,
         }
-        let text: String = if label.chars().count() > max_chars {
-            label
-                .chars()
-                .take(max_chars.saturating_sub(1))
-                .collect::<String>()
-                + "…"
-        } else {
-            label.clone()
-        };
-        a.draw_text(&text, &font, (x + 42, y - 7)).map_err(err)?;
+        for (i, line) in lines.iter().enumerate() {
+            a.draw_text(line, &font, (x + 42, y - 7 + 17 * i as i32))
+                .map_err(err)?;
+        }
     }
     Ok(())
 }
