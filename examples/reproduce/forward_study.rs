@@ -247,24 +247,65 @@ fn kinematics_figure(
     Figure::new(name, title, vec![a, b]).note(note)
 }
 
-/// Swing-toe and pelvis heights.
+/// Normal gait's pelvis-COM and swing-toe heights along a run's times: the data's motion on the
+/// 6 DOF (q = G·z_ref, no torso tilt) through the skeleton's kinematics.
+type HeightCurves = (Vec<(f64, f64)>, Vec<(f64, f64)>);
+fn reference_heights(r: &ForwardRun) -> Result<HeightCurves, String> {
+    let e = |x: String| format!("normal-gait heights: {x}");
+    let params = gait_dyn::gait::skeleton::SkeletonParameters::thesis();
+    let map = gait_dyn::gait::forward::ThesisMap::new(
+        &params,
+        gait_dyn::gait::coordinates::SwingLegReading::SagittalSwingLeg,
+    )
+    .map_err(|x| e(x.to_string()))?;
+    let model = map.model();
+    let pelvis = model.frame_id("pelvis").map_err(|x| e(x.to_string()))?;
+    let com = gait_dyn::nalgebra::Point3::new(0.0, params.pelvis.com_offset(), 0.0);
+    let mut data = model.data();
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    for s in &r.samples {
+        let q = map.g() * gait_dyn::nalgebra::DVector::from_column_slice(&s.z_ref);
+        gait_dyn::algorithms::forward_kinematics(model, &mut data, q.as_slice())
+            .map_err(|x| e(x.to_string()))?;
+        a.push((s.t, (data.frame_placement(pelvis) * com).z));
+        b.push((s.t, data.frame_position(map.toe()).z));
+    }
+    Ok((a, b))
+}
+
+/// Swing-toe and pelvis heights, with normal gait's.
 fn heights_figure(
     name: &str,
     title: &str,
     runs: &[&ForwardRun],
     labels: &[String],
     note: String,
-) -> Figure {
+) -> Result<Figure, String> {
+    // The reference along the longest run (all runs share the same reference motion).
+    let longest = runs
+        .iter()
+        .copied()
+        .max_by(|x, y| x.t_end.total_cmp(&y.t_end))
+        .ok_or("no runs")?;
+    let (ref_pelvis, ref_toe) = reference_heights(longest)?;
+    let normal = "normal gait (data on the 6 DOF, 5-harmonic fit)";
     let mut a = Panel::new(
         "(a) pelvis COM height",
         "time from start of single support (s)",
         "pelvis COM height (m)",
-    );
+    )
+    .with(Series::from_points(
+        normal,
+        ref_pelvis,
+        BLACK_C,
+        Dash::Solid,
+    ));
     let mut b = Panel::new(
         "(b) swing-toe height",
         "time from start of single support (s)",
         "swing-toe height (m)",
     )
+    .with(Series::from_points(normal, ref_toe, BLACK_C, Dash::Solid))
     .hline("floor", 0.0, GREY_C);
     for (i, (r, l)) in runs.iter().zip(labels).enumerate() {
         let dash = [Dash::Dashed, Dash::Chain, Dash::Dotted, Dash::Solid][i % 4];
@@ -282,7 +323,31 @@ fn heights_figure(
             dash,
         ));
     }
-    Figure::new(name, title, vec![a, b]).note(note)
+    // Say so when the cases cannot be told apart (markers and dashes still differ).
+    let spread = |f: &dyn Fn(&Sample) -> f64| -> f64 {
+        let n = runs.iter().map(|r| r.samples.len()).min().unwrap_or(0);
+        (0..n)
+            .map(|i| {
+                let v: Vec<f64> = runs.iter().map(|r| f(&r.samples[i])).collect();
+                v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                    - v.iter().copied().fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+    };
+    let (sp, st) = (spread(&|s| s.pelvis_height), spread(&|s| s.toe_height));
+    let coincide = |x: f64| {
+        if x < 0.005 {
+            format!("coincide (largest spread {:.1} mm)", 1e3 * x)
+        } else {
+            format!("differ by up to {:.1} mm", 1e3 * x)
+        }
+    };
+    let note = format!(
+        "{note}. The cases' pelvis heights {}, their toe heights {}.",
+        coincide(sp),
+        coincide(st)
+    );
+    Ok(Figure::new(name, title, vec![a, b]).note(note))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -839,19 +904,20 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
             ab,
             &labels(ab),
             format!(
-                "Lowest swing-toe height: {}. Runs: {}",
+                "Lowest swing-toe height: {} (0 = on the floor). Runs: {}",
                 ab.iter()
-                    .map(|r| format!(
-                        "{} {:.3} m",
-                        r.label,
-                        min_of(&window(r, r.t_end), |s| s.toe_height)
-                    ))
+                    .map(|r| {
+                        let z = min_of(&window(r, r.t_end), |s| s.toe_height);
+                        // A toe-strike run ends at z = 0 to the event tolerance: print 0.
+                        format!("{} {:.3} m", r.label, if z.abs() < 5e-4 { 0.0 } else { z })
+                    })
                     .collect::<Vec<_>>()
                     .join(", "),
                 stops(ab)
             ),
-        )
-        .tap_panel(|p| {
+        )?
+        // The thesis's time is the swing toe's: panel (b).
+        .tap_panel_at(1, |p| {
             p.vlines.push(crate::plot::RefLine {
                 label: format!(
                     "thesis: toe zero vertical velocity near {} s",
@@ -1200,7 +1266,7 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
             to,
             &labels(to),
             format!("Runs: {}", stops(to)),
-        ),
+        )?,
         "4.9".into(),
     ));
     let s = &mut part.summary;
@@ -1248,7 +1314,7 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
                 fmt3(&clear),
                 stops(hk)
             ),
-        ),
+        )?,
         "4.11".into(),
     ));
     let s = &mut part.summary;

@@ -2,7 +2,8 @@
 //! dots of 4.20, B.1–B.3), run with `gait_dyn::gait::inverse`.
 
 use crate::plot::{
-    Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, CASE_COLORS, GREEN_C, GREY_C, RED_C,
+    Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, CASE_COLORS, GREEN_C, GREY_C, PURPLE_C,
+    RED_C,
 };
 use crate::summary::{monotone, Dir, Mode, Verdict};
 use crate::{Ctx, Part};
@@ -417,7 +418,11 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
         .note("CF(t) solves τ_st_hip_add = 0 at each instant (the code's C-3); the crutch pushes at the swing-side shoulder along (0, −sin β, cos β)."), "4.18".into()));
     // ---- fig. 4.20 with the ID dots
     let sm = StaticPlanarModel::thesis();
-    let line: Vec<f64> = (0..=60).map(|i| 0.6 * i as f64 / 60.0).collect();
+    // Lines end at the slip limit; the range beyond it is shaded as invalid.
+    let line: Vec<f64> = (0..=60)
+        .map(|i| 0.6 * i as f64 / 60.0)
+        .filter(|&b| b <= beta_max)
+        .collect();
     let mut p20 = Panel::new(
         "static lines and 10-DOF inverse-dynamics means (dots)",
         "crutch angle β from vertical (rad)",
@@ -476,7 +481,13 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
     }
     p20 = p20
         .hline("zero", 0.0, GREY_C)
-        .vline(format!("slip limit {beta_max:.3} rad"), beta_max, RED_C)
+        .vline(format!("slip limit {beta_max:.3} rad"), beta_max, PURPLE_C)
+        .band(
+            "beyond the slip limit: the crutch tip slides (physically invalid)",
+            beta_max,
+            0.5,
+        )
+        .x_range(0.0, 0.5)
         .mark(
             format!(
                 "thesis: {} N·m/kg (static, no crutch)",

@@ -312,17 +312,8 @@ impl Panel {
             (lo - pad * d, hi + pad * d)
         };
         let x = self.x_range.unwrap_or_else(|| span(&xs, 0.02));
-        // Extra top room for the legend.
-        let y = self.y_range.unwrap_or_else(|| {
-            let (a, b) = span(&ys, 0.06);
-            let n = self.series.len() + self.marks.len() + self.hlines.len() + self.vlines.len();
-            let extra = 0.05 * n.min(8) as f64 * (b - a);
-            match self.legend {
-                Legend::UpperLeft | Legend::UpperRight => (a, b + extra),
-                Legend::LowerLeft | Legend::LowerRight => (a - extra, b),
-                Legend::MiddleRight => (a, b),
-            }
-        });
+        // The legend is drawn under the chart, so the data get the whole range.
+        let y = self.y_range.unwrap_or_else(|| span(&ys, 0.06));
         (x, y)
     }
 }
@@ -361,9 +352,9 @@ impl Figure {
         self
     }
 
-    /// Apply `f` to the first panel (to add a reference line after building).
-    pub fn tap_panel(mut self, f: impl FnOnce(&mut Panel)) -> Self {
-        if let Some(p) = self.panels.first_mut() {
+    /// Apply `f` to panel `i` (if there is one).
+    pub fn tap_panel_at(mut self, i: usize, f: impl FnOnce(&mut Panel)) -> Self {
+        if let Some(p) = self.panels.get_mut(i) {
             f(p);
         }
         self
@@ -649,16 +640,14 @@ where
             }
         }
         if s.dash == Dash::Points {
-            chart
-                .draw_series(
-                    s.points
-                        .iter()
-                        .filter(|p| p.0.is_finite() && p.1.is_finite())
-                        .map(|&pt| Circle::new(pt, 3, c.filled())),
-                )
-                .map_err(err)?
-                .label(s.name.as_str())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
+            // Each point series its own marker shape, so that coinciding dots stay apart.
+            for &pt in s
+                .points
+                .iter()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+            {
+                draw_marker(chart.plotting_area(), pt, si, c)?;
+            }
             continue;
         }
         // NaN breaks the line (a run that stopped early leaves no gap filled in).
@@ -790,7 +779,7 @@ where
 enum Entry {
     Band(String),
     Line(String, RGBColor, Vec<f64>, u32, Option<usize>),
-    Points(String, RGBColor),
+    Points(String, RGBColor, usize),
     Mark(String, usize),
 }
 
@@ -810,7 +799,7 @@ fn legend_entries(p: &Panel) -> Vec<Entry> {
     }
     for (i, s) in p.series.iter().enumerate() {
         v.push(if s.dash == Dash::Points {
-            Entry::Points(s.name.clone(), s.color)
+            Entry::Points(s.name.clone(), s.color, i)
         } else {
             Entry::Line(
                 s.name.clone(),
@@ -838,7 +827,7 @@ fn legend_layout(entries: &[Entry], cols: usize, width: u32) -> (Vec<(Vec<String
         let mut tallest = 1;
         for e in row {
             let label = match e {
-                Entry::Band(l) | Entry::Line(l, ..) | Entry::Points(l, _) | Entry::Mark(l, _) => l,
+                Entry::Band(l) | Entry::Line(l, ..) | Entry::Points(l, ..) | Entry::Mark(l, _) => l,
             };
             let lines = wrap(label, max_chars);
             tallest = tallest.max(lines.len());
@@ -883,10 +872,7 @@ where
                     draw_marker_px(a, (x + 17, y), *i, *c)?;
                 }
             }
-            Entry::Points(_, c) => {
-                a.draw(&Circle::new((x + 17, y), 3, c.filled()))
-                    .map_err(err)?;
-            }
+            Entry::Points(_, c, i) => draw_marker_px(a, (x + 17, y), *i, *c)?,
             Entry::Mark(_, i) => mark_symbol_at(a, (x + 17, y), *i)?,
         }
         for (i, line) in lines.iter().enumerate() {

@@ -2,7 +2,7 @@
 //! moment against crutch angle for no crutch, 12.5 % and 25 % BW, the slip limit, and the
 //! chapter-1 cane number.
 
-use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
+use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, GREY_C, PURPLE_C, RED_C};
 use crate::summary::{Mode, Verdict};
 use crate::{Ctx, Part};
 use gait_dyn::gait::statics::{figure_4_20_angles, slip_limit, CrutchLoad, StaticPlanarModel};
@@ -106,21 +106,36 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
         "hip abductor moment (N·m/kg)",
     )
     .legend(Legend::LowerLeft);
+    // Lines end at the slip limit: beyond it the crutch tip slides (shaded, no line).
+    let n_valid = angles.iter().filter(|&&a| a <= beta_max).count();
+    let x_max = 0.5;
     for (l, (c, d)) in lines.iter().zip(styles) {
         let name = if l.load_fraction == 0.0 {
             "no crutch".to_string()
         } else {
             format!("crutch {:.1} % BW", 100.0 * l.load_fraction)
         };
-        panel = panel.with(Series::new(name, &angles, &l.moment_per_kg, c, d));
+        panel = panel.with(Series::new(
+            name,
+            &angles[..n_valid],
+            &l.moment_per_kg[..n_valid],
+            c,
+            d,
+        ));
     }
+    let invalid = "beyond the slip limit: the crutch tip slides (physically invalid)";
     panel = panel
         .hline("zero moment (full compensation)", 0.0, GREY_C)
         .vline(
-            format!("slip limit atan μ = {beta_max:.3} rad (μ = {mu})"),
+            format!(
+                "slip limit atan μ = {beta_max:.3} rad (μ = {mu}; thesis: {} rad)",
+                fmt(r.value("s421_slip_angle_rad")?)
+            ),
             beta_max,
-            RED_C,
+            PURPLE_C,
         )
+        .band(invalid, beta_max, x_max)
+        .x_range(0.0, x_max)
         .mark(
             format!(
                 "thesis: {} N·m/kg without crutch",
@@ -128,14 +143,6 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
             ),
             0.0,
             r.value("fig4_20_no_crutch_moment")?,
-        )
-        .mark(
-            format!(
-                "thesis: slip at {} rad",
-                fmt(r.value("s421_slip_angle_rad")?)
-            ),
-            r.value("s421_slip_angle_rad")?,
-            0.0,
         );
     // Load for zero abductor moment against angle: a second panel, the quantity the ID model's
     // fig. 4.18 asks for (here from statics).
@@ -151,14 +158,24 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
     )
     .with(Series::new(
         "static model: zero abductor moment",
-        &angles,
-        &comp,
+        &angles[..n_valid],
+        &comp[..n_valid],
         BLACK_C,
         Dash::Solid,
     ))
-    .hline(format!("{:.1} % BW", 100.0 * l125), 100.0 * l125, BLUE_C)
-    .hline(format!("{:.0} % BW", 100.0 * l250), 100.0 * l250, RED_C)
-    .vline("slip limit", beta_max, RED_C);
+    .hline(
+        format!("{:.1} % BW (fig. 4.20's lighter crutch)", 100.0 * l125),
+        100.0 * l125,
+        BLUE_C,
+    )
+    .hline(
+        format!("{:.0} % BW (fig. 4.20's heavier crutch)", 100.0 * l250),
+        100.0 * l250,
+        RED_C,
+    )
+    .vline(format!("slip limit {beta_max:.3} rad"), beta_max, PURPLE_C)
+    .band(invalid, beta_max, x_max)
+    .x_range(0.0, x_max);
     part.csv(
         ctx,
         "static_full_compensation_load.csv",
@@ -177,7 +194,7 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
         )
         .note(format!(
             "D1 = {} cm, D2 = {} cm, D3 = {} cm, D4 = {} cm, 5/6 BW above the stance hip. Negative = the crutch over-compensates. \
-             Zero moment needs {v0:.1} % BW vertical, {v12:.1} % BW at 0.2 rad. ID dots of fig. 4.20: see fig4_20_id_dots (inverse study).",
+             Zero moment needs {v0:.1} % BW vertical, {v12:.1} % BW at 0.2 rad. The thesis's ID dots of fig. 4.20 are drawn with these lines in fig4_20_static_and_inverse (inverse study). Lines stop at the slip limit; the CSV has the whole 0–0.6 rad grid.",
             fmt(m.d1 * 100.0), fmt(m.d2 * 100.0), fmt(m.d3 * 100.0), fmt(m.d4 * 100.0)
         )),
         "4.20".into(),
