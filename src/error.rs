@@ -358,6 +358,15 @@ pub enum Error {
     /// represent exactly (the component is named, with file, line and column).
     #[error(transparent)]
     Osim(Box<crate::io::osim::OsimError>),
+    /// The computation of one state of a batch ([`crate::algorithms::batch`]) failed: the first
+    /// (lowest-numbered) failing state and its error.
+    #[error("state {state}: {source}")]
+    AtState {
+        /// The state's index (row of the inputs), from 0.
+        state: usize,
+        /// Its error.
+        source: Box<Error>,
+    },
     /// An argument that is invalid for another reason.
     #[error("invalid {what}: {reason}")]
     Invalid {

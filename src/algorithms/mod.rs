@@ -15,12 +15,16 @@
 //! | [`nonlinear_effects`], [`gravity_torques`] (and `_into`) | bias forces C(q,v)v + g(q), and g(q) | §5.3 |
 //! | [`frame_jacobian`], [`frame_point_jacobian`] (and `_into`) | world Jacobians of a point on a frame | §8.1 |
 //! | [`kinetic_energy`], [`potential_energy`], [`center_of_mass`] | energies, centre of mass | §2.13 |
+//!
+//! [`batch`] runs RNEA, ABA, CRBA and the Jacobians over N states in one call (`rnea_batch`,
+//! `rnea_batch_into`, …), in parallel with the `parallel` feature.
 
 // The passes index several per-body and per-coordinate arrays with one index; iterator chains
 // over all of them would read worse and optimise no better.
 #![allow(clippy::needless_range_loop)]
 
 mod aba;
+pub mod batch;
 mod com;
 mod crba;
 mod custom;
