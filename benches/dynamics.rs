@@ -1,11 +1,16 @@
 //! Criterion benchmarks of the hot paths: `rnea/<model>`, `aba/<model>`, `crba/<model>` on the
-//! gait skeleton and the serial chains `chain_6` … `chain_96` (see docs/performance.md).
+//! gait skeleton, the serial chains `chain_6` … `chain_96` and OpenSim's gait2354 (custom
+//! joints, 23 coordinates); trajectories `batch/<alg>/gait_skeleton_10000` (one batch call over
+//! 10,000 states) against `loop/<alg>/gait_skeleton_10000` (10,000 single calls), see
+//! docs/performance.md.
 //!
 //! Run short: `cargo bench --bench dynamics -- --warm-up-time 1 --measurement-time 2`.
 
 use criterion::{criterion_group, Criterion};
-use gait_dyn::algorithms::{aba, crba, rnea};
+use gait_dyn::algorithms::batch::{aba_batch_into, crba_batch_into, rnea_batch_into};
+use gait_dyn::algorithms::{aba, aba_into, crba, crba_into, rnea, rnea_into};
 use gait_dyn::model::Model;
+use gait_dyn::nalgebra::DMatrixViewMut;
 use std::hint::black_box;
 
 /// A deterministic, non-trivial state (every coordinate different, no symmetry).
@@ -15,9 +20,17 @@ fn state(n: usize, phase: f64) -> Vec<f64> {
         .collect()
 }
 
+/// OpenSim's gait2354 (23 coordinates, custom joints).
+const GAIT2354: &str = "data/opensim_gait2354/subject01_simbody.osim";
+
 fn load(path: &str) -> Model {
     let full = format!("{}/{}", env!("CARGO_MANIFEST_DIR"), path);
-    match Model::from_urdf(&full) {
+    let model = if path.ends_with(".osim") {
+        Model::from_osim(&full)
+    } else {
+        Model::from_urdf(&full)
+    };
+    match model {
         Ok(m) => m,
         Err(e) => panic!("benchmark model {full}: {e}"),
     }
@@ -71,6 +84,75 @@ fn dynamics(c: &mut Criterion) {
         let m = load(&format!("urdf/bench/chain_{n}.urdf"));
         bench_model(c, &format!("chain_{n}"), &m, &m);
     }
+    let osim = load(GAIT2354);
+    bench_model(c, "gait2354", &osim, &osim);
+}
+
+/// Trajectories: one batch call over `STATES` states against a loop of single calls.
+fn trajectories(c: &mut Criterion) {
+    const STATES: usize = 10_000;
+    let skel = load("urdf/gait_skeleton.urdf");
+    let skel_aba = load("urdf/gait_skeleton_pelvis_inertia.urdf");
+    let nv = skel.nv();
+    let (q, v, a) = (
+        state(STATES * nv, 0.1),
+        state(STATES * nv, 1.7),
+        state(STATES * nv, 2.9),
+    );
+    let mut out = vec![0.0; STATES * nv];
+    let mut mm = vec![0.0; STATES * nv * nv];
+    let id = format!("gait_skeleton_{STATES}");
+    c.bench_function(&format!("batch/rnea/{id}"), |b| {
+        b.iter(|| rnea_batch_into(&skel, black_box(&q), &v, &a, &[], &mut out))
+    });
+    let mut data = skel.data();
+    c.bench_function(&format!("loop/rnea/{id}"), |b| {
+        b.iter(|| {
+            for (i, o) in out.chunks_mut(nv).enumerate() {
+                let r = i * nv..(i + 1) * nv;
+                let _ = rnea_into(
+                    &skel,
+                    &mut data,
+                    black_box(&q[r.clone()]),
+                    &v[r.clone()],
+                    &a[r],
+                    &[],
+                    o,
+                );
+            }
+        })
+    });
+    c.bench_function(&format!("batch/aba/{id}"), |b| {
+        b.iter(|| aba_batch_into(&skel_aba, black_box(&q), &v, &a, &[], &mut out))
+    });
+    let mut adata = skel_aba.data();
+    c.bench_function(&format!("loop/aba/{id}"), |b| {
+        b.iter(|| {
+            for (i, o) in out.chunks_mut(nv).enumerate() {
+                let r = i * nv..(i + 1) * nv;
+                let _ = aba_into(
+                    &skel_aba,
+                    &mut adata,
+                    black_box(&q[r.clone()]),
+                    &v[r.clone()],
+                    &a[r],
+                    &[],
+                    o,
+                );
+            }
+        })
+    });
+    c.bench_function(&format!("batch/crba/{id}"), |b| {
+        b.iter(|| crba_batch_into(&skel, black_box(&q), &mut mm))
+    });
+    c.bench_function(&format!("loop/crba/{id}"), |b| {
+        b.iter(|| {
+            for (i, o) in mm.chunks_mut(nv * nv).enumerate() {
+                let qi = black_box(&q[i * nv..(i + 1) * nv]);
+                let _ = crba_into(&skel, &mut data, qi, DMatrixViewMut::from_slice(o, nv, nv));
+            }
+        })
+    });
 }
 
 /// Instruction-count probe for callgrind (docs/performance.md): with
@@ -89,6 +171,7 @@ fn probe() -> bool {
     let path = match name {
         "gait_skeleton" if alg == "aba" => "urdf/gait_skeleton_pelvis_inertia.urdf".to_string(),
         "gait_skeleton" => "urdf/gait_skeleton.urdf".to_string(),
+        "gait2354" => GAIT2354.to_string(),
         n => format!("urdf/bench/{n}.urdf"),
     };
     let mut model = load(&path);
@@ -112,7 +195,7 @@ fn probe() -> bool {
     true
 }
 
-criterion_group!(benches, dynamics);
+criterion_group!(benches, dynamics, trajectories);
 
 fn main() {
     if probe() {

@@ -8,13 +8,17 @@ use nalgebra::{DMatrixViewMut, Vector3};
 use numpy::{PyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyFloat, PyList};
-use rayon::prelude::*;
 
 use crate::array::{common_rows, read_f64, Arg};
 use crate::errors::{guard, Failure};
 use crate::model::PyModel;
 
 type EngineResult = gait_dyn::error::Result<()>;
+
+/// A batch kernel: the engine's `*_batch_into` on (model, row-major inputs, K forces per state,
+/// output).
+type BatchKernel<'k> =
+    &'k (dyn Fn(&Model, &[&[f64]], &[ExternalForce], &mut [f64]) -> EngineResult + Sync);
 
 /// Below this many rows a trajectory runs on the calling thread with the GIL held (releasing it
 /// and waking the pool costs more than the rows).
@@ -192,6 +196,18 @@ impl Forces {
         }
         Ok(())
     }
+    /// The forces of every state, K = `list.len()` per state, state i's at `[i·K, (i+1)·K)`.
+    fn per_state(&self, n: usize) -> Vec<ExternalForce> {
+        let mut all = Vec::with_capacity(n * self.list.len());
+        let mut one = Vec::with_capacity(self.list.len());
+        if !self.list.is_empty() {
+            for i in 0..n {
+                self.fill(i, &mut one);
+                all.extend_from_slice(&one);
+            }
+        }
+        all
+    }
     fn fill(&self, row: usize, out: &mut Vec<ExternalForce>) {
         out.clear();
         let at = |(v, rows): &(Vec<f64>, usize)| {
@@ -233,8 +249,24 @@ impl<'a, 'py> Call<'a, 'py> {
         })
     }
 
-    /// Runs `kernel(model, data, row inputs, forces, row output)` over every state.
+    /// Runs `kernel(model, data, row inputs, forces, row output)` over every state (N states
+    /// on the engine's batch API, `gait_dyn::algorithms::batch::map_states`).
     fn run<K>(self, py: Python<'py>, names: &[&str], kernel: K) -> PyResult<Bound<'py, PyAny>>
+    where
+        K: Fn(&Model, &mut Data, &[&[f64]], &[ExternalForce], &mut [f64]) -> EngineResult + Sync,
+    {
+        self.run_with(py, names, kernel, None)
+    }
+
+    /// As [`Call::run`], with N states given to `batch(model, inputs, forces, output)` (one
+    /// of the engine's `*_batch_into`; inputs of one row apply to every state) instead.
+    fn run_with<K>(
+        self,
+        py: Python<'py>,
+        names: &[&str],
+        kernel: K,
+        batch: Option<BatchKernel<'_>>,
+    ) -> PyResult<Bound<'py, PyAny>>
     where
         K: Fn(&Model, &mut Data, &[&[f64]], &[ExternalForce], &mut [f64]) -> EngineResult + Sync,
     {
@@ -282,67 +314,40 @@ impl<'a, 'py> Call<'a, 'py> {
         shape.extend_from_slice(&self.row_shape);
         let arr = unsafe { PyArray::<f64, _>::new(py, shape, false) };
         let out = unsafe { arr.as_slice_mut() }.map_err(|e| Failure::input(e.to_string()))?;
-        let two_d: Vec<bool> = self.args.iter().map(|a| a.rows.is_some()).collect();
-        let result: Result<(), (usize, Box<gait_dyn::error::Error>)> =
-            if n <= SEQUENTIAL_ROWS || out_len == 0 {
-                let mut ws = self.model.workspace();
-                let mut buf = Vec::with_capacity(slices.len());
-                let mut fx = Vec::with_capacity(forces.list.len());
-                let mut r = Ok(());
-                for (i, o) in out.chunks_mut(out_len.max(1)).enumerate().take(n) {
-                    row_slices(&slices, &two_d, &widths, i, &mut buf);
-                    forces.fill(i, &mut fx);
-                    if let Err(e) = kernel(model, &mut ws, &buf, &fx, o) {
-                        r = Err((i, Box::new(e)));
-                        break;
+        // K forces per state, state i's at fx[i·K..(i+1)·K] (the batch API's layout).
+        let fx = forces.per_state(n);
+        let mut run = || match batch {
+            Some(b) => b(model, &slices, &fx, out),
+            None => {
+                let k = forces.list.len();
+                alg::batch::map_states(model, n, out_len, out, |data, i, o| {
+                    // At most three state arguments (q, v and a or tau).
+                    let mut rows: [&[f64]; 3] = [&[]; 3];
+                    for (j, (s, w)) in slices.iter().zip(&widths).enumerate() {
+                        rows[j] = alg::batch::state_row(s, *w, i);
                     }
-                }
-                r
-            } else {
-                let threads = rayon::current_num_threads().max(1);
-                let chunk_rows = n.div_ceil(4 * threads).max(SEQUENTIAL_ROWS);
-                py.detach(|| {
-                    guard_plain(|| {
-                        out.par_chunks_mut(chunk_rows * out_len)
-                            .enumerate()
-                            .map(|(c, block)| {
-                                // One workspace per task (a few per worker thread per call).
-                                let mut data = model.data();
-                                let mut buf = Vec::with_capacity(slices.len());
-                                let mut fx = Vec::with_capacity(forces.list.len());
-                                for (j, o) in block.chunks_mut(out_len).enumerate() {
-                                    let i = c * chunk_rows + j;
-                                    row_slices(&slices, &two_d, &widths, i, &mut buf);
-                                    forces.fill(i, &mut fx);
-                                    kernel(model, &mut data, &buf, &fx, o)
-                                        .map_err(|e| (i, Box::new(e)))?;
-                                }
-                                Ok(())
-                            })
-                            .filter_map(|r| r.err())
-                            .min_by_key(|(i, _)| *i)
-                            .map_or(Ok(()), Err)
-                    })
-                })?
-            };
+                    kernel(
+                        model,
+                        data,
+                        &rows[..slices.len()],
+                        &fx[i * k..(i + 1) * k],
+                        o,
+                    )
+                })
+            }
+        };
+        let result = if n <= SEQUENTIAL_ROWS {
+            run()
+        } else {
+            py.detach(|| guard_plain(run))?
+        };
         match result {
             Ok(()) => Ok(arr.into_any()),
-            Err((i, e)) => Err(Failure::from(*e).context(&format!("row {i}")).into()),
+            Err(gait_dyn::error::Error::AtState { state, source }) => Err(Failure::from(*source)
+                .context(&format!("row {state}"))
+                .into()),
+            Err(e) => Err(Failure::from(e).into()),
         }
-    }
-}
-
-/// The inputs of row `i`: the row of each 2-D argument, the whole of each 1-D one.
-fn row_slices<'s>(
-    slices: &[&'s [f64]],
-    two_d: &[bool],
-    widths: &[usize],
-    i: usize,
-    buf: &mut Vec<&'s [f64]>,
-) {
-    buf.clear();
-    for ((s, r), w) in slices.iter().zip(two_d).zip(widths) {
-        buf.push(if *r { &s[i * w..(i + 1) * w] } else { s });
     }
 }
 
@@ -404,10 +409,12 @@ pub fn rnea<'py>(
             fext,
             vec![nv],
         )?
-        .run(py, &["q", "v", "a"], |model, data, x, f, out| {
-            alg::rnea_into(model, data, x[0], x[1], x[2], f, out)?;
-            Ok(())
-        })
+        .run_with(
+            py,
+            &["q", "v", "a"],
+            |model, data, x, f, out| alg::rnea_into(model, data, x[0], x[1], x[2], f, out),
+            Some(&|model, x, f, out| alg::batch::rnea_batch_into(model, x[0], x[1], x[2], f, out)),
+        )
     })
 }
 
@@ -435,10 +442,12 @@ pub fn aba<'py>(
             fext,
             vec![nv],
         )?
-        .run(py, &["q", "v", "tau"], |model, data, x, f, out| {
-            alg::aba_into(model, data, x[0], x[1], x[2], f, out)?;
-            Ok(())
-        })
+        .run_with(
+            py,
+            &["q", "v", "tau"],
+            |model, data, x, f, out| alg::aba_into(model, data, x[0], x[1], x[2], f, out),
+            Some(&|model, x, f, out| alg::batch::aba_batch_into(model, x[0], x[1], x[2], f, out)),
+        )
     })
 }
 
@@ -454,14 +463,15 @@ pub fn crba<'py>(
     guard(|| {
         let m = model.get();
         let nv = m.model.nv();
-        Call::new(m, &[(q, "q", nv)], None, vec![nv, nv])?.run(
+        Call::new(m, &[(q, "q", nv)], None, vec![nv, nv])?.run_with(
             py,
             &["q"],
             |model, data, x, _, out| {
                 // Symmetric: column-major storage is also row-major.
-                alg::crba_into(model, data, x[0], DMatrixViewMut::from_slice(out, nv, nv))?;
-                Ok(())
+                let nv = model.nv();
+                alg::crba_into(model, data, x[0], DMatrixViewMut::from_slice(out, nv, nv))
             },
+            Some(&|model, x, _, out| alg::batch::crba_batch_into(model, x[0], out)),
         )
     })
 }
@@ -564,7 +574,7 @@ pub fn frame_jacobian<'py>(
         let nv = m.model.nv();
         let id = frame_of(m, frame)?;
         let p = point_of(point)?;
-        Call::new(m, &[(q, "q", nv)], None, vec![6, nv])?.run(
+        Call::new(m, &[(q, "q", nv)], None, vec![6, nv])?.run_with(
             py,
             &["q"],
             move |model, data, x, _, out| {
@@ -576,6 +586,9 @@ pub fn frame_jacobian<'py>(
                 }
                 Ok(())
             },
+            Some(&|model, x, _, out| {
+                alg::batch::frame_jacobian_batch_into(model, x[0], id, &p, out)
+            }),
         )
     })
 }
@@ -598,7 +611,7 @@ pub fn point_jacobian<'py>(
         let nv = m.model.nv();
         let id = frame_of(m, frame)?;
         let p = point_of(point)?;
-        Call::new(m, &[(q, "q", nv)], None, vec![3, nv])?.run(
+        Call::new(m, &[(q, "q", nv)], None, vec![3, nv])?.run_with(
             py,
             &["q"],
             move |model, data, x, _, out| {
@@ -610,6 +623,9 @@ pub fn point_jacobian<'py>(
                 }
                 Ok(())
             },
+            Some(&|model, x, _, out| {
+                alg::batch::frame_point_jacobian_batch_into(model, x[0], id, &p, out)
+            }),
         )
     })
 }

@@ -94,9 +94,11 @@ pub fn state_count(inputs: &[(&'static str, &[f64])], width: usize) -> Result<us
     Ok(n)
 }
 
-/// Row `i` of a row-major input of `width` columns (its only row when it has one).
+/// State `i`'s row of a row-major input of `width` columns (its only row when it has one), as
+/// the batch functions read their inputs. Panics if `x` has neither one row nor more than `i`
+/// (check with [`state_count`] first).
 #[inline]
-fn row(x: &[f64], width: usize, i: usize) -> &[f64] {
+pub fn state_row(x: &[f64], width: usize, i: usize) -> &[f64] {
     if x.len() == width {
         x
     } else {
@@ -161,7 +163,11 @@ pub fn rnea_batch_into(
     let n = state_count(&[("q", q), ("v", v), ("a", a)], nv)?;
     let k = forces_per_state(fext, n)?;
     map_states(model, n, nv, out, |data, i, o| {
-        let (qi, vi, ai) = (row(q, nv, i), row(v, nv, i), row(a, nv, i));
+        let (qi, vi, ai) = (
+            state_row(q, nv, i),
+            state_row(v, nv, i),
+            state_row(a, nv, i),
+        );
         rnea_into(model, data, qi, vi, ai, forces_of(fext, k, i), o)
     })
 }
@@ -200,7 +206,11 @@ pub fn aba_batch_into(
     let n = state_count(&[("q", q), ("v", v), ("tau", tau)], nv)?;
     let k = forces_per_state(fext, n)?;
     map_states(model, n, nv, out, |data, i, o| {
-        let (qi, vi, ti) = (row(q, nv, i), row(v, nv, i), row(tau, nv, i));
+        let (qi, vi, ti) = (
+            state_row(q, nv, i),
+            state_row(v, nv, i),
+            state_row(tau, nv, i),
+        );
         aba_into(model, data, qi, vi, ti, forces_of(fext, k, i), o)
     })
 }
@@ -231,7 +241,7 @@ pub fn crba_batch_into(model: &Model, q: &[f64], out: &mut [f64]) -> Result<()> 
         crba_into(
             model,
             data,
-            row(q, nv, i),
+            state_row(q, nv, i),
             DMatrixViewMut::from_slice(o, nv, nv),
         )
     })
@@ -272,7 +282,7 @@ pub fn frame_jacobian_batch_into(
     let nv = model.nv();
     let n = state_count(&[("q", q)], nv)?;
     map_states(model, n, 6 * nv, out, |data, i, o| {
-        let j = frame_jacobian(model, data, row(q, nv, i), frame, point)?;
+        let j = frame_jacobian(model, data, state_row(q, nv, i), frame, point)?;
         transpose_into(&j, o, 6, nv);
         Ok(())
     })
@@ -311,7 +321,7 @@ pub fn frame_point_jacobian_batch_into(
     let nv = model.nv();
     let n = state_count(&[("q", q)], nv)?;
     map_states(model, n, 3 * nv, out, |data, i, o| {
-        let j = frame_point_jacobian(model, data, row(q, nv, i), frame, point)?;
+        let j = frame_point_jacobian(model, data, state_row(q, nv, i), frame, point)?;
         transpose_into(&j, o, 3, nv);
         Ok(())
     })
