@@ -267,8 +267,14 @@ fn reference_heights(r: &ForwardRun) -> Result<HeightCurves, String> {
         let q = map.g() * gait_dyn::nalgebra::DVector::from_column_slice(&s.z_ref);
         gait_dyn::algorithms::forward_kinematics(model, &mut data, q.as_slice())
             .map_err(|x| e(x.to_string()))?;
-        a.push((s.t, (data.frame_placement(pelvis) * com).z));
-        b.push((s.t, data.frame_position(map.toe()).z));
+        let placement = data
+            .frame_placement(pelvis)
+            .ok_or_else(|| e("no pelvis frame".into()))?;
+        let toe = data
+            .frame_position(map.toe())
+            .ok_or_else(|| e("no toe frame".into()))?;
+        a.push((s.t, (placement * com).z));
+        b.push((s.t, toe.z));
     }
     Ok((a, b))
 }

@@ -50,6 +50,9 @@ pub enum SwingError {
     /// From the engine (URDF text, algorithms).
     #[error(transparent)]
     Engine(#[from] crate::error::Error),
+    /// From reading the pendulum's URDF.
+    #[error(transparent)]
+    Load(#[from] crate::io::LoadError),
     /// From a Fourier fit.
     #[error(transparent)]
     Trajectory(#[from] TrajectoryError),
@@ -303,7 +306,12 @@ impl SwingPendulum {
     /// As [`SwingPendulum::accelerations`].
     pub fn ankle_position(&self, data: &mut Data, theta: [f64; 2]) -> Result<[f64; 2], SwingError> {
         forward_kinematics(&self.model, data, &joint_coordinates(theta))?;
-        let p = data.frame_position(self.ankle);
+        let p = data
+            .frame_position(self.ankle)
+            .ok_or_else(|| crate::error::Error::UnknownName {
+                kind: crate::error::NameKind::Frame,
+                name: "ankle".into(),
+            })?;
         Ok([p.x, p.z])
     }
 
@@ -371,10 +379,10 @@ impl SwingPendulum {
             message: e.to_string(),
         })?;
         let mut data = self.model.data();
-        (0..sol.output_times().len())
-            .map(|i| {
-                let t = sol.output_times()[i];
-                let y = sol.output_state(i);
+        sol.output_times()
+            .iter()
+            .zip(sol.output_states())
+            .map(|(&t, y)| {
                 let theta = [y[0], y[1]];
                 let theta_dot = [y[2], y[3]];
                 let m = torque(t);
