@@ -92,13 +92,24 @@ pub fn aba_into(
             };
             // Velocity products and bias forces depend on no pivot: non-finite there is
             // overflow of the inputs. Otherwise a pivot just above the tolerance overflowed.
-            let finite = |m: &[Motion]| m.iter().all(|x| x.to_vector().iter().all(|c| c.is_finite()));
+            let finite = |m: &[Motion]| {
+                m.iter()
+                    .all(|x| x.to_vector().iter().all(|c| c.is_finite()))
+            };
             let forces_finite = data
                 .seg_f
                 .iter()
                 .all(|x| x.to_vector().iter().all(|c| c.is_finite()));
             if !(finite(&data.seg_v) && finite(&data.seg_c) && forces_finite) {
-                return Err(super::overflow("aba", "q̈", index, out, model, &inputs(), fext));
+                return Err(super::overflow(
+                    "aba",
+                    "q̈",
+                    index,
+                    out,
+                    model,
+                    &inputs(),
+                    fext,
+                ));
             }
             Err(Error::NonFiniteResult {
                 algorithm: "aba",
