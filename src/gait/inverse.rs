@@ -101,7 +101,7 @@ pub enum InverseError {
     Engine(#[from] crate::error::Error),
     /// The skeleton's URDF could not be loaded.
     #[error("skeleton model: {0}")]
-    Load(#[from] crate::io::LoadError),
+    Load(Box<crate::io::LoadError>),
     /// The normal-gait data could not be loaded or converted.
     #[error("normal-gait data: {0}")]
     Data(#[from] DataError),
@@ -139,6 +139,12 @@ pub enum InverseError {
         /// The lever found, m.
         lever: f64,
     },
+}
+
+impl From<crate::io::LoadError> for InverseError {
+    fn from(e: crate::io::LoadError) -> Self {
+        InverseError::Load(Box::new(e))
+    }
 }
 
 /// How the work integral is evaluated on the samples.

@@ -32,7 +32,7 @@ pub enum GaitError {
     Engine(#[from] crate::error::Error),
     /// From reading a model file.
     #[error(transparent)]
-    Load(#[from] crate::io::LoadError),
+    Load(Box<crate::io::LoadError>),
     /// From the skeleton parameters.
     #[error(transparent)]
     Skeleton(#[from] skeleton::SkeletonError),
@@ -54,4 +54,10 @@ pub enum GaitError {
     /// From the 10-DOF inverse studies.
     #[error(transparent)]
     Inverse(#[from] inverse::InverseError),
+}
+
+impl From<crate::io::LoadError> for GaitError {
+    fn from(e: crate::io::LoadError) -> Self {
+        GaitError::Load(Box::new(e))
+    }
 }

@@ -39,6 +39,7 @@ pub const THESIS_URDF: &str = include_str!("../../urdf/gait_skeleton.urdf");
 ///
 /// # Errors
 /// None in practice (the embedded file is tested); the engine's loader errors otherwise.
+#[allow(clippy::result_large_err)] // the loader's error, once per call
 pub fn thesis_model() -> Result<crate::model::Model, crate::io::LoadError> {
     crate::model::Model::from_urdf_str(THESIS_URDF)
 }

@@ -19,6 +19,10 @@
 //! - Gravity: the model's `<gravity>`. Constraints, forces, markers, geometry: not part of the
 //!   model (listed by `gait-dyn inspect`).
 
+// `LoadError` carries the file, line, column and the names at fault (about 140 bytes): a model
+// file is read once, so returning it by value costs nothing that matters.
+#![allow(clippy::result_large_err)]
+
 use super::osim::{BodyRef, JointType, MotionType, OsimModel, Position};
 use super::LoadError;
 use crate::error::Error;

@@ -2,6 +2,10 @@
 //! model is built from, this file turns the records into the model description that
 //! [`crate::model::build`] orders into a tree, merging fixed joints.
 
+// `LoadError` carries the file, line, column and the names at fault (about 140 bytes): a model
+// file is read once, so returning it by value costs nothing that matters.
+#![allow(clippy::result_large_err)]
+
 use super::error::{AxisProblem, LoadError, Position};
 use super::urdf_scan::{self as scan, to_position, JointRec, PoseRec, Scan};
 use crate::linear::LinearCoordinates;
@@ -315,7 +319,7 @@ fn joint(
             return Err(bad_axis(AxisProblem::NotFinite));
         }
         let n = axis.norm();
-        if !(n >= 1e-9) {
+        if n < 1e-9 {
             return Err(bad_axis(AxisProblem::ZeroLength));
         }
         axis /= n;

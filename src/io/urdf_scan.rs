@@ -10,6 +10,10 @@
 //! starts so that later, semantic errors are located too. Line and column are counted
 //! incrementally (each byte once), attribute duplicates through a hash set.
 
+// `LoadError` carries the file, line, column and the names at fault (about 140 bytes): a model
+// file is read once, so returning it by value costs nothing that matters.
+#![allow(clippy::result_large_err)]
+
 use super::error::{excerpt, LinkRole, LoadError, Position};
 use crate::error::NameKind;
 use quick_xml::events::{BytesStart, Event};
@@ -716,7 +720,7 @@ fn open(r: &mut Reader<'_>, name: &str, attrs: &[(String, String)], at: Pos) -> 
         }
         if let Some(q) = quat {
             let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if !(n > 1e-9) {
+            if n <= 1e-9 {
                 return Err(LoadError::BadNumber {
                     file: file.to_string(),
                     line,
@@ -980,21 +984,19 @@ fn close(r: &mut Reader<'_>) -> Result<()> {
                 r.out.joints.push(j);
             }
         }
-        ["robot", "link", "visual" | "collision"] => {
-            if !open.seen.contains("geometry") {
-                return Err(missing(
-                    format!("<{}> of {}", open.name, r.owner.describe()),
-                    "geometry",
-                ));
-            }
+        ["robot", "link", "visual" | "collision"] if !open.seen.contains("geometry") => {
+            return Err(missing(
+                format!("<{}> of {}", open.name, r.owner.describe()),
+                "geometry",
+            ));
         }
-        ["robot", "link", "visual" | "collision", "geometry"] => {
-            if !SHAPES.iter().any(|s| open.seen.contains(s)) {
-                return Err(missing(
-                    format!("<geometry> of {}", r.owner.describe()),
-                    "box>, <cylinder>, <capsule>, <sphere> or <mesh",
-                ));
-            }
+        ["robot", "link", "visual" | "collision", "geometry"]
+            if !SHAPES.iter().any(|s| open.seen.contains(s)) =>
+        {
+            return Err(missing(
+                format!("<geometry> of {}", r.owner.describe()),
+                "box>, <cylinder>, <capsule>, <sphere> or <mesh",
+            ));
         }
         ["robot", "link"] => {
             let owner = std::mem::replace(&mut r.owner, Owner::None);

@@ -45,7 +45,7 @@ pub enum ForwardError {
     Engine(#[from] crate::error::Error),
     /// The skeleton's URDF could not be loaded.
     #[error("skeleton model: {0}")]
-    Load(#[from] crate::io::LoadError),
+    Load(Box<crate::io::LoadError>),
     /// The skeleton parameters are not physical.
     #[error("skeleton parameters: {0}")]
     Skeleton(#[from] SkeletonError),
@@ -70,6 +70,12 @@ pub enum ForwardError {
     /// The integrator rejected its input (nothing was integrated).
     #[error("integrator input: {0}")]
     Integrator(String),
+}
+
+impl From<crate::io::LoadError> for ForwardError {
+    fn from(e: crate::io::LoadError) -> Self {
+        ForwardError::Load(Box::new(e))
+    }
 }
 
 /// Where the baseline joint torques come from.
