@@ -176,7 +176,7 @@ impl From<GaitError> for Failure {
     fn from(e: GaitError) -> Self {
         match e {
             GaitError::Engine(e) => e.into(),
-            GaitError::Load(e) => e.into(),
+            GaitError::Load(e) => (*e).into(),
             GaitError::Skeleton(e) => e.into(),
             GaitError::Statics(e) => e.into(),
             GaitError::Forward(e) => e.into(),
