@@ -34,7 +34,7 @@ pub enum GaitError {
     Engine(#[from] crate::error::Error),
     /// From reading a model file.
     #[error(transparent)]
-    Load(#[from] crate::io::LoadError),
+    Load(Box<crate::io::LoadError>),
     /// From the skeleton parameters.
     #[error(transparent)]
     Skeleton(#[from] skeleton::SkeletonError),
@@ -59,4 +59,10 @@ pub enum GaitError {
     /// From the swing-leg double pendulum.
     #[error(transparent)]
     Swing(#[from] swing::SwingError),
+}
+
+impl From<crate::io::LoadError> for GaitError {
+    fn from(e: crate::io::LoadError) -> Self {
+        GaitError::Load(Box::new(e))
+    }
 }
