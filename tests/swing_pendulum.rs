@@ -155,8 +155,8 @@ fn forward_of_inverse_torques_reproduces_the_swing_motion() {
     let mut worst = 0.0f64;
     for s in &run {
         let (th, _, thdd) = swing.motion(s.t);
-        for j in 0..2 {
-            worst = worst.max((s.theta[j] - th[j]).abs());
+        for (got, want) in s.theta.iter().zip(th) {
+            worst = worst.max((got - want).abs());
         }
         // And pointwise: the accelerations ABA gives under the ID torques are the motion's.
         let a = pend

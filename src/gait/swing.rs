@@ -52,7 +52,7 @@ pub enum SwingError {
     Engine(#[from] crate::error::Error),
     /// From reading the pendulum's URDF.
     #[error(transparent)]
-    Load(#[from] crate::io::LoadError),
+    Load(Box<crate::io::LoadError>),
     /// From a Fourier fit.
     #[error(transparent)]
     Trajectory(#[from] TrajectoryError),
@@ -77,6 +77,12 @@ pub enum SwingError {
         /// The integrator's message.
         message: String,
     },
+}
+
+impl From<crate::io::LoadError> for SwingError {
+    fn from(e: crate::io::LoadError) -> Self {
+        SwingError::Load(Box::new(e))
+    }
 }
 
 /// The double pendulum's parameters (thesis eqs. 1.3–1.4 symbols), SI units.
