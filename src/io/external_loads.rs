@@ -28,12 +28,13 @@
 // The errors carry file, line, column and component (as `osim`'s): returned once per file.
 #![allow(clippy::result_large_err)]
 
+use super::error::{LoadError, Position};
 use super::motion::{read_storage, IoError, MotionTable};
-use super::osim::{read_tree, Ctx, OsimError, Position};
+use super::osim::{read_tree, Ctx};
 use crate::algorithms::{forward_kinematics, ExternalForce};
 use crate::model::{Data, FrameId, Model};
 use crate::signal::{ColumnFunction, SignalError, SplineFit};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -42,7 +43,7 @@ use thiserror::Error;
 pub enum ExternalLoadsError {
     /// The XML (file, line, column, component).
     #[error(transparent)]
-    Xml(#[from] OsimError),
+    Xml(#[from] LoadError),
     /// The data file.
     #[error(transparent)]
     Data(#[from] IoError),
@@ -117,7 +118,7 @@ impl ExternalLoadsSpec {
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ExternalLoadsError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let xml = std::fs::read_to_string(path).map_err(|source| OsimError::Io {
+        let xml = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
             file: file.clone(),
             source,
         })?;
@@ -143,7 +144,7 @@ pub fn parse_external_loads(
             .ok_or_else(|| ctx.missing(root, "OpenSimDocument", "ExternalLoads"))?
     } else {
         let at = ctx.node(root).at;
-        return Err(OsimError::NotAModel {
+        return Err(LoadError::NotAModel {
             file: file.into(),
             line: at.line,
             column: at.column,
@@ -366,7 +367,7 @@ impl ExternalLoads {
         for f in spec.forces.iter().filter(|f| f.enabled) {
             let component = format!("ExternalForce '{}'", f.name);
             let unsupported = |k: usize, reason: String| -> ExternalLoadsError {
-                OsimError::Unsupported {
+                LoadError::Unsupported {
                     file: spec.file.clone(),
                     line: f.field_at[k].line,
                     column: f.field_at[k].column,
@@ -545,19 +546,29 @@ impl ExternalLoads {
             .into());
         }
         forward_kinematics(model, data, q)?;
+        let pose = |id: FrameId| -> Result<(Matrix3<f64>, Vector3<f64>), ExternalLoadsError> {
+            data.frame_rotation(id)
+                .zip(data.frame_position(id))
+                .ok_or_else(|| {
+                    crate::error::Error::UnknownName {
+                        kind: crate::error::NameKind::Frame,
+                        name: format!("#{} (a workspace of another model?)", id.0),
+                    }
+                    .into()
+                })
+        };
         for (k, (f, o)) in self.forces.iter().zip(out.iter_mut()).enumerate() {
             let v = self.values(k, t)?;
-            let r_force = data.frame_rotation(f.force_frame);
+            let (r_force, _) = pose(f.force_frame)?;
             let force = v.force.map_or_else(Vector3::zeros, |x| r_force * x);
             let couple = v.torque.map_or_else(Vector3::zeros, |x| r_force * x);
             let point = match v.point {
                 None => Vector3::zeros(),
                 Some(p) if f.point_frame == f.applied => p,
                 Some(p) => {
-                    let world =
-                        data.frame_rotation(f.point_frame) * p + data.frame_position(f.point_frame);
-                    data.frame_rotation(f.applied)
-                        .tr_mul(&(world - data.frame_position(f.applied)))
+                    let (r_p, o_p) = pose(f.point_frame)?;
+                    let (r_a, o_a) = pose(f.applied)?;
+                    r_a.tr_mul(&(r_p * p + o_p - o_a))
                 }
             };
             *o = ExternalForce::new(f.applied, point, force).with_couple(couple);

@@ -8,6 +8,7 @@
 //! | [`osim`] | OpenSim model files (`.osim`) → [`osim::OsimModel`] |
 //! | [`osim_model`](crate::model::Model::from_osim) | [`osim::OsimModel`] → the model description → [`Model`](crate::model::Model) |
 
+mod error;
 pub mod external_loads;
 mod motion;
 pub mod osim;
@@ -15,5 +16,6 @@ mod osim_model;
 pub(crate) mod urdf;
 mod urdf_scan;
 
+pub use error::{AxisProblem, LinkRole, LoadError, Position};
 pub use external_loads::{ExternalLoads, ExternalLoadsError};
 pub use motion::*;

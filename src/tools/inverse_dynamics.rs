@@ -30,8 +30,9 @@
 
 use crate::algorithms::{rnea_into, ExternalForce};
 use crate::io::external_loads::{ExternalLoads, ExternalLoadsError};
-use crate::io::osim::{read_tree, Component, Ctx, MotionType, OsimError, OsimModel, Position};
+use crate::io::osim::{read_tree, Component, Ctx, MotionType, OsimModel};
 use crate::io::{read_storage, write_csv, IoError, OutputColumn};
+use crate::io::{LoadError, Position};
 use crate::model::{FrameId, Model};
 use crate::signal::{id_coordinates, IdSignalOptions, SignalError, SplineFit};
 use nalgebra::Vector3;
@@ -46,7 +47,7 @@ pub enum IdToolError {
     /// The setup XML, the model file, or something in either that is refused (file, line,
     /// column, component, reason).
     #[error(transparent)]
-    Setup(#[from] OsimError),
+    Setup(#[from] LoadError),
     /// The model could not be built.
     #[error(transparent)]
     Model(#[from] crate::error::Error),
@@ -134,7 +135,7 @@ impl IdSetup {
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, IdToolError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let xml = std::fs::read_to_string(path).map_err(|source| OsimError::Io {
+        let xml = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
             file: file.clone(),
             source,
         })?;
@@ -153,7 +154,7 @@ pub fn parse_setup(xml: &str, file: &str, dir: &Path) -> Result<IdSetup, IdToolE
             .filter(|_| ctx.node(0).name == "OpenSimDocument")
             .ok_or_else(|| {
                 let at = ctx.node(0).at;
-                OsimError::NotAModel {
+                LoadError::NotAModel {
                     file: file.into(),
                     line: at.line,
                     column: at.column,
@@ -486,7 +487,7 @@ fn check_forces(
         None => ("(arguments)", Position::default()),
     };
     let refuse = |component: String, reason: String| -> IdToolError {
-        OsimError::Unsupported {
+        LoadError::Unsupported {
             file: file.into(),
             line: at.line,
             column: at.column,
@@ -550,7 +551,7 @@ pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdTool
         if deg != storage.in_degrees {
             let o = setup.origin.as_ref();
             let at = o.map_or(Position::default(), |o| o.coordinates_in_degrees);
-            return Err(OsimError::Unsupported {
+            return Err(LoadError::Unsupported {
                 file: o.map_or("(arguments)".into(), |o| o.file.clone()),
                 line: at.line,
                 column: at.column,

@@ -32,11 +32,19 @@ pub(super) fn sagittal_angle(r: &nalgebra::Matrix3<f64>) -> f64 {
 
 impl NormalGaitReference {
     /// Fits the reference from the stride for a timing, with the library's default reading.
+    ///
+    /// # Errors
+    ///
+    /// [`ForwardError`] when the stride cannot be converted or fitted.
     pub fn new(gait: &NormalGait, timing: Timing) -> Result<Self, ForwardError> {
         Self::with_reading(gait, timing, DataReading::default())
     }
 
     /// Fits the reference from the stride for a timing and a [`DataReading`].
+    ///
+    /// # Errors
+    /// [`ForwardError::Fit`] when a curve cannot be fitted, and the conversion errors of the
+    /// stride.
     pub fn with_reading(
         gait: &NormalGait,
         timing: Timing,
