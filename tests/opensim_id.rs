@@ -282,3 +282,71 @@ fn outputs_other_than_sto_and_csv_are_refused() {
     assert!(matches!(e, IdToolError::Invalid(_)), "{e}");
     assert!(!path.exists(), "nothing written");
 }
+
+/// The public models (`tests/reference/opensim/id_models.py`: a synthetic motion each, no
+/// loads, `All` excluded, no filter) give OpenSim 4.6's tool result, or are refused with the
+/// reason `docs/opensim.md` states.
+#[test]
+fn public_models_equal_opensim_46_or_are_refused() {
+    let dir = Path::new("tests/data/opensim/id/models");
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| {
+            let n = e.unwrap().file_name().into_string().unwrap();
+            n.strip_suffix("_setup.xml").map(str::to_string)
+        })
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 10, "{names:?}");
+    let mut compared = 0;
+    for name in &names {
+        let setup = IdSetup::from_file(dir.join(format!("{name}_setup.xml"))).unwrap();
+        match run_setup(&setup) {
+            Ok(result) if name.starts_with("Rajagopal") => {
+                // Its walker_knee rotates about axes that are SimmSplines of the knee angle:
+                // there OpenSim 4.6's velocity terms break the power identity that ours keep
+                // (`tests/reference/opensim/power_check.py`, docs/opensim.md), and the
+                // columns differ by up to 4.9e-3 of their peak.
+                let r = read(&dir.join(format!("{name}_opensim46.sto")));
+                let mut worst = 0.0_f64;
+                for k in 0..result.ncols() {
+                    let theirs = &r.table.columns[k];
+                    let peak = theirs.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+                    let d = result
+                        .column(k)
+                        .iter()
+                        .zip(theirs)
+                        .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+                    worst = worst.max(d / peak.max(1e-300));
+                }
+                eprintln!("{name}: worst |diff|/peak {worst:.2e} (known: walker_knee)");
+                assert!(worst < 1e-2, "{name}: {worst:e}");
+                compared += 1;
+            }
+            Ok(result) => {
+                check(name, &result, &dir.join(format!("{name}_opensim46.sto")));
+                compared += 1;
+            }
+            Err(e) => {
+                let e = e.to_string();
+                eprintln!("{name}: refused: {e}");
+                match name.as_str() {
+                    "SoccerKickingModel" => assert!(
+                        e.contains("FreeJoint 'free'") && e.contains("angular velocity"),
+                        "{e}"
+                    ),
+                    "WalkerModel" => assert!(
+                        e.contains("'Pelvis'") && e.contains("triangle inequality"),
+                        "{e}"
+                    ),
+                    "leg6dof9musc" => assert!(
+                        e.contains("'toes_r'") && e.contains("triangle inequality"),
+                        "{e}"
+                    ),
+                    _ => panic!("{name} refused: {e}"),
+                }
+            }
+        }
+    }
+    assert_eq!(compared, 7);
+}
