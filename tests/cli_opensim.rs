@@ -1,0 +1,196 @@
+//! `gait-dyn id` on OpenSim models, driven as a user would (run the binary): the trial's setup,
+//! the same from arguments, outputs and exit codes. The numbers are compared with OpenSim 4.6's
+//! own `data/opensim_gait2354/inverse_dynamics_opensim46.sto` (1e-6 of each column's peak).
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+const BIN: &str = env!("CARGO_BIN_EXE_gait-dyn");
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/opensim_gait2354");
+
+/// A scratch directory unique to one test.
+struct Dir(PathBuf);
+
+impl Dir {
+    fn new(name: &str) -> Dir {
+        let d =
+            std::env::temp_dir().join(format!("gait-dyn-cli-osim-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).expect("temp dir");
+        Dir(d)
+    }
+    fn path(&self, name: &str) -> String {
+        self.0.join(name).to_string_lossy().into_owned()
+    }
+}
+
+impl Drop for Dir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(BIN).args(args).output().expect("run gait-dyn")
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().expect("exit code")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Labels and rows of an OpenSim storage text (after `endheader`).
+fn storage(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let body = text.split("endheader\n").nth(1).expect("endheader");
+    let mut lines = body.lines();
+    let labels = lines
+        .next()
+        .unwrap()
+        .split('\t')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (labels, rows)
+}
+
+/// Asserts every column within 1e-6 of its peak of OpenSim's file.
+fn assert_opensim(labels: &[String], rows: &[Vec<f64>]) {
+    let reference = std::fs::read_to_string(format!("{DATA}/inverse_dynamics_opensim46.sto"))
+        .expect("reference");
+    let (ref_labels, ref_rows) = storage(&reference);
+    assert_eq!(labels, &ref_labels[..]);
+    assert_eq!(rows.len(), 73);
+    for j in 0..labels.len() {
+        let peak = ref_rows.iter().fold(0.0_f64, |m, r| m.max(r[j].abs()));
+        for (a, b) in rows.iter().zip(&ref_rows) {
+            assert!(
+                (a[j] - b[j]).abs() <= 1e-6 * peak.max(1e-300),
+                "{}: {} vs {}",
+                labels[j],
+                a[j],
+                b[j]
+            );
+        }
+    }
+}
+
+#[test]
+fn setup_run_writes_opensims_result() {
+    let d = Dir::new("setup");
+    let out = d.path("id.sto");
+    let o = run(&[
+        "id",
+        "--setup",
+        &format!("{DATA}/subject01_Setup_InverseDynamics.xml"),
+        "-o",
+        &out,
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("73 frames, 23 coordinates"),
+        "{}",
+        stderr(&o)
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.starts_with(
+        "Inverse Dynamics Generalized Forces\nversion=1\nnRows=73\nnColumns=24\ninDegrees=no\nendheader\n"
+    ));
+    let (labels, rows) = storage(&text);
+    assert_opensim(&labels, &rows);
+}
+
+#[test]
+fn arguments_give_the_same_as_csv_and_on_stdout() {
+    let d = Dir::new("args");
+    let csv = d.path("id.csv");
+    let model = format!("{DATA}/subject01_simbody.osim");
+    let motion = format!("{DATA}/subject01_walk1_ik.mot");
+    let loads = format!("{DATA}/subject01_walk1_grf.xml");
+    let common = [
+        "id",
+        &model,
+        &motion,
+        "--external-loads",
+        &loads,
+        "--lowpass",
+        "6",
+        "--time-range",
+        "0.4",
+        "1.6",
+    ];
+    let mut args = common.to_vec();
+    args.extend(["-o", &csv]);
+    let o = run(&args);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|h| h.split(" [").next().unwrap().to_string())
+        .collect();
+    assert!(text.starts_with("time [s],pelvis_tilt_moment [N·m],"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_opensim(&header, &rows);
+    // No -o: OpenSim storage on standard output.
+    let o = run(&common);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let (labels, rows) = storage(&String::from_utf8(o.stdout).unwrap());
+    assert_opensim(&labels, &rows);
+}
+
+#[test]
+fn bad_arguments_and_files_have_their_exit_codes() {
+    let d = Dir::new("bad");
+    let model = format!("{DATA}/subject01_simbody.osim");
+    let motion = format!("{DATA}/subject01_walk1_ik.mot");
+    let setup = format!("{DATA}/subject01_Setup_InverseDynamics.xml");
+    // Usage (2): output extension, a setup with positional files, half a time range.
+    let o = run(&["id", &model, &motion, "-o", &d.path("id.txt")]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains(".sto") && stderr(&o).contains(".csv"));
+    assert!(!std::path::Path::new(&d.path("id.txt")).exists());
+    let o = run(&["id", "--setup", &setup, &model]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    let o = run(&["id", &model, &motion, "--time-range", "0.5"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    let o = run(&["id", &model, &motion, "--lowpass", "fast"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    // Input (3): a missing setup, a setup element that is refused (named with its line), a
+    // force left in, a time range outside the data.
+    let o = run(&["id", "--setup", &d.path("none.xml")]);
+    assert_eq!(code(&o), 3, "{}", stderr(&o));
+    assert!(stderr(&o).contains("none.xml"));
+    let bad = d.path("bad_setup.xml");
+    std::fs::write(
+        &bad,
+        format!(
+            "<OpenSimDocument Version=\"40000\"><InverseDynamicsTool>\n\
+             <model_file>{model}</model_file><coordinates_file>{motion}</coordinates_file>\n\
+             <joints_to_report_body_forces>All</joints_to_report_body_forces>\n\
+             </InverseDynamicsTool></OpenSimDocument>"
+        ),
+    )
+    .unwrap();
+    let o = run(&["id", "--setup", &bad]);
+    assert_eq!(code(&o), 3, "{}", stderr(&o));
+    assert!(stderr(&o).contains("bad_setup.xml:3:1"), "{}", stderr(&o));
+    let o = run(&["id", &model, &motion, "--exclude", "Actuators_typo"]);
+    assert_eq!(code(&o), 3, "{}", stderr(&o));
+    assert!(stderr(&o).contains("'Actuators_typo'"), "{}", stderr(&o));
+    let o = run(&["id", &model, &motion, "--exclude", "lumbar_rot"]);
+    assert_eq!(code(&o), 3, "{}", stderr(&o));
+    let o = run(&["id", &model, &motion, "--time-range", "5", "6"]);
+    assert_eq!(code(&o), 3, "{}", stderr(&o));
+    // Output (5): a directory that cannot be made.
+    let o = run(&["id", &model, &motion, "-o", "/proc/gait-dyn/id.sto"]);
+    assert_eq!(code(&o), 5, "{}", stderr(&o));
+}
