@@ -350,3 +350,32 @@ fn public_models_equal_opensim_46_or_are_refused() {
     }
     assert_eq!(compared, 7);
 }
+
+/// With OpenSim's own spline search the written `.sto` is OpenSim 4.6's file byte for byte; the
+/// direct fit (the default) moves no column by more than 1e-8 of its peak.
+#[test]
+fn opensims_spline_search_writes_its_file_exactly() {
+    let mut setup =
+        IdSetup::from_file("data/opensim_gait2354/subject01_Setup_InverseDynamics.xml").unwrap();
+    let model = IdModel::from_osim(&setup.model_file).unwrap();
+    let direct = inverse_dynamics(&model, &setup).unwrap();
+    setup.splines = gait_dyn::signal::SplineFit::OpenSimSearch;
+    let search = inverse_dynamics(&model, &setup).unwrap();
+    let mut buf = Vec::new();
+    search.write_sto(&mut buf).unwrap();
+    let theirs = std::fs::read("data/opensim_gait2354/inverse_dynamics_opensim46.sto").unwrap();
+    assert!(buf == theirs, "the .sto differs from OpenSim's");
+    let mut worst = 0.0_f64;
+    for k in 0..direct.ncols() {
+        let s = search.column(k);
+        let peak = s.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let d = direct
+            .column(k)
+            .iter()
+            .zip(&s)
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        worst = worst.max(d / peak);
+    }
+    eprintln!("direct fit vs OpenSim's search: worst |diff|/peak {worst:.2e}");
+    assert!(worst <= 1e-8, "{worst:e}");
+}

@@ -566,3 +566,18 @@ fn without_a_cutoff_the_frames_are_the_file_rows() {
     let expected = columns[j][first].to_radians();
     assert!((id.q[0][j] - expected).abs() < 1e-12);
 }
+
+#[test]
+fn many_columns_fitted_at_once_equal_one_at_a_time_bit_for_bit() {
+    let (grf, _) = read_mot("subject01_walk1_grf.mot");
+    let time = grf.time();
+    let columns = grf.data_columns();
+    for degree in [3, 5] {
+        let many =
+            GcvSpline::interpolating_many(degree, &time, &columns, SplineFit::Direct).unwrap();
+        for (c, s) in columns.iter().zip(&many) {
+            let one = GcvSpline::interpolating_with(degree, &time, c, SplineFit::Direct).unwrap();
+            assert_eq!(one.coefficients(), s.coefficients());
+        }
+    }
+}

@@ -380,15 +380,19 @@ fn number_rows<'a>(
     header_line: usize,
     labels: &[String],
     rows: impl Iterator<Item = (usize, &'a str)>,
-    split: impl Fn(&'a str) -> Vec<&'a str>,
-    mut each: impl FnMut(usize, Vec<f64>) -> Result<(), IoError>,
+    split: impl Fn(&'a str, &mut Vec<&'a str>),
+    mut each: impl FnMut(usize, &[f64]) -> Result<(), IoError>,
 ) -> Result<(), IoError> {
     let ncol = labels.len();
+    // One buffer of fields and one of values for all rows (GRF files have thousands).
+    let mut fields = Vec::with_capacity(ncol);
+    let mut values = Vec::with_capacity(ncol);
     for (line, l) in rows {
         if skip_line(l) {
             continue;
         }
-        let fields = split(l);
+        fields.clear();
+        split(l, &mut fields);
         if fields.len() != ncol {
             return Err(IoError::Ragged {
                 path: path.into(),
@@ -398,7 +402,7 @@ fn number_rows<'a>(
                 header_line,
             });
         }
-        let mut values = Vec::with_capacity(ncol);
+        values.clear();
         for (j, f) in fields.iter().enumerate() {
             let text = f.trim();
             let v: f64 = text.parse().map_err(|_| IoError::BadNumber {
@@ -419,7 +423,7 @@ fn number_rows<'a>(
             }
             values.push(v);
         }
-        each(line, values)?;
+        each(line, &values)?;
     }
     Ok(())
 }
@@ -427,7 +431,7 @@ fn number_rows<'a>(
 fn parse_rows<'a>(
     spec: TableSpec<'_>,
     rows: impl Iterator<Item = (usize, &'a str)>,
-    split: impl Fn(&'a str) -> Vec<&'a str>,
+    split: impl Fn(&'a str, &mut Vec<&'a str>),
 ) -> Result<MotionTable, IoError> {
     let path = spec.path;
     let ncol = spec.labels.len();
@@ -538,8 +542,8 @@ pub struct RawTable {
 }
 
 /// Splits a CSV line into fields (quoted commas are not supported).
-fn split_csv(l: &str) -> Vec<&str> {
-    l.split(',').collect()
+fn split_csv<'a>(l: &'a str, out: &mut Vec<&'a str>) {
+    out.extend(l.split(','));
 }
 
 /// The CSV header read from `lines` (which are left after it): its line and its fields
@@ -556,8 +560,8 @@ fn csv_header<'a>(
                 path: path.into(),
                 what: "no header line".into(),
             })?;
-    let fields = split_csv(header)
-        .into_iter()
+    let fields = header
+        .split(',')
         .map(|f| f.trim().trim_matches('"').to_string())
         .collect();
     Ok((header_line, fields))
@@ -582,7 +586,7 @@ pub fn parse_csv_raw(text: &str, path: &str) -> Result<RawTable, IoError> {
         lines,
         split_csv,
         |line, values| {
-            rows.push((line, values));
+            rows.push((line, values.to_vec()));
             Ok(())
         },
     )?;
@@ -765,7 +769,7 @@ fn parse_storage_with(
         scale,
         time_col,
     };
-    let table = parse_rows(spec, lines, |l| l.split_ascii_whitespace().collect())?;
+    let table = parse_rows(spec, lines, |l, out| out.extend(l.split_ascii_whitespace()))?;
     Ok(StorageFile {
         title: title.unwrap_or_default(),
         in_degrees,

@@ -94,17 +94,16 @@ impl GcvSpline {
                 .map(|c| Self::interpolating(degree, x, c.as_ref()))
                 .collect();
         }
-        // The checks `fit` makes, on the first column, then on each column's values.
-        let first = Self::interpolating_with(degree, x, columns[0].as_ref(), how)?;
-        let m = first.m;
+        let m = half_order(degree, x)?;
         let n = x.len();
+        // GCVSPL with MD = 1, VAL = 0 (`fit`'s path for SmoothingParameter(0)): BASIS, PREP,
+        // then SPLC's factorization and solve; its statistics (TRINV) are not needed.
         let mut w = Work::new(m, n);
         let el = w.basis(x);
         let el = w.prep(x) / el;
         w.factor(0.0, 1e-15, el);
         let mut out = Vec::with_capacity(columns.len());
-        out.push(first);
-        for (j, col) in columns.iter().enumerate().skip(1) {
+        for (j, col) in columns.iter().enumerate() {
             let y = col.as_ref();
             if y.len() != n {
                 return Err(SignalError::LengthMismatch {
@@ -147,22 +146,8 @@ impl GcvSpline {
         y: &[f64],
         criterion: GcvCriterion,
     ) -> Result<Self, SignalError> {
-        if degree.is_multiple_of(2) || degree == 0 || degree > 2 * MAX_HALF_ORDER - 1 {
-            return Err(SignalError::InvalidArgument {
-                argument: "degree",
-                value: degree as f64,
-                reason: "must be 1, 3, 5 or 7",
-            });
-        }
-        let m = degree.div_ceil(2);
+        let m = half_order(degree, x)?;
         let n = x.len();
-        if n < 2 * m {
-            return Err(SignalError::TooFewRows {
-                what: "GCVSpline",
-                rows: n,
-                needed: 2 * m,
-            });
-        }
         if y.len() != n {
             return Err(SignalError::LengthMismatch {
                 column: 0,
@@ -170,7 +155,6 @@ impl GcvSpline {
                 expected: n,
             });
         }
-        check_increasing("x", x)?;
         check_finite("y", None, y)?;
         let (md, val) = match criterion {
             GcvCriterion::SmoothingParameter(p) => (1, p),
@@ -277,6 +261,28 @@ impl GcvSpline {
             })
         }
     }
+}
+
+/// GCVSPL's half order m for an odd `degree` (1, 3, 5, 7), after checking that `x` is finite,
+/// strictly increasing and has at least 2m points.
+fn half_order(degree: usize, x: &[f64]) -> Result<usize, SignalError> {
+    if degree.is_multiple_of(2) || degree == 0 || degree > 2 * MAX_HALF_ORDER - 1 {
+        return Err(SignalError::InvalidArgument {
+            argument: "degree",
+            value: degree as f64,
+            reason: "must be 1, 3, 5 or 7",
+        });
+    }
+    let m = degree.div_ceil(2);
+    if x.len() < 2 * m {
+        return Err(SignalError::TooFewRows {
+            what: "GCVSpline",
+            rows: x.len(),
+            needed: 2 * m,
+        });
+    }
+    check_increasing("x", x)?;
+    Ok(m)
 }
 
 /// GCVSPL's work arrays, each in its Fortran layout (column-major bands), 0-based storage.

@@ -29,9 +29,9 @@
 #![allow(clippy::result_large_err)]
 
 use crate::algorithms::{rnea_into, ExternalForce};
-use crate::io::external_loads::{ExternalLoads, ExternalLoadsError};
+use crate::io::external_loads::{ExternalLoads, ExternalLoadsError, ExternalLoadsSpec};
 use crate::io::osim::{read_tree, Component, Ctx, MotionType, OsimModel};
-use crate::io::{read_storage, write_csv, IoError, OutputColumn};
+use crate::io::{read_storage, write_csv, IoError, MotionTable, OutputColumn};
 use crate::io::{LoadError, Position};
 use crate::model::{FrameId, Model};
 use crate::signal::{id_coordinates, IdSignalOptions, SignalError, SplineFit};
@@ -533,6 +533,32 @@ fn check_forces(
     Ok(())
 }
 
+/// Rows of a load data file kept beyond the time range on each side when the splines are fitted
+/// directly. A natural cubic interpolating spline's value depends on data k knots away by a
+/// factor of about (2 − √3)^k = 0.268^k; at 40 rows that is 1e-23, so fitting the window instead
+/// of all rows changes nothing above rounding (OpenSim fits all rows).
+const LOAD_MARGIN_ROWS: usize = 40;
+
+/// The rows of `table` from `margin` rows before the last row at or before `span.0` to `margin`
+/// rows after the first row at or after `span.1`; `None` when that is all of them.
+fn rows_around(table: &MotionTable, span: (f64, f64), margin: usize) -> Option<MotionTable> {
+    let t = &table.time;
+    let first = t.partition_point(|&x| x <= span.0).saturating_sub(1);
+    let last = t.partition_point(|&x| x < span.1);
+    let (a, b) = (
+        first.saturating_sub(margin),
+        (last + margin).min(t.len() - 1),
+    );
+    if a == 0 && b + 1 >= t.len() {
+        return None;
+    }
+    Some(MotionTable {
+        names: table.names.clone(),
+        time: t[a..=b].to_vec(),
+        columns: table.columns.iter().map(|c| c[a..=b].to_vec()).collect(),
+    })
+}
+
 /// Runs a setup: loads its model, then [`inverse_dynamics`].
 pub fn run_setup(setup: &IdSetup) -> Result<IdResult, IdToolError> {
     let model = IdModel::from_osim(&setup.model_file)?;
@@ -597,16 +623,45 @@ pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdTool
         in_degrees: storage.in_degrees,
         splines: setup.splines,
     };
-    let id = id_coordinates(&table.time, &columns, &rotational, &options).map_err(|source| {
-        IdToolError::Signal {
-            file: coords_file.clone(),
-            source,
-        }
-    })?;
-    let loads = match &setup.external_loads_file {
-        Some(p) => Some(ExternalLoads::from_file(p, model, setup.splines)?),
-        None => None,
+    let coordinates = || {
+        id_coordinates(&table.time, &columns, &rotational, &options).map_err(|source| {
+            IdToolError::Signal {
+                file: coords_file.clone(),
+                source,
+            }
+        })
     };
+    let external = || -> Result<Option<ExternalLoads>, IdToolError> {
+        let Some(p) = &setup.external_loads_file else {
+            return Ok(None);
+        };
+        let spec = ExternalLoadsSpec::from_file(p)?;
+        let data = read_storage(&spec.datafile).map_err(ExternalLoadsError::from)?;
+        let table = match setup.splines {
+            SplineFit::Direct => rows_around(&data.table, setup.time_range, LOAD_MARGIN_ROWS),
+            SplineFit::OpenSimSearch => None,
+        };
+        let table = table.as_ref().unwrap_or(&data.table);
+        Ok(Some(ExternalLoads::new(
+            &spec,
+            table,
+            model,
+            setup.splines,
+        )?))
+    };
+    // The two inputs are independent: read and fit the loads on a second thread while this one
+    // runs the coordinates' pipeline (results are the same either way).
+    let (id, loads) = std::thread::scope(|scope| {
+        let handle = scope.spawn(external);
+        let id = coordinates();
+        let loads = handle.join().unwrap_or_else(|_| {
+            Err(IdToolError::Invalid(
+                "reading the external loads failed (thread panicked)".into(),
+            ))
+        });
+        (id, loads)
+    });
+    let (id, loads) = (id?, loads?);
 
     let nv = model.nv();
     let nf = id.times.len();
