@@ -42,7 +42,7 @@
 //! use gait_dyn::algorithms::{crba, rnea};
 //! use gait_dyn::gait::skeleton::thesis_model;
 //!
-//! fn main() -> Result<(), gait_dyn::error::Error> {
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
 //!     let model = thesis_model()?; // the thesis's 12-joint skeleton, built in
 //!     let mut data = model.data();
 //!     let q = model.neutral();
