@@ -346,7 +346,8 @@ proptest! {
     }
 
     /// A pelvis of 1e-9 kg·m² (issue 9: refused in 73 of 200 states under the old model-wide
-    /// tolerance, 1e-11 of the summed masses and inertia traces) is accepted everywhere, and
+    /// tolerance, 1e-11 of the summed masses and inertia traces; 9 of 5000 under a per-joint 1e-11)
+    /// is accepted everywhere, and
     /// ABA inverts RNEA to within what the conditioning of M allows: the smallest eigenvalue of
     /// M is ~1e-9 against a largest ~10, so |Δa| ≤ 1e3·ε·cond(M)·max(1, |a|).
     #[test]

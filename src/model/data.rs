@@ -19,13 +19,15 @@ use nalgebra::{
 /// below it, `r_b` bounded by the link lengths between; for a prismatic joint `3 Σ_b m_b`),
 /// computed once when the model is built. That bound exceeds every pivot the joint can have,
 /// and the rounding error of a pivot (formed from the subtree's inertias carried to the
-/// joint, with cancellation) scales with it, so a pivot 10¹¹ times below it is that rounding,
-/// not inertia: 10⁵ times above double precision's `ε ≈ 2.2e-16` leaves room for the error
-/// accumulated over a deep tree. Being per joint, a light part of a heavy model (a pelvis of
+/// joint, with cancellation) scales with it, so a pivot 10¹² times below it is that rounding,
+/// not inertia: 4500 times above double precision's `ε ≈ 2.2e-16` leaves room for the error
+/// accumulated over a deep tree. (At 1e-11 the skeleton with a 1e-9 kg·m² pelvis was refused
+/// in 9 of 5000 random states where M is positive definite, smallest eigenvalue 1.3e-10, and
+/// ABA at 1e-12 inverts RNEA there to 1.4·ε·cond(M); at 1e-12 none of the 5000 is refused.) Being per joint, a light part of a heavy model (a pelvis of
 /// 1e-9 kg·m² under a 72 kg skeleton) is judged against its own subtree, not the whole body.
 /// (The articulated inertia's own diagonal is no such scale: where a motion moves no mass it
 /// is itself rounding.)
-pub const DEFAULT_PIVOT_TOLERANCE: f64 = 1e-11;
+pub const DEFAULT_PIVOT_TOLERANCE: f64 = 1e-12;
 
 /// Workspace for one [`Model`]: the algorithms write their intermediate and final results here,
 /// so that a call allocates nothing. Results stay readable after the call through borrowing
