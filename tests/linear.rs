@@ -238,8 +238,10 @@ fn locking_equals_fixed_urdf() {
         for f in fixed.frames() {
             let a = lc.model().frame_id(&f.name).unwrap();
             let b = fixed.frame_id(&f.name).unwrap();
-            let dp = (ld.data().frame_position(a).unwrap() - data.frame_position(b).unwrap()).norm();
-            let dr = (ld.data().frame_rotation(a).unwrap() - data.frame_rotation(b).unwrap()).norm();
+            let dp =
+                (ld.data().frame_position(a).unwrap() - data.frame_position(b).unwrap()).norm();
+            let dr =
+                (ld.data().frame_rotation(a).unwrap() - data.frame_rotation(b).unwrap()).norm();
             assert!(dp < 1e-14 && dr < 1e-14, "frame {}: {dp:e}, {dr:e}", f.name);
         }
     }

@@ -525,7 +525,10 @@ fn engine_reads_the_written_urdf_to_the_shipped_model() {
         let independent = fk(&robot, &qmap);
         for f in frames {
             let (fa, fb) = (a.frame_id(f).unwrap(), b.frame_id(f).unwrap());
-            let (pa, pb) = (da.frame_placement(fa).unwrap(), db.frame_placement(fb).unwrap());
+            let (pa, pb) = (
+                da.frame_placement(fa).unwrap(),
+                db.frame_placement(fb).unwrap(),
+            );
             assert!(
                 (pa.translation.vector - pb.translation.vector).norm() < 1e-12,
                 "{f}"

@@ -90,15 +90,33 @@ pub fn aba_into(
             let Some(index) = out.iter().position(|x| !x.is_finite()) else {
                 return Ok(());
             };
-            // Velocity products and bias forces depend on no pivot: non-finite there is
-            // overflow of the inputs. Otherwise a pivot just above the tolerance overflowed.
-            let finite = |m: &[Motion]| m.iter().all(|x| x.to_vector().iter().all(|c| c.is_finite()));
+            // Velocity products, bias forces and articulated inertias are not divided by a
+            // pivot: non-finite there is overflow of the inputs (a lever arm of 1e200 makes an
+            // infinite inertia, whose pivot passes). Otherwise a pivot just above the
+            // tolerance made q̈ overflow.
+            let finite = |m: &[Motion]| {
+                m.iter()
+                    .all(|x| x.to_vector().iter().all(|c| c.is_finite()))
+            };
             let forces_finite = data
                 .seg_f
                 .iter()
                 .all(|x| x.to_vector().iter().all(|c| c.is_finite()));
-            if !(finite(&data.seg_v) && finite(&data.seg_c) && forces_finite) {
-                return Err(super::overflow("aba", "q̈", index, out, model, &inputs(), fext));
+            let inertias_finite = data.seg_ia.iter().all(|x| x.iter().all(|c| c.is_finite()))
+                && data
+                    .seg_u
+                    .iter()
+                    .all(|u| u.iter().all(|c| c.iter().all(|x| x.is_finite())));
+            if !(finite(&data.seg_v) && finite(&data.seg_c) && forces_finite && inertias_finite) {
+                return Err(super::overflow(
+                    "aba",
+                    "q̈",
+                    index,
+                    out,
+                    model,
+                    &inputs(),
+                    fext,
+                ));
             }
             Err(Error::NonFiniteResult {
                 algorithm: "aba",

@@ -27,7 +27,14 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixV
         model.nv(),
     );
     let nv = model.nv();
-    super::check_matrix("crba", "M", nv, data.mass_matrix.iter().copied(), model, &[("q", q)])?;
+    super::check_matrix(
+        "crba",
+        "M",
+        nv,
+        data.mass_matrix.iter().copied(),
+        model,
+        &[("q", q)],
+    )?;
     Ok(data.mass_matrix())
 }
 

@@ -36,7 +36,14 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
         data.v[i] = vi;
         t += 0.5 * vi.dot(&model.inertia[i].mul_motion(&vi));
     }
-    super::check_output("kinetic_energy", "T", &[t], model, &[("q", q), ("v", v)], &[])?;
+    super::check_output(
+        "kinetic_energy",
+        "T",
+        &[t],
+        model,
+        &[("q", q), ("v", v)],
+        &[],
+    )?;
     Ok(t)
 }
 

@@ -62,7 +62,14 @@ pub fn frame_jacobian_into(
         }
     })?;
     let p = point.as_slice();
-    super::check_matrix("frame_jacobian", "J", 6, out.iter().copied(), model, &[("q", q), ("point", p)])
+    super::check_matrix(
+        "frame_jacobian",
+        "J",
+        6,
+        out.iter().copied(),
+        model,
+        &[("q", q), ("point", p)],
+    )
 }
 
 /// The 3 × nv Jacobian of the world position of a point fixed on `frame` (point given in the
@@ -116,7 +123,14 @@ pub fn frame_point_jacobian_into(
         }
     })?;
     let p = point.as_slice();
-    super::check_matrix("frame_point_jacobian", "J", 3, out.iter().copied(), model, &[("q", q), ("point", p)])
+    super::check_matrix(
+        "frame_point_jacobian",
+        "J",
+        3,
+        out.iter().copied(),
+        model,
+        &[("q", q), ("point", p)],
+    )
 }
 
 /// Runs forward kinematics and hands `column(body, ω-column, ṗ-column)` the non-zero columns:

@@ -80,7 +80,10 @@ pub(crate) fn overflow(
 ) -> Error {
     let value = out.get(index).copied().unwrap_or(f64::NAN);
     let result = if out.len() == model.nv() && out.len() > 1 {
-        format!("{what}[{index}] (joint '{}') = {value}", model.joints()[index].name)
+        format!(
+            "{what}[{index}] (joint '{}') = {value}",
+            model.joints()[index].name
+        )
     } else if out.len() == 1 {
         format!("{what} = {value}")
     } else {
@@ -114,7 +117,10 @@ pub(crate) fn largest_input(
     for (k, f) in fext.iter().enumerate() {
         for (what, v) in [("point", f.point), ("force", f.force), ("couple", f.couple)] {
             for i in 0..3 {
-                consider(format!("external force {k}'s {what}[{i}] = {:e}", v[i]), v[i]);
+                consider(
+                    format!("external force {k}'s {what}[{i}] = {:e}", v[i]),
+                    v[i],
+                );
             }
         }
     }

@@ -78,7 +78,14 @@ pub fn rnea_into(
         accumulate(model, data, fext)?;
     }
     rnea_passes(model, data, v, a, !fext.is_empty(), out);
-    super::check_output("rnea", "τ", out, model, &[("q", q), ("v", v), ("a", a)], fext)
+    super::check_output(
+        "rnea",
+        "τ",
+        out,
+        model,
+        &[("q", q), ("v", v), ("a", a)],
+        fext,
+    )
 }
 
 /// Velocity of segment `k` from its parent's (segment coordinates), `v = X v_λ + S q̇`, and the
@@ -242,7 +249,14 @@ pub fn nonlinear_effects_into(
     check_out("out", out, model.nv())?;
     update_segment_transforms(model, data, q);
     zero_passes(model, data, Some(v), out);
-    super::check_output("nonlinear_effects", "τ", out, model, &[("q", q), ("v", v)], &[])
+    super::check_output(
+        "nonlinear_effects",
+        "τ",
+        out,
+        model,
+        &[("q", q), ("v", v)],
+        &[],
+    )
 }
 
 /// Gravity torques `g(q)` (RNEA with zero velocity and acceleration), borrowed from the
