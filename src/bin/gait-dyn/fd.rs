@@ -200,11 +200,12 @@ pub(crate) fn forward(args: &[String]) -> Result<(), CliError> {
     let mut output_times: Vec<f64> = match dt {
         Some(dt) => {
             let steps = ((t_end - t0) / dt).floor();
-            if steps + 1.0 > max_rows as f64 {
+            // Rows t0 + k·dt for k = 0..=steps, and t_end after them.
+            if steps + 2.0 > max_rows as f64 {
                 return Err(usage(format!(
                     "--dt {dt}: {:.0} output rows from {t0} to {t_end}, more than the {max_rows} \
                      allowed for {nv} joints (at most {MAX_OUTPUT_VALUES} numbers); use a larger --dt",
-                    steps + 1.0
+                    steps + 2.0
                 )));
             }
             (0..=steps as usize).map(|k| t0 + k as f64 * dt).collect()
