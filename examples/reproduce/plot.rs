@@ -312,17 +312,8 @@ impl Panel {
             (lo - pad * d, hi + pad * d)
         };
         let x = self.x_range.unwrap_or_else(|| span(&xs, 0.02));
-        // Extra top room for the legend.
-        let y = self.y_range.unwrap_or_else(|| {
-            let (a, b) = span(&ys, 0.06);
-            let n = self.series.len() + self.marks.len() + self.hlines.len() + self.vlines.len();
-            let extra = 0.05 * n.min(8) as f64 * (b - a);
-            match self.legend {
-                Legend::UpperLeft | Legend::UpperRight => (a, b + extra),
-                Legend::LowerLeft | Legend::LowerRight => (a - extra, b),
-                Legend::MiddleRight => (a, b),
-            }
-        });
+        // The legend is drawn under the chart, so the data get the whole range.
+        let y = self.y_range.unwrap_or_else(|| span(&ys, 0.06));
         (x, y)
     }
 }
@@ -361,9 +352,9 @@ impl Figure {
         self
     }
 
-    /// Apply `f` to the first panel (to add a reference line after building).
-    pub fn tap_panel(mut self, f: impl FnOnce(&mut Panel)) -> Self {
-        if let Some(p) = self.panels.first_mut() {
+    /// Apply `f` to panel `i` (if there is one).
+    pub fn tap_panel_at(mut self, i: usize, f: impl FnOnce(&mut Panel)) -> Self {
+        if let Some(p) = self.panels.get_mut(i) {
             f(p);
         }
         self
@@ -555,7 +546,7 @@ where
     // The legend goes in a strip under the chart, never over the data.
     let entries = legend_entries(p);
     let legend_cols = if px.0 >= 600 { 2 } else { 1 };
-    let legend_h = 20 * entries.len().div_ceil(legend_cols) as u32 + 8;
+    let legend_h = legend_layout(&entries, legend_cols, px.0).1 as u32 + 8;
     let (chart_area, legend_area) = area.split_vertically(px.1.saturating_sub(legend_h));
     draw_legend(&legend_area, &entries, legend_cols, px.0)?;
     let px = (px.0, px.1.saturating_sub(legend_h));
@@ -649,16 +640,14 @@ where
             }
         }
         if s.dash == Dash::Points {
-            chart
-                .draw_series(
-                    s.points
-                        .iter()
-                        .filter(|p| p.0.is_finite() && p.1.is_finite())
-                        .map(|&pt| Circle::new(pt, 3, c.filled())),
-                )
-                .map_err(err)?
-                .label(s.name.as_str())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
+            // Each point series its own marker shape, so that coinciding dots stay apart.
+            for &pt in s
+                .points
+                .iter()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+            {
+                draw_marker(chart.plotting_area(), pt, si, c)?;
+            }
             continue;
         }
         // NaN breaks the line (a run that stopped early leaves no gap filled in).
@@ -790,7 +779,7 @@ where
 enum Entry {
     Band(String),
     Line(String, RGBColor, Vec<f64>, u32, Option<usize>),
-    Points(String, RGBColor),
+    Points(String, RGBColor, usize),
     Mark(String, usize),
 }
 
@@ -810,7 +799,7 @@ fn legend_entries(p: &Panel) -> Vec<Entry> {
     }
     for (i, s) in p.series.iter().enumerate() {
         v.push(if s.dash == Dash::Points {
-            Entry::Points(s.name.clone(), s.color)
+            Entry::Points(s.name.clone(), s.color, i)
         } else {
             Entry::Line(
                 s.name.clone(),
@@ -827,6 +816,28 @@ fn legend_entries(p: &Panel) -> Vec<Entry> {
     v
 }
 
+/// Legend rows: each label wrapped (never cut) to its column; returns the per-entry line lists
+/// with the y of each entry's first line, and the total height in pixels.
+fn legend_layout(entries: &[Entry], cols: usize, width: u32) -> (Vec<(Vec<String>, i32)>, i32) {
+    let colw = (width as i32 - 90) / cols as i32;
+    let max_chars = ((colw - 50) as f64 / 6.6).max(10.0) as usize;
+    let mut out = Vec::with_capacity(entries.len());
+    let mut y = 10;
+    for row in entries.chunks(cols) {
+        let mut tallest = 1;
+        for e in row {
+            let label = match e {
+                Entry::Band(l) | Entry::Line(l, ..) | Entry::Points(l, ..) | Entry::Mark(l, _) => l,
+            };
+            let lines = wrap(label, max_chars);
+            tallest = tallest.max(lines.len());
+            out.push((lines, y));
+        }
+        y += 17 * tallest as i32 + 4;
+    }
+    (out, y - 10)
+}
+
 fn draw_legend<DB: DrawingBackend>(
     a: &DrawingArea<DB, Shift>,
     entries: &[Entry],
@@ -838,13 +849,10 @@ where
 {
     let colw = (width as i32 - 90) / cols as i32;
     let font = ("sans-serif", 13).into_font().color(&BLACK);
-    let max_chars = ((colw - 50) as f64 / 6.6).max(10.0) as usize;
-    for (k, e) in entries.iter().enumerate() {
+    let (layout, _) = legend_layout(entries, cols, width);
+    for (k, (e, (lines, y))) in entries.iter().zip(&layout).enumerate() {
         let x = 80 + colw * (k % cols) as i32;
-        let y = 10 + 20 * (k / cols) as i32;
-        let label = match e {
-            Entry::Band(l) | Entry::Line(l, ..) | Entry::Points(l, _) | Entry::Mark(l, _) => l,
-        };
+        let y = *y;
         match e {
             Entry::Band(_) => {
                 a.draw(&Rectangle::new(
@@ -864,22 +872,13 @@ where
                     draw_marker_px(a, (x + 17, y), *i, *c)?;
                 }
             }
-            Entry::Points(_, c) => {
-                a.draw(&Circle::new((x + 17, y), 3, c.filled()))
-                    .map_err(err)?;
-            }
+            Entry::Points(_, c, i) => draw_marker_px(a, (x + 17, y), *i, *c)?,
             Entry::Mark(_, i) => mark_symbol_at(a, (x + 17, y), *i)?,
         }
-        let text: String = if label.chars().count() > max_chars {
-            label
-                .chars()
-                .take(max_chars.saturating_sub(1))
-                .collect::<String>()
-                + "…"
-        } else {
-            label.clone()
-        };
-        a.draw_text(&text, &font, (x + 42, y - 7)).map_err(err)?;
+        for (i, line) in lines.iter().enumerate() {
+            a.draw_text(line, &font, (x + 42, y - 7 + 17 * i as i32))
+                .map_err(err)?;
+        }
     }
     Ok(())
 }

@@ -229,19 +229,11 @@ pub(crate) struct ModelCustom {
 }
 
 impl Model {
-    /// Loads a model from a URDF file with options (e.g. `collapse: false`).
-    pub fn from_urdf_with(
-        path: impl AsRef<std::path::Path>,
-        options: LoadOptions,
-    ) -> Result<Model> {
-        let m = Model::from_urdf(path)?;
-        Ok(if options.collapse { m } else { m.uncollapsed() })
-    }
-    /// Loads a model from URDF text with options.
-    pub fn from_urdf_str_with(xml: &str, options: LoadOptions) -> Result<Model> {
-        let m = Model::from_urdf_str(xml)?;
-        Ok(if options.collapse { m } else { m.uncollapsed() })
-    }
+    /// Most coordinates (degrees of freedom) a model may have ([`Error::TooManyCoordinates`]
+    /// above): a workspace holds nv × nv matrices (the mass matrix: 32 MB at this bound) and
+    /// CRBA walks every coordinate's ancestors (at most nv²/2), so every model stays within
+    /// tens of MB; the largest human models have about 100 coordinates.
+    pub const MAX_DOF: usize = build::MAX_DOF;
     /// The same model with every joint its own body in the dynamics passes (no collapsed
     /// multi-DOF joints): slower, same results. For comparisons and debugging.
     pub fn uncollapsed(&self) -> Model {
@@ -391,6 +383,9 @@ impl Model {
         self.inertia.iter().map(|i| i.mass).sum()
     }
     /// The coordinate index of a moving joint.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] when no moving joint has that name.
     pub fn joint_index(&self, name: &str) -> Result<usize> {
         self.joint_names
             .iter()
@@ -401,6 +396,9 @@ impl Model {
             })
     }
     /// The id of a named frame (any URDF link name).
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] when no frame has that name.
     pub fn frame_id(&self, name: &str) -> Result<FrameId> {
         self.frames
             .iter()
@@ -412,6 +410,9 @@ impl Model {
             })
     }
     /// The frame behind an id.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] for an id this model did not give.
     pub fn frame(&self, id: FrameId) -> Result<&Frame> {
         self.frames.get(id.0).ok_or_else(|| Error::UnknownName {
             kind: NameKind::Frame,
@@ -435,7 +436,8 @@ impl Model {
     /// [`Error::UnknownName`] for a link the model does not have,
     /// [`Error::NonPhysicalInertia`] for a non-finite, negative or non-physical inertial, and
     /// [`Error::OutOfBounds`] for a number larger in magnitude than [`MAX_MAGNITUDE`] (the
-    /// bound of model files, so an edit cannot make what a file could not).
+    /// bound of model files, so an edit cannot make what a file could not), and the build errors
+    /// of the edited tree (e.g. [`Error::MasslessLeaf`]).
     pub fn with_link_inertial(
         &self,
         link: &str,

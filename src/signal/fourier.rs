@@ -308,6 +308,10 @@ impl FourierSeries {
 
     /// The series `a·self + b·other` (e.g. the thesis's `KF − HF`). Both must have the same
     /// period; the result has the larger number of harmonics.
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError::InvalidParameter`] when the periods differ.
     pub fn combine(&self, a: f64, other: &Self, b: f64) -> Result<Self, TrajectoryError> {
         if (self.period - other.period).abs() > 1e-12 * self.period {
             return Err(TrajectoryError::InvalidParameter(format!(
@@ -330,6 +334,10 @@ impl FourierSeries {
     }
 
     /// Root-mean-square of `value(tᵢ) − yᵢ` over the samples (lengths must match).
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError`] for mismatched lengths or non-finite samples.
     pub fn rms_error(&self, times: &[f64], values: &[f64]) -> Result<f64, TrajectoryError> {
         check_samples(times, values)?;
         if times.is_empty() {
@@ -363,6 +371,10 @@ pub struct FourierSet {
 
 impl FourierSet {
     /// Collects series of the same period (fewer harmonics are padded with zeros).
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError::InvalidParameter`] for an empty list or series of different periods.
     pub fn new(series: &[FourierSeries]) -> Result<Self, TrajectoryError> {
         let first = series.first().ok_or_else(|| {
             TrajectoryError::InvalidParameter("a Fourier set needs at least one series".into())
@@ -393,6 +405,12 @@ impl FourierSet {
     }
 
     /// Fits one series per column of `columns` (all sampled at `times`).
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError`] for mismatched lengths, non-finite samples, times that do not increase,
+    /// fewer samples than coefficients, samples that do not determine every coefficient, or a
+    /// non-positive period.
     pub fn fit(
         times: &[f64],
         columns: &[&[f64]],
@@ -433,6 +451,10 @@ impl FourierSet {
 
     /// Values, first and second derivatives of every series at `t`, written into `q`, `qd`,
     /// `qdd` (each of length [`FourierSet::len`]). No allocation.
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError::InvalidParameter`] when an output's length is not [`FourierSet::len`].
     pub fn eval_into(
         &mut self,
         t: f64,

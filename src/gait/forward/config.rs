@@ -27,6 +27,7 @@ pub const THESIS_DRIVEN_JOINTS: [&str; 7] = [
 
 /// Errors of the forward-dynamics studies.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ForwardError {
     /// The normal-gait data could not be loaded or converted.
     #[error("normal-gait data: {0}")]
@@ -42,6 +43,9 @@ pub enum ForwardError {
     /// The engine failed (model building or an algorithm).
     #[error("engine: {0}")]
     Engine(#[from] crate::error::Error),
+    /// The skeleton's URDF could not be loaded.
+    #[error("skeleton model: {0}")]
+    Load(#[from] crate::io::LoadError),
     /// The skeleton parameters are not physical.
     #[error("skeleton parameters: {0}")]
     Skeleton(#[from] SkeletonError),
