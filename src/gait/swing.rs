@@ -306,12 +306,12 @@ impl SwingPendulum {
     /// As [`SwingPendulum::accelerations`].
     pub fn ankle_position(&self, data: &mut Data, theta: [f64; 2]) -> Result<[f64; 2], SwingError> {
         forward_kinematics(&self.model, data, &joint_coordinates(theta))?;
-        let p = data
-            .frame_position(self.ankle)
-            .ok_or_else(|| crate::error::Error::UnknownName {
-                kind: crate::error::NameKind::Frame,
-                name: "ankle".into(),
-            })?;
+        let p =
+            data.frame_position(self.ankle)
+                .ok_or_else(|| crate::error::Error::UnknownName {
+                    kind: crate::error::NameKind::Frame,
+                    name: "ankle".into(),
+                })?;
         Ok([p.x, p.z])
     }
 
