@@ -199,22 +199,32 @@ fn aba_reports_an_overflowing_pivot_as_overflow_not_singular_inertia() {
 }
 
 #[test]
-fn an_external_force_far_away_is_finite_or_named() {
+fn an_external_force_far_away_is_refused_or_named() {
     let m = pendulum();
     let mut d = m.data();
     let pole = m.frame_id("pole").unwrap();
-    let f = ExternalForce::new(
+    // A point 1e200 m away is refused as the model's own lengths would be.
+    let far = ExternalForce::new(
         pole,
-        Vector3::new(1e200, 0.0, 1e200),
-        Vector3::new(0.0, 0.0, 1e200),
+        Vector3::new(1e200, 0.0, 0.0),
+        Vector3::new(0.0, 0.0, 1.0),
     );
-    let e = rnea_ext(&m, &mut d, &[0.3], &[0.0], &[0.0], &[f]).unwrap_err();
-    match &e {
-        Error::Overflow { largest, .. } => {
-            assert!(largest.contains("external force 0"), "{e}")
-        }
-        other => panic!("expected an overflow, got {other}"),
-    }
+    let e = rnea_ext(&m, &mut d, &[0.3], &[0.0], &[0.0], &[far]).unwrap_err();
+    assert!(
+        matches!(&e, Error::OutOfBounds { what, .. } if what.contains("external force 0's point[0]")),
+        "{e}"
+    );
+    // A force of f64::MAX N at a lever arm of 1e9 m: the torque overflows, named.
+    let huge = ExternalForce::new(
+        pole,
+        Vector3::new(1e9, 0.0, 0.0),
+        Vector3::new(0.0, 0.0, f64::MAX),
+    );
+    let e = rnea_ext(&m, &mut d, &[0.3], &[0.0], &[0.0], &[huge]).unwrap_err();
+    assert!(
+        matches!(&e, Error::Overflow { largest, .. } if largest.contains("external force 0's force[2]")),
+        "{e}"
+    );
 }
 
 #[test]

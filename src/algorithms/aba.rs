@@ -41,7 +41,8 @@ pub fn aba<'a>(
 ///
 /// # Errors
 /// As [`aba`], plus [`Error::UnknownName`] for an external force on a frame the model does
-/// not have and [`Error::NonFiniteInput`] for a non-finite one.
+/// not have, [`Error::NonFiniteInput`] for a non-finite one and [`Error::OutOfBounds`] for a
+/// point farther than [`MAX_MAGNITUDE`](crate::model::MAX_MAGNITUDE) from the frame.
 pub fn aba_ext<'a>(
     model: &Model,
     data: &'a mut Data,

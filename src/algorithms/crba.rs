@@ -16,7 +16,9 @@ use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 ///
 /// # Errors
 /// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model; [`Error::Dimension`](crate::error::Error::Dimension) or
-/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q` of the wrong length or with a non-finite entry.
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q` of the wrong length or with a non-finite entry;
+/// [`Error::Overflow`](crate::error::Error::Overflow) when an entry of `M` overflows (a
+/// prismatic coordinate of 1e200), naming the largest input.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixView<'a, f64>> {
     crba_prepare(model, data, q)?;
     fill_mass_matrix(

@@ -11,7 +11,9 @@ use crate::model::{check_vector, Data, Model};
 /// # Errors
 /// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model;
 /// [`Error::Dimension`](crate::error::Error::Dimension) or
-/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a bad `q` or `v`.
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a bad `q` or `v`;
+/// [`Error::Overflow`](crate::error::Error::Overflow) when the energy overflows, naming the
+/// largest input.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
     data.check(model)?;
     model.check_q("q", q)?;

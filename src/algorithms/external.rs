@@ -66,6 +66,10 @@ pub(crate) fn accumulate(model: &Model, data: &mut Data, fext: &[ExternalForce])
                 }
             }
         }
+        // The point is a length on the model, held to the bound of the model's own lengths.
+        for (i, &x) in e.point.iter().enumerate() {
+            crate::model::check_bound(|| format!("external force {k}'s point[{i}] (m)"), x)?;
+        }
         let Some(b) = frame.body else {
             continue; // a force on the fixed base moves nothing
         };

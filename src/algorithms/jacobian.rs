@@ -16,7 +16,9 @@ use nalgebra::{Dyn, MatrixView, MatrixViewMut, Vector3, U1, U3, U6};
 /// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model;
 /// [`Error::UnknownName`](crate::error::Error::UnknownName) for a frame id the model does not
 /// have; [`Error::Dimension`](crate::error::Error::Dimension) or
-/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a bad `q` or `point`.
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a bad `q` or `point`;
+/// [`Error::Overflow`](crate::error::Error::Overflow) when an entry overflows (a point near
+/// `f64::MAX`), naming the largest input.
 pub fn frame_jacobian<'a>(
     model: &Model,
     data: &'a mut Data,

@@ -218,7 +218,8 @@ pub(crate) fn update_body_placements(model: &Model, data: &mut Data) {
 /// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model;
 /// [`Error::Dimension`](crate::error::Error::Dimension) or
 /// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q` of the wrong length
-/// or with a non-finite entry.
+/// or with a non-finite entry; [`Error::Overflow`](crate::error::Error::Overflow) when a frame's
+/// position overflows (prismatic travel near `f64::MAX`).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     data.check(model)?;
     model.check_q("q", q)?;

@@ -18,7 +18,9 @@ use nalgebra::Vector3;
 /// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model;
 /// [`Error::Dimension`](crate::error::Error::Dimension) or
 /// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q`, `v` or `a` of the
-/// wrong length or with a non-finite entry.
+/// wrong length or with a non-finite entry;
+/// [`Error::Overflow`](crate::error::Error::Overflow) when finite inputs are too large for a
+/// finite result (a velocity of 1e200), naming the largest.
 pub fn rnea<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -34,8 +36,10 @@ pub fn rnea<'a>(
 ///
 /// # Errors
 /// As [`rnea`], plus [`Error::UnknownName`](crate::error::Error::UnknownName) for an external
-/// force on a frame the model does not have and
-/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a non-finite one.
+/// force on a frame the model does not have,
+/// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a non-finite one and
+/// [`Error::OutOfBounds`](crate::error::Error::OutOfBounds) for a point farther than
+/// [`MAX_MAGNITUDE`](crate::model::MAX_MAGNITUDE) from the frame.
 pub fn rnea_ext<'a>(
     model: &Model,
     data: &'a mut Data,
