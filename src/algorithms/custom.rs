@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::model::{Data, Model};
 use crate::spatial::inv_transform_inertia_add;
 use crate::spatial::{Force, Motion};
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix3, Matrix6, Vector6};
 
 /// Segment `k`'s transform and subspace for custom joint `c` at `q`.
 #[inline]
@@ -92,37 +92,36 @@ pub(crate) fn custom_aba_backward(
     let seg = &model.segs[k];
     let n = seg.n;
     let first = seg.coords[0];
-    let s: [Vector6<f64>; 6] = std::array::from_fn(|j| data.custom[c].s[j].to_vector());
-    let ia = data.seg_ia[k];
+    // Only the first n columns are formed and read (no 6 × 6 padding copied around).
+    let w = &mut data.custom_aba[c];
+    let kin = &data.custom[c];
+    let ia = &data.seg_ia[k];
     let pv = data.seg_f[k].to_vector();
-    let mut u_cols = [Vector6::zeros(); 6];
-    let mut d = Matrix6::zeros();
-    let mut u = Vector6::zeros();
+    let mut s = [Vector6::zeros(); 6];
     for j in 0..n {
-        u_cols[j] = ia * s[j];
+        s[j] = kin.s[j].to_vector();
+        w.u[j] = ia * s[j];
         // Sᵀ p: S is a motion, p a force: the plain dot of the 6-vectors (ang·n + lin·f).
-        u[j] = tau[first + j] - s[j].dot(&pv);
+        w.bias[j] = tau[first + j] - s[j].dot(&pv);
     }
+    let mut d = Matrix6::zeros();
     for i in 0..n {
-        for j in 0..n {
-            d[(i, j)] = s[i].dot(&u_cols[j]);
+        for j in i..n {
+            d[(i, j)] = s[i].dot(&w.u[j]);
+            d[(j, i)] = d[(i, j)];
         }
     }
-    let dinv = invert_pivots6(model, first, n, &d, tol)?;
-    let w = &mut data.custom_aba[c];
-    w.u = u_cols;
-    w.dinv = dinv;
-    w.bias = u;
+    w.dinv = invert_pivots6(model, first, n, &d, tol)?;
     if let Some(p) = seg.parent {
-        let mut ia_a = ia;
+        let mut ia_a = *ia;
         let mut pa_a = pv;
         for j in 0..n {
             let mut ud = Vector6::zeros();
             for l in 0..n {
-                ud += u_cols[l] * dinv[(l, j)];
+                ud += w.u[l] * w.dinv[(l, j)];
             }
-            ia_a.ger(-1.0, &ud, &u_cols[j], 1.0);
-            pa_a += ud * u[j];
+            ia_a.ger(-1.0, &ud, &w.u[j], 1.0);
+            pa_a += ud * w.bias[j];
         }
         pa_a.gemv(1.0, &ia_a, &data.seg_c[k].to_vector(), 1.0);
         let pa_a = Force::from_vector(&pa_a);
@@ -130,7 +129,6 @@ pub(crate) fn custom_aba_backward(
         let r = data.seg_x[k].trans;
         let (lo, _) = data.seg_ia.split_at_mut(k);
         inv_transform_inertia_add(&e, &r, &ia_a, &mut lo[p]);
-        let e = rot_of(seg, &data.sincos, &data.seg_x[k]);
         let fp = x_inv_apply_force(&e, &r, &pa_a);
         data.seg_f[p] += fp;
     }
@@ -195,8 +193,32 @@ fn invert_pivots6(
             }
         }
     }
-    // Positive pivots make the block positive definite: invert it by its Cholesky factor,
-    // padded with the identity to a fixed 6 × 6 (no allocation), padding zeroed after.
+    // Positive pivots make the block positive definite. One to three coordinates (all but a
+    // free joint) invert in closed form or as a 3 × 3; more by the Cholesky factor, padded
+    // with the identity to a fixed 6 × 6 (no allocation), padding zeroed after.
+    if n <= 3 {
+        let mut inv = Matrix6::zeros();
+        if n == 1 {
+            inv[(0, 0)] = 1.0 / d[(0, 0)];
+            return Ok(inv);
+        }
+        let m3: Matrix3<f64> = Matrix3::from_fn(|i, j| {
+            if i < n && j < n {
+                d[(i, j)]
+            } else if i == j {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        let i3 = m3.try_inverse().unwrap_or_else(Matrix3::zeros);
+        for i in 0..n {
+            for j in 0..n {
+                inv[(i, j)] = i3[(i, j)];
+            }
+        }
+        return Ok(inv);
+    }
     let mut m = Matrix6::identity();
     for i in 0..n {
         for j in 0..n {

@@ -214,6 +214,11 @@ impl CustomJoint {
     }
 
     /// Transform, subspace columns and the axes `c_J` needs, at joint coordinates `q`.
+    ///
+    /// Written for the common OpenSim joints: a zero angle (a constant axis, or a coordinate at
+    /// zero) is skipped rather than multiplied as an identity, a rotation about a coordinate
+    /// axis is built from its sine and cosine directly, and an identity child offset is not
+    /// applied (callgrind: gait2354 RNEA −20 % instructions).
     pub(crate) fn kinematics(&self, q: &[f64], out: &mut CustomKinematics) {
         let mut theta = [0.0; 6];
         for (i, t) in theta.iter_mut().enumerate() {
@@ -222,28 +227,49 @@ impl CustomJoint {
             out.d1[i] = d1;
             out.d2[i] = d2;
         }
-        // Rᵢ = Rot(aᵢ, θᵢ); E = R_FMᵀ = R₃ᵀR₂ᵀR₁ᵀ.
-        let rot = |i: usize| -> Matrix3<f64> {
-            if theta[i] == 0.0 {
+        let a = |i: usize| self.axes[i].axis;
+        // Rᵢ = Rot(aᵢ, θᵢ), `None` for the identity; E = R_FMᵀ = R₃ᵀR₂ᵀR₁ᵀ.
+        let (r1, r2, r3) = (
+            rotation(&a(0), theta[0]),
+            rotation(&a(1), theta[1]),
+            rotation(&a(2), theta[2]),
+        );
+        let tr = |r: &Option<Matrix3<f64>>, v: Vector3<f64>| match r {
+            Some(r) => r.tr_mul(&v),
+            None => v,
+        };
+        out.u[2] = a(2);
+        out.u[1] = tr(&r3, a(1));
+        out.u[0] = tr(&r3, tr(&r2, a(0)));
+        let mul = |a: Option<Matrix3<f64>>, b: Option<Matrix3<f64>>| match (a, b) {
+            (Some(a), Some(b)) => Some(a * b),
+            (a, None) => a,
+            (None, b) => b,
+        };
+        let r_fm = mul(mul(r1, r2), r3);
+        let p = a(3) * theta[3] + a(4) * theta[4] + a(5) * theta[5];
+        let e = match r_fm {
+            Some(r) => {
+                let e = r.transpose();
+                for j in 0..3 {
+                    out.t[j] = e * a(3 + j);
+                }
+                e
+            }
+            None => {
+                for j in 0..3 {
+                    out.t[j] = a(3 + j);
+                }
                 Matrix3::identity()
-            } else {
-                *Rotation3::from_axis_angle(&Unit::new_unchecked(self.axes[i].axis), theta[i])
-                    .matrix()
             }
         };
-        let (r1, r2, r3) = (rot(0), rot(1), rot(2));
-        let a = |i: usize| self.axes[i].axis;
-        out.u[2] = a(2);
-        out.u[1] = r3.tr_mul(&a(1));
-        out.u[0] = r3.tr_mul(&r2.tr_mul(&a(0)));
-        let r_fm = r1 * r2 * r3;
-        let e = r_fm.transpose();
-        let p = a(3) * theta[3] + a(4) * theta[4] + a(5) * theta[5];
-        for j in 0..3 {
-            out.t[j] = e * a(3 + j);
-        }
         let x_mf = Transform::new(e, p);
-        out.x_j = self.child_offset.compose(&x_mf);
+        let offset = !self.offset_is_identity();
+        out.x_j = if offset {
+            self.child_offset.compose(&x_mf)
+        } else {
+            x_mf
+        };
         let n = self.coordinates.len();
         for col in out.s.iter_mut().take(n) {
             *col = Motion::ZERO;
@@ -256,9 +282,17 @@ impl CustomJoint {
                 out.s[c].lin += out.t[i] * out.d1[3 + i];
             }
         }
-        for col in out.s.iter_mut().take(n) {
-            *col = self.child_offset.apply_motion(col);
+        if offset {
+            for col in out.s.iter_mut().take(n) {
+                *col = self.child_offset.apply_motion(col);
+            }
         }
+    }
+
+    /// Whether M is the body frame B (`B_X_M` the identity): most OpenSim child frames.
+    #[inline]
+    fn offset_is_identity(&self) -> bool {
+        self.child_offset.trans == Vector3::zeros() && self.child_offset.rot == Matrix3::identity()
     }
 
     /// `(v_J, c_J)` in B coordinates for joint rates `qd`, from [`CustomJoint::kinematics`].
@@ -281,9 +315,14 @@ impl CustomJoint {
             + w[0].cross(&(w[1] + w[2]))
             + w[1].cross(&w[2]);
         let c_lin = k.t[0] * curv[3] + k.t[1] * curv[4] + k.t[2] * curv[5] - omega.cross(&lin);
-        let vj = self.child_offset.apply_motion(&Motion::new(omega, lin));
-        let cj = self.child_offset.apply_motion(&Motion::new(c_ang, c_lin));
-        (vj, cj)
+        let (vj, cj) = (Motion::new(omega, lin), Motion::new(c_ang, c_lin));
+        if self.offset_is_identity() {
+            return (vj, cj);
+        }
+        (
+            self.child_offset.apply_motion(&vj),
+            self.child_offset.apply_motion(&cj),
+        )
     }
 
     /// The same joint with coordinate `c` fixed at `value`: its axes become constants
@@ -341,6 +380,26 @@ impl CustomJoint {
             child_offset: Transform::identity(),
         }
     }
+}
+
+/// `Rot(axis, θ)` (unit axis), `None` for θ = 0; a rotation about x, y or z built from the
+/// sine and cosine alone (nalgebra's axis–angle form is Rodrigues' formula in full).
+#[inline]
+fn rotation(axis: &Vector3<f64>, theta: f64) -> Option<Matrix3<f64>> {
+    if theta == 0.0 {
+        return None;
+    }
+    let (s, c) = theta.sin_cos();
+    let (x, y, z) = (axis[0], axis[1], axis[2]);
+    Some(if y == 0.0 && z == 0.0 && x == 1.0 {
+        Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+    } else if x == 0.0 && z == 0.0 && y == 1.0 {
+        Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+    } else if x == 0.0 && y == 0.0 && z == 1.0 {
+        Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+    } else {
+        *Rotation3::from_axis_angle(&Unit::new_unchecked(*axis), theta).matrix()
+    })
 }
 
 #[cfg(test)]
@@ -445,6 +504,19 @@ mod tests {
         }
         assert!((fd.ang - c.ang).norm() < 1e-7, "{} vs {}", fd.ang, c.ang);
         assert!((fd.lin - c.lin).norm() < 1e-7, "{} vs {}", fd.lin, c.lin);
+    }
+
+    /// The coordinate-axis rotations equal nalgebra's axis–angle form.
+    #[test]
+    fn elementary_rotations_match_axis_angle() {
+        for axis in [Vector3::x(), Vector3::y(), Vector3::z()] {
+            for theta in [-2.9, -0.3, 1e-9, 0.7, 3.1] {
+                let fast = rotation(&axis, theta).unwrap();
+                let full = *Rotation3::from_axis_angle(&Unit::new_unchecked(axis), theta).matrix();
+                assert!((fast - full).norm() < 1e-15, "{axis} {theta}");
+            }
+            assert!(rotation(&axis, 0.0).is_none());
+        }
     }
 
     /// Locking a coordinate keeps the transform.
