@@ -158,10 +158,14 @@ fn trajectories(c: &mut Criterion) {
 /// Instruction-count probe for callgrind (docs/performance.md): with
 /// `GAIT_DYN_PROBE=<alg>/<model>/<calls>` set, runs that many calls and exits before criterion,
 /// so `valgrind --tool=callgrind target/release/deps/dynamics-*` counts them alone
-/// (subtract a run with 0 calls for the setup).
+/// (subtract a run with 0 calls for the setup). With `GAIT_DYN_TIME=<alg>/<model>/<calls>`
+/// instead, times them (after a tenth as many to warm up) and prints `<ns per call>`, the
+/// plain loop that `benches/pinocchio_compare.sh` interleaves with Pinocchio's.
 fn probe() -> bool {
-    let Ok(spec) = std::env::var("GAIT_DYN_PROBE") else {
-        return false;
+    let (spec, timed) = match (std::env::var("GAIT_DYN_PROBE"), std::env::var("GAIT_DYN_TIME")) {
+        (Ok(s), _) => (s, false),
+        (_, Ok(s)) => (s, true),
+        _ => return false,
     };
     let parts: Vec<&str> = spec.split('/').collect();
     let (alg, name, calls) = match parts.as_slice() {
@@ -182,16 +186,28 @@ fn probe() -> bool {
     let (q, v, a) = (state(n, 0.1), state(n, 1.7), state(n, 2.9));
     let mut data = model.data();
     let mut acc = 0.0;
-    for _ in 0..calls {
-        acc += match alg {
-            "rnea" => rnea(&model, &mut data, black_box(&q), &v, &a).map(|t| t[0]),
-            "aba" => aba(&model, &mut data, black_box(&q), &v, &a).map(|t| t[0]),
-            "crba" => crba(&model, &mut data, black_box(&q)).map(|m| m[(0, 0)]),
-            other => panic!("unknown algorithm {other}"),
+    let mut run = |calls: usize| {
+        for _ in 0..calls {
+            acc += match alg {
+                "rnea" => rnea(&model, &mut data, black_box(&q), &v, &a).map(|t| t[0]),
+                "aba" => aba(&model, &mut data, black_box(&q), &v, &a).map(|t| t[0]),
+                "crba" => crba(&model, &mut data, black_box(&q)).map(|m| m[(0, 0)]),
+                other => panic!("unknown algorithm {other}"),
+            }
+            .unwrap_or(f64::NAN);
         }
-        .unwrap_or(f64::NAN);
+    };
+    if timed {
+        run(calls / 10);
+        let t = std::time::Instant::now();
+        run(calls);
+        let ns = t.elapsed().as_secs_f64() * 1e9 / calls.max(1) as f64;
+        println!("{ns:.1}");
+        black_box(acc);
+    } else {
+        run(calls);
+        println!("{acc}");
     }
-    println!("{acc}");
     true
 }
 
