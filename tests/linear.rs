@@ -7,6 +7,7 @@ mod common;
 use common::{random_tree_urdf, rel_err, Rng};
 use gait_dyn::algorithms::*;
 use gait_dyn::error::Error;
+use gait_dyn::io::LoadError;
 use gait_dyn::linear::LinearCoordinates;
 use gait_dyn::model::Model;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -238,8 +239,10 @@ fn locking_equals_fixed_urdf() {
         for f in fixed.frames() {
             let a = lc.model().frame_id(&f.name).unwrap();
             let b = fixed.frame_id(&f.name).unwrap();
-            let dp = (ld.data().frame_position(a) - data.frame_position(b)).norm();
-            let dr = (ld.data().frame_rotation(a) - data.frame_rotation(b)).norm();
+            let dp =
+                (ld.data().frame_position(a).unwrap() - data.frame_position(b).unwrap()).norm();
+            let dr =
+                (ld.data().frame_rotation(a).unwrap() - data.frame_rotation(b).unwrap()).norm();
             assert!(dp < 1e-14 && dr < 1e-14, "frame {}: {dp:e}, {dr:e}", f.name);
         }
     }
@@ -455,7 +458,7 @@ fn mimic_model_loads_and_runs() {
     let xml = mimic_urdf();
     assert!(matches!(
         Model::from_urdf_str(&xml).unwrap_err(),
-        Error::Mimic { .. }
+        LoadError::Mimic { .. }
     ));
     let lc = LinearCoordinates::from_urdf_str(&xml).unwrap();
     assert_eq!(lc.names(), ["j1", "j2"]);
@@ -537,7 +540,7 @@ fn mimic_errors() {
     assert_eq!(lc.nz(), 12);
     assert!(matches!(
         LinearCoordinates::from_urdf("/nonexistent/x.urdf").unwrap_err(),
-        Error::Io { .. }
+        LoadError::Io { .. }
     ));
 }
 

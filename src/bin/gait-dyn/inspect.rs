@@ -46,7 +46,10 @@ pub(crate) fn inspect(args: &[String]) -> Result<(), CliError> {
         .enumerate()
         .map(|(k, f)| {
             let in_body = f.placement.inv_apply_point(&Vector3::zeros());
-            let world = data.frame_position(gait_dyn::model::FrameId(k));
+            // Every index of model.frames() is a frame of the model.
+            let world = data
+                .frame_position(gait_dyn::model::FrameId(k))
+                .unwrap_or_else(Vector3::zeros);
             (f.name.clone(), body_name(f.body), in_body, world)
         })
         .collect();
@@ -115,8 +118,7 @@ pub(crate) fn inspect(args: &[String]) -> Result<(), CliError> {
             code: EXIT_OUTPUT,
             message: e.to_string(),
         })?;
-        println!("{text}");
-        return Ok(());
+        return emit(&format!("{text}\n"));
     }
     let mut s = String::new();
     use std::fmt::Write as _;
@@ -189,6 +191,5 @@ pub(crate) fn inspect(args: &[String]) -> Result<(), CliError> {
     for (n, b, p, w) in &frames {
         let _ = writeln!(s, "  {:<24} {:<20} {:<30} {}", n, b, fmt3(p), fmt3(w));
     }
-    print!("{s}");
-    Ok(())
+    emit(&s)
 }
