@@ -399,20 +399,7 @@ impl OsimModel {
     pub fn from_file(path: impl AsRef<Path>) -> Result<OsimModel, LoadError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let io = |source| LoadError::Io {
-            file: file.clone(),
-            source,
-        };
-        let len = std::fs::metadata(path).map_err(io)?.len();
-        if len > MAX_OSIM_BYTES as u64 {
-            return Err(LoadError::TooLarge {
-                file,
-                line: 1,
-                column: 1,
-                what: format!("{len} bytes, above the {MAX_OSIM_BYTES} byte bound"),
-            });
-        }
-        let text = std::fs::read_to_string(path).map_err(io)?;
+        let text = super::read_bounded(path, &file, MAX_OSIM_BYTES)?;
         parse_osim(&text, &file)
     }
 

@@ -15,7 +15,6 @@ use crate::model::{JointKind, Model};
 use crate::spatial::rotation::Rot;
 use crate::spatial::{Inertia, Transform};
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
-use std::io::Read;
 use std::path::Path;
 
 pub use super::urdf_scan::{MAX_URDF_BYTES, MAX_XML_DEPTH, MAX_XML_ELEMENTS};
@@ -48,7 +47,7 @@ impl Model {
     pub fn from_urdf(path: impl AsRef<Path>) -> Result<Model> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let xml = read_bounded(path, &file, MAX_URDF_BYTES)?;
+        let xml = super::read_bounded(path, &file, MAX_URDF_BYTES)?;
         from_text(&xml, &file)
     }
 
@@ -109,36 +108,9 @@ impl LinearCoordinates {
     pub fn from_urdf(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let xml = read_bounded(path, &file, MAX_URDF_BYTES)?;
+        let xml = super::read_bounded(path, &file, MAX_URDF_BYTES)?;
         linear_from_text(&xml, &file)
     }
-}
-
-/// Reads at most `max` bytes of a file as text: the bound counts the bytes actually read
-/// (`Read::take`), so a device or pipe that reports size 0 (`/dev/zero`) is refused at the
-/// bound instead of read until memory runs out.
-pub(crate) fn read_bounded(path: &Path, file: &str, max: usize) -> Result<String> {
-    let io = |source| LoadError::Io {
-        file: file.to_string(),
-        source,
-    };
-    let f = std::fs::File::open(path).map_err(io)?;
-    let mut bytes = Vec::new();
-    f.take(max as u64 + 1).read_to_end(&mut bytes).map_err(io)?;
-    if bytes.len() > max {
-        return Err(LoadError::TooLarge {
-            file: file.to_string(),
-            line: 1,
-            column: 1,
-            what: format!("more than {max} bytes, above the {max} byte bound"),
-        });
-    }
-    String::from_utf8(bytes).map_err(|e| {
-        io(std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
-        ))
-    })
 }
 
 fn from_text(xml: &str, file: &str) -> Result<Model> {

@@ -500,50 +500,49 @@ pub(crate) fn finish(m: &mut Model, collapse: bool) {
 /// the links between (triangle inequality); for a prismatic joint `3 Σ_b m_b`. Every pivot of
 /// ABA at the joint, and the rounding error that forms it from the subtree's inertias, scale
 /// with it: the pivot test of ABA is relative to it (`DEFAULT_PIVOT_TOLERANCE`).
+///
+/// Each body's contributions are added walking up from it once (O(bodies × depth), not
+/// segments × bodies × depth: a 2048-joint chain took 27 s the other way); per segment they
+/// are summed in increasing body order, as a loop over the bodies below it would.
 fn pivot_scales(m: &Model) -> Vec<f64> {
     let nb = m.joints.len();
-    let mut out = Vec::with_capacity(m.segs.len());
-    for seg in &m.segs {
-        let root = seg.body;
-        let mut s = 0.0;
-        for b in 0..nb {
-            // Distance bound from the segment origin to b's origin, if b is below it.
-            let mut r = 0.0;
-            let mut i = b;
-            let below = loop {
-                if i == root {
-                    break true;
-                }
-                r += m.x_tree[i].trans.norm();
-                match m.parent[i] {
-                    Some(p) => i = p,
-                    None => break false,
-                }
-            };
-            if !below {
-                continue;
-            }
-            let inr = &m.inertia[b];
-            s += match seg.kind {
-                JointKind::Prismatic => 3.0 * inr.mass,
-                kind => {
-                    let c = if inr.mass > 0.0 {
-                        inr.h.norm() / inr.mass
-                    } else {
-                        0.0
-                    };
-                    let r = r + c;
-                    // Ī about the origin bounds Ī about the COM; add the shift to the joint.
-                    let rot = inr.inertia.trace() + 2.0 * inr.mass * r * r;
-                    // A custom joint's pivots mix rotations and translations: both bounds.
-                    match kind {
-                        JointKind::Custom(_) => rot + 3.0 * inr.mass,
-                        _ => rot,
+    let mut seg_at = vec![usize::MAX; nb];
+    for (k, seg) in m.segs.iter().enumerate() {
+        seg_at[seg.body] = k;
+    }
+    let mut out = vec![0.0; m.segs.len()];
+    for b in 0..nb {
+        let inr = &m.inertia[b];
+        let c = if inr.mass > 0.0 {
+            inr.h.norm() / inr.mass
+        } else {
+            0.0
+        };
+        // Distance bound from the origin of each segment above b to b's origin.
+        let mut r = 0.0;
+        let mut i = b;
+        loop {
+            if let Some(&k) = seg_at.get(i).filter(|&&k| k != usize::MAX) {
+                out[k] += match m.segs[k].kind {
+                    JointKind::Prismatic => 3.0 * inr.mass,
+                    kind => {
+                        let r = r + c;
+                        // Ī about the origin bounds Ī about the COM; add the shift to the joint.
+                        let rot = inr.inertia.trace() + 2.0 * inr.mass * r * r;
+                        // A custom joint's pivots mix rotations and translations: both bounds.
+                        match kind {
+                            JointKind::Custom(_) => rot + 3.0 * inr.mass,
+                            _ => rot,
+                        }
                     }
-                }
-            };
+                };
+            }
+            r += m.x_tree[i].trans.norm();
+            match m.parent[i] {
+                Some(p) => i = p,
+                None => break,
+            }
         }
-        out.push(s);
     }
     out
 }
