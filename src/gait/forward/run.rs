@@ -232,7 +232,7 @@ impl ForwardStudy {
             };
             let mut d = ev_data.borrow_mut();
             match forward_kinematics(model, &mut d, &q) {
-                Ok(()) => d.frame_position(map.toe).z,
+                Ok(()) => d.frame_position(map.toe).map_or(f64::NAN, |p| p.z),
                 Err(_) => f64::NAN,
             }
         };
@@ -242,7 +242,9 @@ impl ForwardStudy {
             };
             let mut d = ev_data.borrow_mut();
             match forward_kinematics(model, &mut d, &q) {
-                Ok(()) => (d.frame_placement(map.f_pelvis) * Point3::from(map.pelvis_com)).z,
+                Ok(()) => d
+                    .frame_placement(map.f_pelvis)
+                    .map_or(f64::NAN, |x| (x * Point3::from(map.pelvis_com)).z),
                 Err(_) => f64::NAN,
             }
         };
@@ -292,8 +294,8 @@ impl ForwardStudy {
         };
         let mut data = model.data();
         let mut samples = Vec::with_capacity(sol.output_times().len() + 1);
-        for (i, &t) in sol.output_times().iter().enumerate() {
-            samples.push(case.sample(&mut data, t, sol.output_state(i), &self.capsules)?);
+        for (&t, y) in sol.output_times().iter().zip(sol.output_states()) {
+            samples.push(case.sample(&mut data, t, y, &self.capsules)?);
         }
         let t_last = sol.final_time().unwrap_or(0.0);
         if let Some(y) = sol.final_state() {
