@@ -379,3 +379,83 @@ fn files_on_disk_by_extension() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+// ------------------------------------------------- hostile motion files (issue 10, B and E)
+
+#[test]
+fn tiny_time_steps_are_named_as_such() {
+    // 1e-300 s steps: the derivatives would overflow; the reader names the step, not a NaN later.
+    let text = "time,q\n0,0\n1e-300,1\n2e-300,0\n";
+    match parse_csv(text, "tiny.csv", &opts()).unwrap_err() {
+        IoError::TimeStep {
+            line, step, min, ..
+        } => {
+            assert_eq!(line, 3);
+            assert_eq!(step, 1e-300);
+            assert_eq!(min, gait_dyn::io::MIN_TIME_STEP);
+        }
+        e => panic!("{e}"),
+    }
+    let e = parse_csv(text, "tiny.csv", &opts())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("tiny.csv:3") && e.contains("step"), "{e}");
+    // 10 kHz sampling is fine.
+    assert!(parse_csv("time,q\n0,0\n0.0001,1\n", "ok.csv", &opts()).is_ok());
+}
+
+#[test]
+fn cr_only_line_ends_are_lines() {
+    let text = "time,q\r0,1\r0.5,1\r1,1\r";
+    let t = parse_csv(text, "mac.csv", &opts()).unwrap();
+    assert_eq!(t.time, [0.0, 0.5, 1.0]);
+    assert_eq!(t.column("q").unwrap(), [1.0, 1.0, 1.0]);
+    // Errors count lone CRs as line ends too; CRLF is one line end.
+    let e = parse_csv("time,q\r0,1\r0.5,x\r", "mac.csv", &opts()).unwrap_err();
+    assert!(matches!(e, IoError::BadNumber { line: 3, .. }), "{e}");
+    let e = parse_csv("time,q\r\n0,1\r\n0.5,x\r\n", "dos.csv", &opts()).unwrap_err();
+    assert!(matches!(e, IoError::BadNumber { line: 3, .. }), "{e}");
+    let mot = MOT.replace('\n', "\r");
+    assert_eq!(parse_mot(&mot, "ik.mot", &opts()).unwrap().len(), 3);
+}
+
+#[test]
+fn mot_row_and_column_counts_are_checked() {
+    let e = parse_mot(&MOT.replace("nRows=3", "nRows=4"), "ik.mot", &opts()).unwrap_err();
+    assert!(matches!(e, IoError::Header { line: 3, .. }), "{e}");
+    assert!(
+        e.to_string().contains("nRows=4") && e.to_string().contains("3 data rows"),
+        "{e}"
+    );
+    let e = parse_mot(&MOT.replace("nColumns=4", "nColumns=5"), "ik.mot", &opts()).unwrap_err();
+    assert!(matches!(e, IoError::Header { line: 4, .. }), "{e}");
+    assert!(e.to_string().contains("nColumns=5"), "{e}");
+    let e = parse_mot(&MOT.replace("nRows=3", "nRows=three"), "ik.mot", &opts()).unwrap_err();
+    assert!(matches!(e, IoError::Header { line: 3, .. }), "{e}");
+    // Without the counts (hand-written files) nothing is checked.
+    let bare = MOT.replace("nRows=3\n", "").replace("nColumns=4\n", "");
+    assert_eq!(parse_mot(&bare, "ik.mot", &opts()).unwrap().len(), 3);
+}
+
+#[test]
+fn wide_headers_and_long_maps_are_checked_in_linear_time() {
+    // 100,000 columns, the last a duplicate of the first: found, named by both positions.
+    let mut header: Vec<String> = (0..100_000).map(|i| format!("c{i}")).collect();
+    header[0] = "time".into();
+    header.push("c1".into());
+    let text = format!("{}\n", header.join(","));
+    let e = parse_csv(&text, "wide.csv", &opts()).unwrap_err();
+    assert!(e.to_string().contains("columns 2 and 100001"), "{e}");
+    // A map of 100,000 lines with a repeated joint at the end.
+    let mut map: String = (0..100_000).map(|i| format!("c{i},j{i}\n")).collect();
+    map.push_str("x,j5\n");
+    let e = parse_map(&map, "map.csv").unwrap_err();
+    assert!(matches!(e, IoError::Map { line: 100_001, .. }), "{e}");
+}
+
+#[cfg(unix)]
+#[test]
+fn unbounded_motion_files_are_refused_at_the_size_bound() {
+    let e = read_motion(std::path::Path::new("/dev/zero"), &opts()).unwrap_err();
+    assert!(matches!(e, IoError::TooLarge { .. }), "{e}");
+}

@@ -41,6 +41,15 @@ use std::io::Write;
 use std::path::Path;
 use thiserror::Error;
 
+/// Largest motion file read, in bytes (counted while reading, so a device such as `/dev/zero`
+/// is refused here too): about 200,000 rows of 25 columns, read in about a second.
+pub const MAX_MOTION_BYTES: usize = 64 * 1024 * 1024;
+
+/// Smallest time step between two rows accepted, in seconds (a 1 GHz sample rate: far above
+/// any motion capture or simulation output). Below it the differences that velocities and
+/// accelerations are taken from overflow (1/Δt² for Δt = 1e-300 is infinite).
+pub const MIN_TIME_STEP: f64 = 1e-9;
+
 /// Errors of motion-file reading and table writing. `path` is the file (or the name given to
 /// the `parse_*` functions); `line` and `column` are 1-based.
 #[derive(Debug, Error)]
@@ -54,6 +63,30 @@ pub enum IoError {
         /// Underlying error.
         #[source]
         source: std::io::Error,
+    },
+    /// The file is larger than [`MAX_MOTION_BYTES`].
+    #[error("{path}: too large: more than {max} bytes")]
+    TooLarge {
+        /// File.
+        path: String,
+        /// The bound.
+        max: usize,
+    },
+    /// Two rows closer in time than [`MIN_TIME_STEP`].
+    #[error("{path}:{line}: column {column} (time): the step from the previous row ({previous} s) is {step:e} s, below the {min:e} s the readers accept (derivatives of the motion would overflow)")]
+    TimeStep {
+        /// File.
+        path: String,
+        /// Line.
+        line: usize,
+        /// Column of the time.
+        column: usize,
+        /// The step.
+        step: f64,
+        /// The time on the previous data row.
+        previous: f64,
+        /// [`MIN_TIME_STEP`].
+        min: f64,
     },
     /// No header, or a header but no data row.
     #[error("{path}: no data ({what})")]
@@ -282,10 +315,29 @@ pub struct OutputColumn<'a> {
     pub values: &'a [f64],
 }
 
+/// Reads at most [`MAX_MOTION_BYTES`] of a file (the bound counts the bytes read).
 fn read_text(path: &Path) -> Result<String, IoError> {
-    std::fs::read_to_string(path).map_err(|source| IoError::Io {
+    use std::io::Read;
+    let io = |source| IoError::Io {
         path: path.display().to_string(),
         source,
+    };
+    let f = std::fs::File::open(path).map_err(io)?;
+    let mut bytes = Vec::new();
+    f.take(MAX_MOTION_BYTES as u64 + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() > MAX_MOTION_BYTES {
+        return Err(IoError::TooLarge {
+            path: path.display().to_string(),
+            max: MAX_MOTION_BYTES,
+        });
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        io(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        ))
     })
 }
 
@@ -351,10 +403,28 @@ fn is_degrees(unit: &str) -> bool {
     )
 }
 
-/// Lines with their 1-based numbers, BOM and line ends removed.
+/// Lines with their 1-based numbers, BOM and line ends removed. A line ends at `\n`, `\r\n`
+/// or a lone `\r` (classic Mac OS line ends: without it such a file is one line whose "header"
+/// holds every row).
 fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end()))
+    let mut rest = Some(text);
+    std::iter::from_fn(move || {
+        let t = rest?;
+        match t.find(['\n', '\r']) {
+            Some(i) => {
+                let skip = if t[i..].starts_with("\r\n") { 2 } else { 1 };
+                rest = Some(&t[i + skip..]);
+                Some(&t[..i])
+            }
+            None => {
+                rest = None;
+                (!t.is_empty()).then_some(t)
+            }
+        }
+    })
+    .enumerate()
+    .map(|(i, l)| (i + 1, l.trim_end()))
 }
 
 fn skip_line(l: &str) -> bool {
@@ -451,6 +521,16 @@ fn parse_rows<'a>(
                         previous,
                     });
                 }
+                if t - previous < MIN_TIME_STEP {
+                    return Err(IoError::TimeStep {
+                        path: path.into(),
+                        line,
+                        column: spec.time_col + 1,
+                        step: t - previous,
+                        previous,
+                        min: MIN_TIME_STEP,
+                    });
+                }
             }
             time.push(t);
             for ((c, v), s) in columns.iter_mut().zip(values).zip(&spec.scale) {
@@ -488,6 +568,8 @@ fn check_labels(
     opts: &ReadOptions,
     first_is_default: bool,
 ) -> Result<usize, IoError> {
+    // Hashed: a header of a million columns is checked in linear time.
+    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
     for (j, l) in labels.iter().enumerate() {
         if l.is_empty() {
             return Err(IoError::Header {
@@ -496,7 +578,7 @@ fn check_labels(
                 message: format!("column {} has an empty name", j + 1),
             });
         }
-        if let Some(k) = labels[..j].iter().position(|m| m == l) {
+        if let Some(k) = seen.insert(l.as_str(), j) {
             return Err(IoError::Header {
                 path: path.into(),
                 line,
@@ -645,6 +727,9 @@ pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
 pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTable, IoError> {
     let mut lines = numbered_lines(text);
     let mut in_degrees = false;
+    // `nRows=` and `nColumns=` as declared, with their lines (checked against the data).
+    let mut declared_rows: Option<(usize, usize)> = None;
+    let mut declared_columns: Option<(usize, usize)> = None;
     let mut last_line = 0;
     let mut found_end = false;
     for (line, l) in lines.by_ref() {
@@ -655,6 +740,18 @@ pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
             break;
         }
         if let Some((k, v)) = t.split_once('=') {
+            let count = |what: &str| -> Result<usize, IoError> {
+                v.trim().parse().map_err(|_| IoError::Header {
+                    path: path.into(),
+                    line,
+                    message: format!("{what} must be a count, not `{}`", v.trim()),
+                })
+            };
+            if k.trim().eq_ignore_ascii_case("nRows") {
+                declared_rows = Some((count("nRows")?, line));
+            } else if k.trim().eq_ignore_ascii_case("nColumns") {
+                declared_columns = Some((count("nColumns")?, line));
+            }
             if k.trim().eq_ignore_ascii_case("inDegrees") {
                 in_degrees = match v.trim().to_ascii_lowercase().as_str() {
                     "yes" | "true" => true,
@@ -709,6 +806,18 @@ pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
             ),
         });
     }
+    if let Some((n, line)) = declared_columns {
+        if n != labels.len() {
+            return Err(IoError::Header {
+                path: path.into(),
+                line,
+                message: format!(
+                    "nColumns={n}, but the column labels (line {header_line}) name {}",
+                    labels.len()
+                ),
+            });
+        }
+    }
     let time_col = check_labels(path, header_line, &labels, opts, false)?;
     let scale = labels
         .iter()
@@ -729,7 +838,17 @@ pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
         scale,
         time_col,
     };
-    parse_rows(spec, lines, |l| l.split_whitespace().collect())
+    let table = parse_rows(spec, lines, |l| l.split_whitespace().collect())?;
+    if let Some((n, line)) = declared_rows {
+        if n != table.len() {
+            return Err(IoError::Header {
+                path: path.into(),
+                line,
+                message: format!("nRows={n}, but the file has {} data rows", table.len()),
+            });
+        }
+    }
+    Ok(table)
 }
 
 /// Parses a column map (`file_column,joint_name` per line); `path` names the source in errors.
@@ -740,6 +859,9 @@ pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
 /// named).
 pub fn parse_map(text: &str, path: &str) -> Result<ColumnMap, IoError> {
     let mut entries: Vec<MapEntry> = Vec::new();
+    // Lines of the columns and joints mapped so far (hashed: linear in the file).
+    let mut columns_at: std::collections::HashMap<String, usize> = Default::default();
+    let mut joints_at: std::collections::HashMap<String, usize> = Default::default();
     let mut first = true;
     for (line, l) in numbered_lines(text) {
         if skip_line(l) {
@@ -768,18 +890,20 @@ pub fn parse_map(text: &str, path: &str) -> Result<ColumnMap, IoError> {
         if fields[0].is_empty() || fields[1].is_empty() {
             return Err(err("empty column or joint name".into()));
         }
-        if let Some(p) = entries.iter().find(|e| e.file_column == fields[0]) {
+        if let Some(p) = columns_at.get(fields[0]) {
             return Err(err(format!(
-                "column `{}` is already mapped on line {}",
-                fields[0], p.line
+                "column `{}` is already mapped on line {p}",
+                fields[0]
             )));
         }
-        if let Some(p) = entries.iter().find(|e| e.joint_name == fields[1]) {
+        if let Some(p) = joints_at.get(fields[1]) {
             return Err(err(format!(
-                "joint `{}` is already mapped on line {}",
-                fields[1], p.line
+                "joint `{}` is already mapped on line {p}",
+                fields[1]
             )));
         }
+        columns_at.insert(fields[0].to_string(), line);
+        joints_at.insert(fields[1].to_string(), line);
         entries.push(MapEntry {
             file_column: fields[0].into(),
             joint_name: fields[1].into(),
