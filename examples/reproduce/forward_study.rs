@@ -209,9 +209,9 @@ fn series_z(r: &ForwardRun, k: usize, name: &str, i: usize) -> Series {
     )
 }
 
-fn series_ref(r: &ForwardRun, k: usize) -> Series {
+fn series_ref(r: &ForwardRun, k: usize, what: &str) -> Series {
     Series::from_points(
-        "normal gait (data, 5-harmonic fit)",
+        format!("normal gait (data, 5-harmonic fit){what}"),
         r.samples.iter().map(|s| (s.t, s.z_ref[k])).collect(),
         BLACK_C,
         Dash::Solid,
@@ -220,25 +220,35 @@ fn series_ref(r: &ForwardRun, k: usize) -> Series {
 
 /// (a) hip rotation θ3, (b) pelvic obliquity ψ3 for a set of cases.
 fn kinematics_figure(
+    fd: FdMode,
     name: &str,
     title: &str,
     runs: &[&ForwardRun],
     labels: &[String],
     note: String,
 ) -> Figure {
+    // Which measured angle the reference θ3 is (a declared convention, docs/reproduce.md).
+    let theta3_ref = match fd.reading().theta3 {
+        gait_dyn::gait::forward::Theta3Reading::PelvisRotation => {
+            ": the pelvis's world rotation (library reading)"
+        }
+        gait_dyn::gait::forward::Theta3Reading::MinusHipRotation => {
+            ": −(stance hip rotation), the code's HRST"
+        }
+    };
     let mut a = Panel::new(
         "(a) horizontal plane: hip (pelvic) rotation θ3",
         "time from start of single support (s)",
         "hip rotation θ3 (rad)",
     )
-    .with(series_ref(runs[0], 2))
+    .with(series_ref(runs[0], 2, theta3_ref))
     .legend(Legend::UpperLeft);
     let mut b = Panel::new(
         "(b) frontal plane: pelvic obliquity ψ3 (+ swing side up)",
         "time from start of single support (s)",
         "pelvic obliquity ψ3 (rad)",
     )
-    .with(series_ref(runs[0], 3))
+    .with(series_ref(runs[0], 3, ": pelvic obliquity"))
     .legend(Legend::LowerLeft);
     for (i, (r, l)) in runs.iter().zip(labels).enumerate() {
         a = a.with(series_z(r, 2, l, i));
@@ -432,7 +442,19 @@ fn appendix_panels(runs: &[&ForwardRun], specs: &[PanelSpec]) -> Result<Vec<Pane
     let mut panels = Vec::new();
     for (title, y, c0, angle, power) in specs {
         let mut p = Panel::new(*title, xl, *y);
-        if power.is_none() {
+        if let Some(joint) = power {
+            // The thesis's black power curves: normal gait's, the baseline torques (those of
+            // the full-strength case) times the reference motion's rates.
+            p = p.with(Series::from_points(
+                "normal gait (data torques × data rates)",
+                reference_power(runs[0], joint)?
+                    .into_iter()
+                    .map(|(t, w)| (c0 + t, w))
+                    .collect(),
+                BLACK_C,
+                Dash::Solid,
+            ));
+        } else {
             p = p.with(Series::from_points(
                 "normal gait (data, 5-harmonic fit)",
                 runs[0]
@@ -469,6 +491,38 @@ fn appendix_panels(runs: &[&ForwardRun], specs: &[PanelSpec]) -> Result<Vec<Pane
         panels.push(p.hline("zero", 0.0, GREY_C));
     }
     Ok(panels)
+}
+
+/// Normal gait's power at `joint` along a run's times, per kg: the run's baseline torque
+/// (`tau_base`, the unperturbed torque at that time) times the reference rate q̇_ref = G·ż_ref
+/// (central differences of z_ref on the uniform samples).
+fn reference_power(r: &ForwardRun, joint: &str) -> Result<Vec<(f64, f64)>, String> {
+    let map = gait_dyn::gait::forward::ThesisMap::new(
+        &gait_dyn::gait::skeleton::SkeletonParameters::thesis(),
+        gait_dyn::gait::coordinates::SwingLegReading::SagittalSwingLeg,
+    )
+    .map_err(|e| e.to_string())?;
+    let j = r
+        .joint_names
+        .iter()
+        .position(|n| n == joint)
+        .ok_or_else(|| format!("no joint {joint}"))?;
+    let g = map.g();
+    let qj = |s: &Sample| (0..6).map(|k| g[(j, k)] * s.z_ref[k]).sum::<f64>();
+    let n = r.samples.len();
+    Ok((0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            let (sa, sb) = (&r.samples[a], &r.samples[b]);
+            let rate = if b > a {
+                (qj(sb) - qj(sa)) / (sb.t - sa.t)
+            } else {
+                0.0
+            };
+            let s = &r.samples[i];
+            (s.t, s.tau_base[j] * rate / r.body_mass_kg)
+        })
+        .collect())
 }
 
 /// Fig. A.1: sagittal angles and joint powers of both legs for the abductor cases.
@@ -890,7 +944,7 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
     let obl: Vec<f64> = w.iter().map(|w| range_of(w, 3)).collect();
     let rot: Vec<f64> = w.iter().map(|w| range_of(w, 2)).collect();
     part.figures.push((
-        kinematics_figure(&format!("fig4_2_abductor_levels_pelvis{suf}"), "Fig. 4.2 — pelvic kinematics with full, 50 % and no hip abductors (no crutch)", ab, &labels(ab),
+        kinematics_figure(fd, &format!("fig4_2_abductor_levels_pelvis{suf}"), "Fig. 4.2 — pelvic kinematics with full, 50 % and no hip abductors (no crutch)", ab, &labels(ab),
             format!("Thesis: obliquity range ×{} paralysed vs full; hip rotation range {} → {} rad. Ours over the common {tc:.3} s: obliquity {:.3}/{:.3}/{:.3} rad, rotation {:.3}/{:.3}/{:.3} rad. Runs: {}",
                 r.value("fig4_2_obliquity_range_ratio")?, r.value("fig4_2_hip_rotation_range_full")?, r.value("fig4_2_hip_rotation_range_paralysed")?,
                 obl[0], obl[1], obl[2], rot[0], rot[1], rot[2], stops(ab))),
@@ -1257,7 +1311,7 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
     let tct = common_t(to);
     let ot: Vec<f64> = to.iter().map(|r| range_of(&window(r, tct), 3)).collect();
     let rt: Vec<f64> = to.iter().map(|r| range_of(&window(r, tct), 2)).collect();
-    part.figures.push((kinematics_figure(&format!("fig4_6_torso_tilt_pelvis{suf}"), "Fig. 4.6 — pelvic kinematics with the torso tilted over the stance leg (paralysed abductors)", to, &labels(to),
+    part.figures.push((kinematics_figure(fd, &format!("fig4_6_torso_tilt_pelvis{suf}"), "Fig. 4.6 — pelvic kinematics with the torso tilted over the stance leg (paralysed abductors)", to, &labels(to),
         format!("Ranges over 0–{tct:.3} s: obliquity {}, rotation {}. Runs: {}", fmt3(&ot), fmt3(&rt), stops(to))), "4.6".into()));
     part.figures.push((
         heights_figure(
@@ -1300,7 +1354,7 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
         .iter()
         .map(|r| min_of(&window(r, tch), |s| s.toe_height))
         .collect();
-    part.figures.push((kinematics_figure(&format!("fig4_10_hip_hike_pelvis{suf}"), "Fig. 4.10 — pelvic kinematics with the hip hiked 12° and 24° (paralysed abductors)", hk, &labels(hk),
+    part.figures.push((kinematics_figure(fd, &format!("fig4_10_hip_hike_pelvis{suf}"), "Fig. 4.10 — pelvic kinematics with the hip hiked 12° and 24° (paralysed abductors)", hk, &labels(hk),
         format!("Hip hiking = added initial obliquity. Ranges over 0–{tch:.3} s: obliquity {}. Runs: {}", fmt3(&oh), stops(hk))), "4.10".into()));
     part.figures.push((
         heights_figure(
@@ -1349,7 +1403,7 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
     let tcc = common_t(cr);
     let oc: Vec<f64> = cr.iter().map(|r| range_of(&window(r, tcc), 3)).collect();
     let rc: Vec<f64> = cr.iter().map(|r| range_of(&window(r, tcc), 2)).collect();
-    part.figures.push((kinematics_figure(&format!("fig4_12_vertical_crutch_pelvis{suf}"), "Fig. 4.12 — pelvic kinematics with a vertical contralateral crutch (paralysed abductors)", cr, &labels(cr),
+    part.figures.push((kinematics_figure(fd, &format!("fig4_12_vertical_crutch_pelvis{suf}"), "Fig. 4.12 — pelvic kinematics with a vertical contralateral crutch (paralysed abductors)", cr, &labels(cr),
         format!("Ranges over 0–{tcc:.3} s: obliquity {}, rotation {}. Runs: {}", fmt3(&oc), fmt3(&rc), stops(cr))), "4.12".into()));
     let s = &mut part.summary;
     let half = oc[2] / oc[0];
@@ -1385,7 +1439,7 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
     let tca = common_t(an);
     let oa: Vec<f64> = an.iter().map(|r| range_of(&window(r, tca), 3)).collect();
     let ra: Vec<f64> = an.iter().map(|r| range_of(&window(r, tca), 2)).collect();
-    part.figures.push((kinematics_figure(&format!("fig4_14_angled_crutch_pelvis{suf}"), "Fig. 4.14 — pelvic kinematics with a 15 % BW crutch at 0.2 and 0.4 rad (paralysed abductors)", an, &labels(an),
+    part.figures.push((kinematics_figure(fd, &format!("fig4_14_angled_crutch_pelvis{suf}"), "Fig. 4.14 — pelvic kinematics with a 15 % BW crutch at 0.2 and 0.4 rad (paralysed abductors)", an, &labels(an),
         format!("Ranges over 0–{tca:.3} s: obliquity {}, rotation {}. Runs: {}", fmt3(&oa), fmt3(&ra), stops(an))), "4.14".into()));
     let s = &mut part.summary;
     let (v, crit) = monotone(&ra[1..], Dir::Up, eps_of(&ra));
