@@ -351,11 +351,27 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
     part.summary.notes.push("Inverse dynamics: the 12-joint tree (RNEA) driven by the OpenSim stride, the subject's own single support (0.41 s), crutch loads as % of m·g (docs/inverse-dynamics.md lists the departures: no shared ψ1, the tree's generalized forces instead of the hand-written RHS, rigid torso).".into());
 
     // ---- fig. 4.17
+    // OpenSim's own hip_adduction_r coordinate moment (+ abductor after the sign flip), raw
+    // samples in single support: the curve the "data" line is mapped from, to show the mapping.
+    let gait = gait_dyn::gait::data::NormalGait::embedded().map_err(|e| e.to_string())?;
+    let ev = gait.events;
+    let t_ss0 = ev.time_of_cycle(ev.left_toe_off);
+    let raw_add: Vec<(f64, f64)> = gait
+        .time()
+        .iter()
+        .zip(
+            gait.moment_column("hip_adduction_r")
+                .ok_or("no hip_adduction_r moment column")?,
+        )
+        .map(|(&ts, m)| (ts - t_ss0, -m))
+        .filter(|(t, _)| (0.0..=ev.single_support_s() + 1e-9).contains(t))
+        .collect();
+    let raw_mean = raw_add.iter().map(|p| p.1).sum::<f64>() / raw_add.len().max(1) as f64;
     let xl = "time from start of single support (s)";
     let cmp_panel = |title: &str, y: &str, j: usize| -> Panel {
         Panel::new(title, xl, y)
             .with(Series::new(
-                "data: OpenSim ID of the same stride",
+                "data: OpenSim ID of the same stride, its whole hip (ankle) moment mapped to this skeleton joint's axis",
                 &t,
                 &normal.data_nm_per_kg[j],
                 BLACK_C,
@@ -374,10 +390,16 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
     part.figures.push((
         Figure::new("fig4_17_frontal_torques", "Fig. 4.17 — frontal-plane torques of normal gait: model (inverse dynamics) vs data",
             vec![cmp_panel("(a) stance ankle inversion/eversion (+ shank tilts outward)", "torque (N·m/kg)", i_ank_add),
-                 cmp_panel("(b) stance hip abduction (+ abductor)", "torque (N·m/kg)", i_add)])
-            .note(format!("Mean stance abductor: model {add_mean:.3}, data {add_data:.3} N·m/kg. The model has no foot: its frontal ankle torque stands in for the centre of pressure.")),
+                 cmp_panel("(b) stance hip abduction (+ abductor)", "torque (N·m/kg)", i_add).with(Series::from_points(
+                     "OpenSim's hip_adduction_r coordinate moment, sign flipped (60 Hz samples)", raw_add, GREY_C, Dash::Points))])
+            .note(format!("Mean stance abductor: model {add_mean:.3}, data mapped to st_hip_add {add_data:.3}, OpenSim's hip_adduction_r coordinate moment {raw_mean:.3} N·m/kg                 (the mapping projects OpenSim's whole hip moment vector, flexion and rotation included, on the skeleton's axes: docs/conventions.md).                 The model has no foot: its frontal ankle torque stands in for the centre of pressure.")),
         "4.17".into(),
     ));
+    part.summary.conventions.push(crate::summary::Convention {
+        choice: "fig. 4.17's and App. B's 'data': OpenSim's whole hip moment vector (flexion, adduction, rotation) mapped by virtual power onto the skeleton's st_hip_add axis".into(),
+        alternative: "OpenSim's hip_adduction_r coordinate moment as it stands (its own axis)".into(),
+        effect: format!("stance mean abductor moment of the data {add_data:.3} → {raw_mean:.3} N·m/kg (the model's: {add_mean:.3})"),
+    });
     // ---- fig. 4.18
     let mut p18 = Panel::new(
         "crutch load that replaces paralysed stance abductors",

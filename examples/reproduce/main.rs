@@ -161,6 +161,7 @@ fn run() -> Result<(), String> {
     for p in parts {
         all.absorb(p?);
     }
+    timing_convention(&mut all.summary);
     fill_uncomputed(&ctx.reference, &mut all.summary)?;
     all.summary.missing(
         "drawings",
@@ -210,6 +211,45 @@ fn run() -> Result<(), String> {
         t0.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// The timing convention (the thesis's 1 s cycle plays the 1.2317 s stride 1.23× faster), with
+/// its effect read from the two timings' own results.
+fn timing_convention(s: &mut Summary) {
+    let find = |id: &str, study: &str| {
+        s.comparisons
+            .iter()
+            .find(|c| c.id == id && c.study == study)
+            .and_then(|c| c.ours)
+    };
+    let id_thesis = find(
+        "ch5_crutch_load_vertical",
+        "Inverse dynamics, 10 DOF, thesis timing (1 s cycle)",
+    );
+    let id_subject = find(
+        "ch5_crutch_load_vertical",
+        "Inverse dynamics, 10 DOF, subject's timing (§4.2, App. B)",
+    );
+    let fd_thesis = find(
+        "fig4_2_obliquity_range_ratio",
+        forward_study::study_name(forward_study::FdMode::Thesis),
+    );
+    let fd_subject = find(
+        "fig4_2_obliquity_range_ratio",
+        forward_study::study_name(forward_study::FdMode::SubjectTiming),
+    );
+    let f = |v: Option<f64>, scale: f64| v.map_or("–".into(), |x| format!("{:.2}", scale * x));
+    s.conventions.push(summary::Convention {
+        choice: "timing: the thesis's 1 s cycle (single support 0.4 s), which plays the 1.2317 s stride 1.23× faster".into(),
+        alternative: "the stride's own events (1.2317 s cycle, single support 0.410 s; column 'subject's timing')".into(),
+        effect: format!(
+            "ID mean crutch load for zero abductor moment, vertical: {} → {} % BW; FD obliquity-range ratio paralysed / full: {} → {}",
+            f(id_thesis, 100.0),
+            f(id_subject, 100.0),
+            f(fd_thesis, 1.0),
+            f(fd_subject, 1.0)
+        ),
+    });
 }
 
 /// Every thesis *result* that no study compared is listed with an empty "ours" and the reason,
