@@ -27,10 +27,14 @@ pub mod swing;
 /// Any error of the gait layer (each variant wraps one module's error, which names what is at
 /// fault).
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum GaitError {
     /// From the engine (model loading, algorithms).
     #[error(transparent)]
     Engine(#[from] crate::error::Error),
+    /// From reading a model file.
+    #[error(transparent)]
+    Load(Box<crate::io::LoadError>),
     /// From the skeleton parameters.
     #[error(transparent)]
     Skeleton(#[from] skeleton::SkeletonError),
@@ -55,4 +59,10 @@ pub enum GaitError {
     /// From the swing-leg double pendulum.
     #[error(transparent)]
     Swing(#[from] swing::SwingError),
+}
+
+impl From<crate::io::LoadError> for GaitError {
+    fn from(e: crate::io::LoadError) -> Self {
+        GaitError::Load(Box::new(e))
+    }
 }

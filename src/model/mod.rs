@@ -229,19 +229,11 @@ pub(crate) struct ModelCustom {
 }
 
 impl Model {
-    /// Loads a model from a URDF file with options (e.g. `collapse: false`).
-    pub fn from_urdf_with(
-        path: impl AsRef<std::path::Path>,
-        options: LoadOptions,
-    ) -> Result<Model> {
-        let m = Model::from_urdf(path)?;
-        Ok(if options.collapse { m } else { m.uncollapsed() })
-    }
-    /// Loads a model from URDF text with options.
-    pub fn from_urdf_str_with(xml: &str, options: LoadOptions) -> Result<Model> {
-        let m = Model::from_urdf_str(xml)?;
-        Ok(if options.collapse { m } else { m.uncollapsed() })
-    }
+    /// Most coordinates (degrees of freedom) a model may have ([`Error::TooManyCoordinates`]
+    /// above): a workspace holds nv × nv matrices (the mass matrix: 32 MB at this bound) and
+    /// CRBA walks every coordinate's ancestors (at most nv²/2), so every model stays within
+    /// tens of MB; the largest human models have about 100 coordinates.
+    pub const MAX_DOF: usize = build::MAX_DOF;
     /// The same model with every joint its own body in the dynamics passes (no collapsed
     /// multi-DOF joints): slower, same results. For comparisons and debugging.
     pub fn uncollapsed(&self) -> Model {
@@ -362,6 +354,10 @@ impl Model {
         self.gravity
     }
     /// A copy of this model with another gravity vector.
+    ///
+    /// # Errors
+    /// [`Error::NonFiniteInput`] for a non-finite component, [`Error::OutOfBounds`] for one
+    /// larger in magnitude than [`MAX_MAGNITUDE`] (the bound of model files).
     pub fn with_gravity(&self, gravity: Vector3<f64>) -> Result<Model> {
         for (i, g) in gravity.iter().enumerate() {
             if !g.is_finite() {
@@ -371,6 +367,7 @@ impl Model {
                     value: *g,
                 });
             }
+            check_bound(|| format!("gravity[{i}]"), *g)?;
         }
         let mut m = self.clone();
         m.gravity = gravity;
@@ -386,6 +383,9 @@ impl Model {
         self.inertia.iter().map(|i| i.mass).sum()
     }
     /// The coordinate index of a moving joint.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] when no moving joint has that name.
     pub fn joint_index(&self, name: &str) -> Result<usize> {
         self.joint_names
             .iter()
@@ -396,6 +396,9 @@ impl Model {
             })
     }
     /// The id of a named frame (any URDF link name).
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] when no frame has that name.
     pub fn frame_id(&self, name: &str) -> Result<FrameId> {
         self.frames
             .iter()
@@ -407,6 +410,9 @@ impl Model {
             })
     }
     /// The frame behind an id.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] for an id this model did not give.
     pub fn frame(&self, id: FrameId) -> Result<&Frame> {
         self.frames.get(id.0).ok_or_else(|| Error::UnknownName {
             kind: NameKind::Frame,
@@ -425,6 +431,13 @@ impl Model {
     /// A copy of this model with one link's inertial replaced: `mass` (kg), centre of mass
     /// `com` and rotational inertia `inertia_com` about it, both in the link's own frame.
     /// This is how a segment is edited for a patient without writing a URDF.
+    ///
+    /// # Errors
+    /// [`Error::UnknownName`] for a link the model does not have,
+    /// [`Error::NonPhysicalInertia`] for a non-finite, negative or non-physical inertial, and
+    /// [`Error::OutOfBounds`] for a number larger in magnitude than [`MAX_MAGNITUDE`] (the
+    /// bound of model files, so an edit cannot make what a file could not), and the build errors
+    /// of the edited tree (e.g. [`Error::MasslessLeaf`]).
     pub fn with_link_inertial(
         &self,
         link: &str,
@@ -442,6 +455,15 @@ impl Model {
                 name: link.to_string(),
             })?;
         build::validate_inertial(link, mass, &com, &inertia_com)?;
+        // An edit is held to the bound of the files a model is loaded from.
+        check_bound(|| format!("mass of link '{link}'"), mass)?;
+        for (i, x) in com.iter().enumerate() {
+            check_bound(|| format!("centre of mass[{i}] of link '{link}'"), *x)?;
+        }
+        for (i, x) in inertia_com.iter().enumerate() {
+            let (r, c) = (i % 3, i / 3);
+            check_bound(|| format!("inertia[({r}, {c})] of link '{link}'"), *x)?;
+        }
         desc.links[idx].inertia = Inertia::from_com(mass, com, inertia_com);
         let mut m = build::build_with(desc, self.collapse)?;
         m.gravity = self.gravity;
@@ -451,6 +473,25 @@ impl Model {
     pub(crate) fn check_q(&self, what: &'static str, x: &[f64]) -> Result<()> {
         check_vector(what, x, self.nq())
     }
+}
+
+/// Largest magnitude of a number a model holds (lengths in m, masses in kg, inertias in
+/// kg·m², gravity in m/s², joint values): the bound the URDF and OpenSim readers apply to every
+/// number they read, and the edits ([`Model::with_link_inertial`], [`Model::with_gravity`],
+/// [`Model::lock_joints`]) to theirs. Far beyond any body, small enough that the dynamics'
+/// products (mass × length² × velocity²) stay finite.
+pub const MAX_MAGNITUDE: f64 = 1e9;
+
+/// `Err(Error::OutOfBounds)` when `|value| > MAX_MAGNITUDE`.
+pub(crate) fn check_bound(what: impl FnOnce() -> String, value: f64) -> Result<()> {
+    if value.abs() > MAX_MAGNITUDE {
+        return Err(Error::OutOfBounds {
+            what: what(),
+            value,
+            bound: MAX_MAGNITUDE,
+        });
+    }
+    Ok(())
 }
 
 /// Checks the length of an output buffer of an `_into` function.

@@ -27,6 +27,7 @@ pub const THESIS_DRIVEN_JOINTS: [&str; 7] = [
 
 /// Errors of the forward-dynamics studies.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ForwardError {
     /// The normal-gait data could not be loaded or converted.
     #[error("normal-gait data: {0}")]
@@ -42,6 +43,9 @@ pub enum ForwardError {
     /// The engine failed (model building or an algorithm).
     #[error("engine: {0}")]
     Engine(#[from] crate::error::Error),
+    /// The skeleton's URDF could not be loaded.
+    #[error("skeleton model: {0}")]
+    Load(Box<crate::io::LoadError>),
     /// The skeleton parameters are not physical.
     #[error("skeleton parameters: {0}")]
     Skeleton(#[from] SkeletonError),
@@ -66,6 +70,12 @@ pub enum ForwardError {
     /// The integrator rejected its input (nothing was integrated).
     #[error("integrator input: {0}")]
     Integrator(String),
+}
+
+impl From<crate::io::LoadError> for ForwardError {
+    fn from(e: crate::io::LoadError) -> Self {
+        ForwardError::Load(Box::new(e))
+    }
 }
 
 /// Where the baseline joint torques come from.
