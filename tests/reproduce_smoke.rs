@@ -140,6 +140,11 @@ mod summary;
 #[path = "../examples/reproduce/animate.rs"]
 mod animate;
 
+// The figure module (the animations write their stills with its PNG writer).
+#[allow(dead_code)]
+#[path = "../examples/reproduce/plot.rs"]
+mod plot;
+
 use summary::{monotone, Dir, Mode, Summary, Verdict};
 
 fn tempdir(name: &str) -> std::path::PathBuf {
@@ -255,4 +260,21 @@ fn animations_are_written_as_gifs() {
     assert_eq!(files, vec!["animations/still.gif".to_string()]);
     let bytes = std::fs::read(dir.join("animations/still.gif")).expect("gif");
     assert!(bytes.starts_with(b"GIF89a") && bytes.len() > 1000);
+    // Three frames, each decoded to the frame size, with the fixed palette's colours: the
+    // drawing's blue stance leg and green crutch arrow come through.
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut dec = opts.read_info(bytes.as_slice()).expect("decode");
+    let (mut frames, mut blue, mut green) = (0, false, false);
+    while let Some(f) = dec.read_next_frame().expect("frame") {
+        frames += 1;
+        assert_eq!((f.width, f.height), (560, 300));
+        for px in f.buffer.chunks_exact(4) {
+            blue |= px[..3] == [0, 114, 178];
+            green |= px[..3] == [0, 158, 115];
+        }
+    }
+    assert_eq!(frames, 3);
+    assert!(blue && green, "blue {blue}, green {green}");
+    assert!(dir.join("animations/still.png").is_file());
 }

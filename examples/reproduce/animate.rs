@@ -48,8 +48,18 @@ impl Clip {
     }
 }
 
-/// Writes `dir/animations/<name>.gif` for each clip (frames 120 ms apart).
+/// Frame size, px.
+const SIZE: (u32, u32) = (560, 300);
+/// Delay between frames, in GIF centiseconds (120 ms).
+const DELAY_CS: u16 = 12;
+
+/// Writes `dir/animations/<name>.gif` (and a PNG still of the middle frame) for each clip, the
+/// clips in parallel. Frames are drawn into an RGB buffer and mapped onto one fixed palette
+/// (the drawing's colours and their blends toward white, for antialiased edges and text,
+/// plus a colour cube for anything else) through a lookup table, instead of a NeuQuant
+/// palette trained per frame: the encoding is the cheap part of the run.
 pub fn write(dir: &Path, clips: &[Clip]) -> Result<Vec<String>, String> {
+    use rayon::prelude::*;
     let out = dir.join("animations");
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let map = ThesisMap::new(
@@ -62,39 +72,119 @@ pub fn write(dir: &Path, clips: &[Clip]) -> Result<Vec<String>, String> {
         .iter()
         .map(|n| model.frame_id(n).map_err(|e| e.to_string()))
         .collect::<Result<Vec<_>, _>>()?;
+    let palette = Palette::new();
+    clips
+        .par_iter()
+        .map(|c| write_clip(&out, model, &ids, &palette, c))
+        .collect()
+}
+
+fn write_clip(
+    out: &Path,
+    model: &gait_dyn::model::Model,
+    ids: &[gait_dyn::model::FrameId],
+    palette: &Palette,
+    c: &Clip,
+) -> Result<String, String> {
+    let path = out.join(format!("{}.gif", c.name));
+    let e = |x: String| format!("{}: {x}", path.display());
+    let file = std::fs::File::create(&path).map_err(|x| e(x.to_string()))?;
+    let mut enc = gif::Encoder::new(
+        std::io::BufWriter::new(file),
+        SIZE.0 as u16,
+        SIZE.1 as u16,
+        &palette.rgb,
+    )
+    .map_err(|x| e(x.to_string()))?;
+    enc.set_repeat(gif::Repeat::Infinite)
+        .map_err(|x| e(x.to_string()))?;
     let mut data = model.data();
-    let mut files = Vec::new();
-    for c in clips {
-        let path = out.join(format!("{}.gif", c.name));
-        let e = |x: String| format!("{}: {x}", path.display());
-        let root = BitMapBackend::gif(&path, (560, 300), 120)
-            .map_err(|x| e(x.to_string()))?
-            .into_drawing_area();
-        let mid = c.frames.len() / 2;
-        for (k, (t, q, psi3)) in c.frames.iter().enumerate() {
-            forward_kinematics(model, &mut data, q).map_err(|x| e(x.to_string()))?;
-            let p: Vec<[f64; 3]> = ids
-                .iter()
-                .map(|&f| {
-                    let v = data
-                        .frame_position(f)
-                        .ok_or_else(|| e(format!("no frame #{}", f.0)))?;
-                    Ok([v.x, v.y, v.z])
-                })
-                .collect::<Result<_, String>>()?;
+    let mut rgb = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
+    let mut lut = vec![u16::MAX; 1 << 15];
+    let mut idx = vec![0u8; (SIZE.0 * SIZE.1) as usize];
+    let mid = c.frames.len() / 2;
+    for (k, (t, q, psi3)) in c.frames.iter().enumerate() {
+        forward_kinematics(model, &mut data, q).map_err(|x| e(x.to_string()))?;
+        let p = ids
+            .iter()
+            .map(|&f| {
+                let v = data
+                    .frame_position(f)
+                    .ok_or_else(|| e(format!("no frame #{}", f.0)))?;
+                Ok([v.x, v.y, v.z])
+            })
+            .collect::<Result<Vec<[f64; 3]>, String>>()?;
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
             draw_frame(&root, c, *t, *psi3, &p).map_err(e)?;
-            if k == mid {
-                // A still of the middle frame, for documents and reviews.
-                let png = out.join(format!("{}.png", c.name));
-                let still = BitMapBackend::new(&png, (560, 300)).into_drawing_area();
-                draw_frame(&still, c, *t, *psi3, &p).map_err(e)?;
-                still.present().map_err(|x| e(x.to_string()))?;
-            }
             root.present().map_err(|x| e(x.to_string()))?;
         }
-        files.push(format!("animations/{}.gif", c.name));
+        if k == mid {
+            // A still of the middle frame, for documents and reviews.
+            crate::plot::write_png(&out.join(format!("{}.png", c.name)), SIZE, &rgb)?;
+        }
+        for (i, px) in rgb.chunks_exact(3).enumerate() {
+            idx[i] = palette.index(&mut lut, [px[0], px[1], px[2]]);
+        }
+        let mut frame = gif::Frame::from_indexed_pixels(SIZE.0 as u16, SIZE.1 as u16, &idx, None);
+        frame.delay = DELAY_CS;
+        enc.write_frame(&frame).map_err(|x| e(x.to_string()))?;
     }
-    Ok(files)
+    Ok(format!("animations/{}.gif", c.name))
+}
+
+/// The animations' fixed palette (≤ 256 colours).
+struct Palette {
+    /// r, g, b per entry.
+    rgb: Vec<u8>,
+}
+
+impl Palette {
+    /// The colours the frames draw with, each in 24 steps toward white, and a 4×4×4 cube.
+    fn new() -> Self {
+        let base: [[u8; 3]; 7] = [
+            [0, 0, 0],
+            [0, 114, 178],
+            [213, 94, 0],
+            [0, 158, 115],
+            [90, 90, 90],
+            [120, 120, 120],
+            [170, 170, 170],
+        ];
+        let mut rgb = Vec::with_capacity(3 * 256);
+        for c in base {
+            for k in 0..24u32 {
+                for ch in c {
+                    let v = ch as u32 + (255 - ch as u32) * k / 23;
+                    rgb.push(v as u8);
+                }
+            }
+        }
+        for r in 0..4u32 {
+            for g in 0..4u32 {
+                for b in 0..4u32 {
+                    rgb.extend([r, g, b].map(|v| (v * 85) as u8));
+                }
+            }
+        }
+        Palette { rgb }
+    }
+
+    /// Nearest palette entry of a colour, cached by its 15-bit RGB.
+    fn index(&self, lut: &mut [u16], c: [u8; 3]) -> u8 {
+        let key = ((c[0] as usize >> 3) << 10) | ((c[1] as usize >> 3) << 5) | (c[2] as usize >> 3);
+        if lut[key] == u16::MAX {
+            let d = |e: &[u8]| -> i32 { (0..3).map(|k| (e[k] as i32 - c[k] as i32).pow(2)).sum() };
+            let best = self
+                .rgb
+                .chunks_exact(3)
+                .enumerate()
+                .min_by_key(|(_, e)| d(e))
+                .map_or(0, |(i, _)| i);
+            lut[key] = best as u16;
+        }
+        lut[key] as u8
+    }
 }
 
 /// Draws one frame: the title line, the frontal and the sagittal view.

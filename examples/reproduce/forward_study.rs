@@ -1580,9 +1580,17 @@ fn run_mode(ctx: &Ctx, fd: FdMode) -> Result<Part, String> {
                 8,
             ),
         ];
+        let t_anim = std::time::Instant::now();
         for f in crate::animate::write(&ctx.out, &clips)? {
             part.summary.data_files.push(f);
         }
+        part.summary.timing_s.push((
+            format!(
+                "animations ({} GIFs, within the thesis set-up study)",
+                clips.len()
+            ),
+            t_anim.elapsed().as_secs_f64(),
+        ));
     }
     let n_pelvis = runs
         .iter()

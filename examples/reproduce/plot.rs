@@ -428,12 +428,28 @@ impl Figure {
             let root = SVGBackend::new(&svg, size).into_drawing_area();
             draw_figure(&root, self, size).map_err(|e| format!("{}: {e}", svg.display()))?;
         }
+        let mut rgb = vec![0u8; (size.0 * size.1 * 3) as usize];
         {
-            let root = BitMapBackend::new(&png, size).into_drawing_area();
+            let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
             draw_figure(&root, self, size).map_err(|e| format!("{}: {e}", png.display()))?;
         }
-        Ok(())
+        write_png(&png, size, &rgb)
     }
+}
+
+/// Writes an RGB buffer as PNG with fast settings (one filter, fast deflate): the figures are
+/// mostly flat colour, and the default adaptive filtering was a tenth of the run's CPU.
+pub fn write_png(path: &Path, size: (u32, u32), rgb: &[u8]) -> Result<(), String> {
+    let e = |x: String| format!("{}: {x}", path.display());
+    let file = std::fs::File::create(path).map_err(|x| e(x.to_string()))?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), size.0, size.1);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    enc.set_filter(png::FilterType::Sub);
+    enc.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
+    let mut w = enc.write_header().map_err(|x| e(x.to_string()))?;
+    w.write_image_data(rgb).map_err(|x| e(x.to_string()))
 }
 
 fn err<E: std::fmt::Display>(e: E) -> String {
