@@ -583,6 +583,8 @@ where
         .bold_line_style(RGBColor(215, 215, 215))
         .x_labels(8)
         .y_labels(8)
+        .x_label_formatter(&|v| tick(*v, x1 - x0))
+        .y_label_formatter(&|v| tick(*v, y1 - y0))
         .draw()
         .map_err(err)?;
     // Approximate pixel scales of the plotting area, for the dash patterns.
@@ -706,6 +708,22 @@ where
         mark_symbol_at(&root, (px.0 - ox, px.1 - oy), mi)?;
     }
     Ok(())
+}
+
+/// A tick label: digits enough for the axis span, trailing zeros dropped, never "-0".
+fn tick(v: f64, span: f64) -> String {
+    let prec = (2 - span.abs().max(1e-12).log10().floor() as i32).clamp(0, 6) as usize;
+    let t = format!("{v:.prec$}");
+    let t = if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    };
+    if t == "-0" {
+        "0".into()
+    } else {
+        t
+    }
 }
 
 /// Three pieces (pixel offsets along a 24 px legend sample) that look like the dash pattern.

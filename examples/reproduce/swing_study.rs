@@ -5,7 +5,7 @@
 use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
 use crate::summary::{Mode, Verdict};
 use crate::{Ctx, Part};
-use gait_dyn::gait::swing::{PendulumSample, SwingPendulum, SwingPhase};
+use gait_dyn::gait::swing::{PendulumSample, SwingPendulum, SwingPhase, ThighAngle};
 
 const STUDY: &str = "Swing-leg double pendulum (§1.1.5, figs. 1.13–1.15)";
 
@@ -61,6 +61,33 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
         })
         .fold(0.0f64, f64::max);
 
+    // The convention: θ1 as hip flexion alone (no pelvis tilt), run the same way.
+    let alt = SwingPhase::subject01_with(ThighAngle::HipFlexion).map_err(e)?;
+    let (a0, ad0, _) = alt.motion(0.0);
+    let alt_fwd = pend
+        .simulate(&|t| alt.torque(t), a0, ad0, alt.duration_s, DT, TOL)
+        .map_err(e)?;
+    let alt_inv = pend.inverse(&|t| alt.motion(t), &times).map_err(e)?;
+    let (m, ma) = (
+        outcome(&fwd, &inv, &swing),
+        outcome(&alt_fwd, &alt_inv, &alt),
+    );
+    part.summary.conventions.push(crate::summary::Convention {
+        choice: "ch. 1 pendulum: θ1 = the thigh from the vertical (pelvis tilt + hip flexion), as §1.1.5.1 defines it".into(),
+        alternative: format!(
+            "θ1 = hip flexion alone (the thigh relative to the pelvis; here {:.1}° less on average over swing)",
+            inv.iter()
+                .zip(&alt_inv)
+                .map(|(a, b)| (a.theta[0] - b.theta[0]).to_degrees())
+                .sum::<f64>()
+                / inv.len() as f64
+        ),
+        effect: format!(
+            "forward: longest step at {:.3} → {:.3} s, falls back {:.3} → {:.3} m; inverse: RMS difference hip / knee {:.0} / {:.0} → {:.0} / {:.0} % of the measured peak",
+            m.0, ma.0, m.1, ma.1, m.2, m.3, ma.2, ma.3
+        ),
+    });
+
     write_csv(ctx, &mut part, &fwd, &inv)?;
     claims(&mut part, &fwd, &inv, &measured_path, &swing);
     figures(&mut part, &fwd, &inv, &swing, tsw);
@@ -107,6 +134,27 @@ fn write_csv(
         )?;
     }
     Ok(())
+}
+
+/// (time of the forward run's longest step s, how far it falls back m, ID RMS difference at
+/// hip and knee in % of the measured peak).
+fn outcome(
+    fwd: &[PendulumSample],
+    inv: &[PendulumSample],
+    swing: &SwingPhase,
+) -> (f64, f64, f64, f64) {
+    let x: Vec<f64> = fwd.iter().map(|p| p.ankle[0]).collect();
+    let k = argmax(&x);
+    let rms = |j: usize| {
+        let d: Vec<(f64, f64)> = inv
+            .iter()
+            .map(|p| (p.torque[j], swing.torque(p.t)[j]))
+            .collect();
+        let r = (d.iter().map(|(a, b)| (a - b) * (a - b)).sum::<f64>() / d.len() as f64).sqrt();
+        let peak = d.iter().fold(0.0f64, |m, v| m.max(v.1.abs()));
+        100.0 * r / peak
+    };
+    (fwd[k].t, x[k] - x[x.len() - 1], rms(0), rms(1))
 }
 
 fn argmax(v: &[f64]) -> usize {

@@ -430,6 +430,18 @@ impl SwingPendulum {
     }
 }
 
+/// Which measured angle is the thigh's θ₁ (the thesis: "the angle of the thigh relative to the
+/// vertical").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ThighAngle {
+    /// The thigh's angle from the vertical: pelvis tilt + hip flexion (the default, the
+    /// thesis's definition).
+    #[default]
+    FromVertical,
+    /// Hip flexion alone (the thigh relative to the pelvis, as clinical curves give it).
+    HipFlexion,
+}
+
 /// The measured swing phase: Fourier fits of the swing leg's absolute angles and joint
 /// moments over the gait cycle, and the swing window.
 #[derive(Debug, Clone)]
@@ -461,16 +473,26 @@ impl SwingPhase {
     /// [`SwingError::Data`] if the embedded file cannot be read (never), [`SwingError::Trajectory`]
     /// if a fit fails.
     pub fn subject01() -> Result<Self, SwingError> {
+        Self::subject01_with(ThighAngle::FromVertical)
+    }
+
+    /// As [`SwingPhase::subject01`] with another reading of θ₁.
+    ///
+    /// # Errors
+    /// As [`SwingPhase::subject01`].
+    pub fn subject01_with(thigh: ThighAngle) -> Result<Self, SwingError> {
         let d = Sagittal2d::embedded()?;
         Self::from_sagittal(
             &d,
             &GaitEvents::SUBJECT01_WALK1,
             SUBJECT01_MASS_KG,
             Self::HARMONICS,
+            thigh,
         )
     }
 
-    /// The left leg's swing of a planar stride with its events and the subject's mass (kg).
+    /// The left leg's swing of a planar stride with its events, the subject's mass (kg), the
+    /// number of harmonics and the reading of θ₁.
     ///
     /// # Errors
     /// [`SwingError::Trajectory`] if a fit fails (too few samples in the cycle).
@@ -479,6 +501,7 @@ impl SwingPhase {
         events: &GaitEvents,
         body_mass_kg: f64,
         harmonics: usize,
+        thigh: ThighAngle,
     ) -> Result<Self, SwingError> {
         let rows: Vec<_> = d
             .samples
@@ -486,8 +509,12 @@ impl SwingPhase {
             .filter(|s| (0.0..1.0).contains(&s.cycle))
             .collect();
         let t: Vec<f64> = rows.iter().map(|s| s.time_s).collect();
+        let tilt = match thigh {
+            ThighAngle::FromVertical => 1.0,
+            ThighAngle::HipFlexion => 0.0,
+        };
         let th1 = |s: &crate::gait::data::Sagittal2dSample| {
-            (s.pelvis_tilt + s.hip_flexion_l).to_radians()
+            (tilt * s.pelvis_tilt + s.hip_flexion_l).to_radians()
         };
         let th2 = |s: &crate::gait::data::Sagittal2dSample| th1(s) + s.knee_angle_l.to_radians();
         let col = |f: &dyn Fn(&crate::gait::data::Sagittal2dSample) -> f64| -> Vec<f64> {
