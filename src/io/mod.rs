@@ -26,6 +26,8 @@ use std::path::Path;
 /// Reads at most `max` bytes of a file as text: the bound counts the bytes actually read
 /// (`Read::take`), so a device or pipe that reports size 0 (`/dev/zero`) is refused at the
 /// bound instead of read until memory runs out.
+// The error names file, line and column (once per file read).
+#[allow(clippy::result_large_err)]
 pub(crate) fn read_bounded(path: &Path, file: &str, max: usize) -> Result<String, LoadError> {
     let io = |source| LoadError::Io {
         file: file.to_string(),
