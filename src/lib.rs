@@ -13,11 +13,14 @@
 //!   series, splines, OpenSim's pipeline).
 //! - [`gait`] is the source thesis's world (the gait skeleton, its coordinates, normal-gait data
 //!   and the static, forward and inverse studies), built on the engine's public API only.
+//! - [`tools`] runs whole trials as biomechanics programs do (OpenSim's inverse dynamics tool),
+//!   on [`io`], [`signal`] and [`algorithms`].
 //!
 //! **Reach.** Models come from URDF or from OpenSim 4 `.osim` files
-//! ([`model::Model::from_osim`], read by [`io::osim`]); a whole-trial OpenSim-style inverse
-//! dynamics tool with ExternalLoads is not there yet. The gait skeleton has a fixed base at the
-//! stance ankle: single support only, no foot, no ground contact or ground reaction forces yet.
+//! ([`model::Model::from_osim`], read by [`io::osim`]); [`tools::inverse_dynamics`] is
+//! OpenSim's Inverse Dynamics tool (setup XML or arguments, ExternalLoads, `.sto`/`.csv`), equal
+//! to OpenSim 4.6's on its gait2354 trial to the last printed digit. The thesis's gait skeleton
+//! has a fixed base at the stance ankle: single support only, no foot, no ground contact.
 //!
 //! **Guides** (the repository's `docs/`, rendered in [`guide`]): the skeleton's frames, joints,
 //! signs and parameters ([`guide::model`]), data conventions ([`guide::conventions`]), reduced

@@ -52,7 +52,7 @@ pub fn degrees_to_radians(v: f64) -> f64 {
 ///
 /// Steps (as `InverseDynamicsTool::run` in OpenSim 4.6): with a cutoff, pad ⌊N/2⌋ rows at each
 /// end by odd reflection ([`pad_table`]), resample at the smallest step and low-pass filter
-/// ([`lowpass_table`]); convert rotational columns to radians when `in_degrees`; fit each
+/// ([`lowpass_table`](super::lowpass_table)); convert rotational columns to radians when `in_degrees`; fit each
 /// column with a quintic [`GcvSpline`]; take the grid rows in the time range as frames and
 /// evaluate value, first and second derivative there.
 ///

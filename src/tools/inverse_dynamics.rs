@@ -9,7 +9,7 @@
 //! `time_range`; the ExternalLoads are evaluated at each frame time
 //! ([`crate::io::ExternalLoads`]); the generalized forces are the engine's RNEA with gravity and
 //! those loads ([`crate::algorithms::rnea_into`]), constraints ignored as OpenSim's solver
-//! ignores them. Per frame nothing is allocated: one [`Data`] and fixed buffers serve all frames.
+//! ignores them. Per frame nothing is allocated: one [`Data`](crate::model::Data) and fixed buffers serve all frames.
 //!
 //! **Setup elements** (`<InverseDynamicsTool>`): `model_file`, `coordinates_file`,
 //! `external_loads_file`, `time_range`, `lowpass_cutoff_frequency_for_coordinates` (negative:
