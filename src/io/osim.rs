@@ -80,8 +80,11 @@ pub const MAX_OSIM_BYTES: usize = 64 * 1024 * 1024;
 /// Deepest element nesting accepted (a model needs about 12 levels, each nested
 /// `MultiplierFunction` two more).
 pub const MAX_OSIM_DEPTH: usize = 64;
-/// Most elements accepted.
-pub const MAX_OSIM_ELEMENTS: usize = 4_000_000;
+/// Most elements accepted: 70 times the largest public full-body models (Rajagopal 2016,
+/// about 7,000 elements), and what keeps a file of tiny elements within about 150 MB and a
+/// second (the reader holds the element tree: about 300 bytes per element with the
+/// components it lists; `benches/load_growth.rs`).
+pub const MAX_OSIM_ELEMENTS: usize = 500_000;
 /// Largest magnitude accepted for a number the dynamics uses (SI units).
 pub const MAX_MAGNITUDE: f64 = 1e9;
 /// Oldest document version read: the OpenSim 4 layout.
@@ -463,33 +466,6 @@ struct Tree {
     nodes: Vec<Node>,
 }
 
-/// Byte offset → line and column.
-struct Lines<'a> {
-    text: &'a str,
-    starts: Vec<usize>,
-}
-
-impl<'a> Lines<'a> {
-    fn new(text: &'a str) -> Self {
-        let mut starts = vec![0];
-        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
-        Lines { text, starts }
-    }
-    fn pos(&self, offset: u64) -> Position {
-        let offset = usize::try_from(offset)
-            .unwrap_or(usize::MAX)
-            .min(self.text.len());
-        let line = self.starts.partition_point(|&s| s <= offset).max(1);
-        let start = self.starts[line - 1];
-        let column = self
-            .text
-            .get(start..offset)
-            .map_or(offset - start, |s| s.chars().count())
-            + 1;
-        Position { line, column }
-    }
-}
-
 fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
     if xml.len() > MAX_OSIM_BYTES {
         return Err(LoadError::TooLarge {
@@ -499,7 +475,9 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
             what: format!("{} bytes, above the {MAX_OSIM_BYTES} byte bound", xml.len()),
         });
     }
-    let lines = Lines::new(xml);
+    // Line and column counted forward from the previous event (linear in the file).
+    let mut cursor = super::Cursor::new(xml);
+    let mut pos = |offset: u64| cursor.pos(usize::try_from(offset).unwrap_or(usize::MAX));
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut nodes: Vec<Node> = Vec::new();
     let mut stack: Vec<usize> = Vec::new();
@@ -511,10 +489,11 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
     };
     loop {
         let offset = reader.buffer_position();
-        let event = reader
-            .read_event()
-            .map_err(|e| xml_err(lines.pos(reader.error_position()), e.to_string()))?;
-        let at = lines.pos(offset);
+        let event = match reader.read_event() {
+            Ok(event) => event,
+            Err(e) => return Err(xml_err(pos(reader.error_position()), e.to_string())),
+        };
+        let at = pos(offset);
         match event {
             Event::Start(ref e) | Event::Empty(ref e) => {
                 if nodes.len() >= MAX_OSIM_ELEMENTS {
@@ -537,16 +516,11 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
                     return Err(xml_err(at, "a second root element".into()));
                 }
                 let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
-                let mut attrs = Vec::new();
-                for a in e.attributes() {
-                    let a = a.map_err(|err| xml_err(at, err.to_string()))?;
-                    let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
-                    let value = a
-                        .unescape_value()
-                        .map_err(|err| xml_err(at, format!("attribute {key}: {err}")))?
-                        .into_owned();
-                    attrs.push((key, value));
-                }
+                let attrs = super::read_attributes(e)
+                    .map_err(|message| xml_err(at, message))?
+                    .into_iter()
+                    .map(|(k, v)| (k.into_owned(), v.into_owned()))
+                    .collect();
                 let index = nodes.len();
                 nodes.push(Node {
                     name,

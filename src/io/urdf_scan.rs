@@ -15,6 +15,7 @@
 #![allow(clippy::result_large_err)]
 
 use super::error::{excerpt, LinkRole, LoadError, Position};
+use super::{Attr, Cursor};
 use crate::error::NameKind;
 use quick_xml::events::{BytesStart, Event};
 use std::collections::{HashMap, HashSet};
@@ -125,46 +126,6 @@ impl Scan {
     pub(super) fn joint_at(&self, name: &str) -> Position {
         let p = self.joint_index.get(name).map(|&j| self.joints[j].at);
         to_position(p.unwrap_or(self.at))
-    }
-}
-
-/// Byte offset → line and column, counted forward from the last position asked for (the
-/// pass asks in increasing order, so each byte is counted once: linear in the file, also for
-/// a one-line file of millions of elements).
-struct Cursor<'a> {
-    text: &'a str,
-    offset: usize,
-    line: usize,
-    column: usize,
-}
-
-impl<'a> Cursor<'a> {
-    fn new(text: &'a str) -> Self {
-        Cursor {
-            text,
-            offset: 0,
-            line: 1,
-            column: 1,
-        }
-    }
-    fn pos(&mut self, offset: usize) -> Pos {
-        let offset = offset.min(self.text.len());
-        if offset < self.offset {
-            // Backwards (only for an error position): count again from the start.
-            *self = Cursor::new(self.text);
-        }
-        let piece = &self.text.as_bytes()[self.offset..offset];
-        for &b in piece {
-            if b == b'\n' {
-                self.line += 1;
-                self.column = 1;
-            } else if b & 0xC0 != 0x80 {
-                // Columns count characters: skip UTF-8 continuation bytes.
-                self.column += 1;
-            }
-        }
-        self.offset = offset;
-        (self.line, self.column)
     }
 }
 
@@ -419,30 +380,16 @@ impl Reader<'_> {
     }
 }
 
-/// An attribute list read with checks: unique keys (hashed, not quadratic), unescaped values.
-fn attributes(r: &Reader<'_>, e: &BytesStart<'_>, at: Pos) -> Result<Vec<(String, String)>> {
-    let mut out = Vec::new();
-    let mut keys: HashSet<Vec<u8>> = HashSet::new();
-    for a in e.attributes().with_checks(false) {
-        let a = a.map_err(|err| r.xml(at, err.to_string()))?;
-        let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
-        if !keys.insert(a.key.as_ref().to_vec()) {
-            return Err(r.xml(at, format!("attribute {key} appears twice")));
-        }
-        let value = a
-            .unescape_value()
-            .map_err(|err| r.xml(at, format!("attribute {key}: {err}")))?
-            .into_owned();
-        out.push((key, value));
-    }
-    Ok(out)
+/// An attribute list read with checks (see [`super::read_attributes`]).
+fn attributes<'a>(r: &Reader<'_>, e: &'a BytesStart<'a>, at: Pos) -> Result<Vec<Attr<'a>>> {
+    super::read_attributes(e).map_err(|message| r.xml(at, message))
 }
 
-fn get<'v>(attrs: &'v [(String, String)], key: &str) -> Option<&'v str> {
+fn get<'v>(attrs: &'v [Attr<'_>], key: &str) -> Option<&'v str> {
     attrs
         .iter()
         .find(|(k, _)| k == key)
-        .map(|(_, v)| v.as_str())
+        .map(|(_, v)| v.as_ref())
 }
 
 /// Reads URDF text (`file` names it in errors).
@@ -456,6 +403,10 @@ pub(super) fn scan(xml: &str, file: &str) -> Result<Scan> {
         });
     }
     let mut cursor = Cursor::new(xml);
+    let mut pos = |offset: usize| {
+        let p = cursor.pos(offset);
+        (p.line, p.column)
+    };
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut r = Reader {
         file,
@@ -471,11 +422,11 @@ pub(super) fn scan(xml: &str, file: &str) -> Result<Scan> {
         let event = match reader.read_event() {
             Ok(e) => e,
             Err(e) => {
-                let at = cursor.pos(usize::try_from(reader.error_position()).unwrap_or(usize::MAX));
+                let at = pos(usize::try_from(reader.error_position()).unwrap_or(usize::MAX));
                 return Err(r.xml(at, excerpt_message(&e.to_string())));
             }
         };
-        let at = cursor.pos(offset);
+        let at = pos(offset);
         match event {
             Event::Start(_) | Event::Empty(_) => {
                 let (e, empty) = match &event {
@@ -535,7 +486,7 @@ pub(super) fn scan(xml: &str, file: &str) -> Result<Scan> {
             _ => {}
         }
     }
-    let end = cursor.pos(xml.len());
+    let end = pos(xml.len());
     if let Some(open) = r.stack.last() {
         return Err(r.xml(end, format!("element <{}> is never closed", open.name)));
     }
@@ -578,7 +529,7 @@ fn text_inside(r: &Reader<'_>, at: Pos) -> Result<()> {
     Ok(())
 }
 
-fn open(r: &mut Reader<'_>, name: &str, attrs: &[(String, String)], at: Pos) -> Result<()> {
+fn open(r: &mut Reader<'_>, name: &str, attrs: &[Attr<'_>], at: Pos) -> Result<()> {
     let (line, column) = at;
     let file = r.file;
     if r.stack.is_empty() {
@@ -914,7 +865,7 @@ fn open(r: &mut Reader<'_>, name: &str, attrs: &[(String, String)], at: Pos) -> 
 fn check_attribute_spelling(
     r: &Reader<'_>,
     element: String,
-    attrs: &[(String, String)],
+    attrs: &[Attr<'_>],
     at: Pos,
 ) -> Result<()> {
     for (key, _) in attrs {
