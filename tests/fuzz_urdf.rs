@@ -11,6 +11,7 @@ mod common;
 use common::Rng;
 use gait_dyn::algorithms::{aba, crba, rnea};
 use gait_dyn::error::Error;
+use gait_dyn::io::LoadError;
 use gait_dyn::model::Model;
 use proptest::prelude::*;
 
@@ -159,6 +160,9 @@ fn mutate(s: &str, op: u8, r: &mut Rng) -> String {
     let b = s.as_bytes();
     let n = b.len().max(1);
     let mut out: Vec<u8>;
+    if op % 10 >= 8 {
+        return spell(s, r.below(3), r).unwrap_or_else(|| s.to_string());
+    }
     match op % 8 {
         0 | 1 => {
             // Replace a number (a token of digits, '.', '-', 'e') by hostile text.
@@ -255,6 +259,136 @@ fn mutate(s: &str, op: u8, r: &mut Rng) -> String {
         }
     }
     String::from_utf8_lossy(&out).into_owned()
+}
+
+/// Elements the loader reads (not `<gazebo>` and other extensions, which it skips unread).
+const KNOWN_ELEMENTS: &[&str] = &[
+    "link",
+    "joint",
+    "inertial",
+    "origin",
+    "mass",
+    "inertia",
+    "parent",
+    "child",
+    "axis",
+    "limit",
+    "dynamics",
+    "visual",
+    "collision",
+    "geometry",
+    "box",
+    "sphere",
+    "cylinder",
+    "mesh",
+    "material",
+    "color",
+];
+
+/// Attributes of those elements.
+const KNOWN_ATTRIBUTES: &[&str] = &[
+    "name", "type", "link", "xyz", "rpy", "value", "ixx", "ixy", "ixz", "iyy", "iyz", "izz",
+    "lower", "upper", "effort", "velocity", "damping", "friction", "filename", "scale", "size",
+    "radius", "length", "rgba",
+];
+
+/// A spelling that readers matching local names (urdf-rs) read but the loader's checks would
+/// not see (issue 10, part A), applied at a random place of `s` that the loader reads:
+/// `kind` 0 prefixes an element (`<x:origin …>`, its end tag too), 1 an attribute
+/// (`x:xyz="…"`), 2 moves an attribute into a child element (`<origin><xyz>…</xyz></origin>`).
+/// The namespace is declared on `<robot>`. `None` when `s` has no such place.
+fn spell(s: &str, kind: usize, r: &mut Rng) -> Option<String> {
+    let declare = |t: String| t.replacen("<robot ", "<robot xmlns:x=\"urn:x\" ", 1);
+    match kind {
+        0 => {
+            let mut opens: Vec<(usize, &str)> = Vec::new();
+            for name in KNOWN_ELEMENTS {
+                let tag = format!("<{name}");
+                for (i, m) in s.match_indices(&tag) {
+                    if s[i + m.len()..].starts_with([' ', '>', '/']) {
+                        opens.push((i, name));
+                    }
+                }
+            }
+            if opens.is_empty() {
+                return None;
+            }
+            let (i, name) = opens[r.below(opens.len())];
+            let tag_end = i + s[i..].find('>')? + 1;
+            let mut out = format!("{}<x:{}", &s[..i], &s[i + 1..tag_end]);
+            let rest = &s[tag_end..];
+            if s[..tag_end].ends_with("/>") {
+                out.push_str(rest);
+            } else {
+                // The matching end tag: the first one at depth 0 (these elements do not nest).
+                let close = format!("</{name}>");
+                let k = rest.find(&close)?;
+                out.push_str(&rest[..k]);
+                out.push_str(&format!("</x:{name}>"));
+                out.push_str(&rest[k + close.len()..]);
+            }
+            Some(declare(out))
+        }
+        1 => {
+            let attrs = known_attribute_places(s);
+            if attrs.is_empty() {
+                return None;
+            }
+            let (i, _, _) = attrs[r.below(attrs.len())];
+            Some(declare(format!("{}x:{}", &s[..i], &s[i..])))
+        }
+        _ => {
+            // An attribute of a self-closing element becomes a child element.
+            let attrs: Vec<(usize, usize, usize)> = known_attribute_places(s)
+                .into_iter()
+                .filter(|&(i, _, _)| {
+                    let start = s[..i].rfind('<').unwrap_or(0);
+                    s[i..]
+                        .find('>')
+                        .is_some_and(|k| s[..i + k + 1].ends_with("/>"))
+                        && !s[start..i].contains('>')
+                })
+                .collect();
+            if attrs.is_empty() {
+                return None;
+            }
+            let (i, eq, end) = attrs[r.below(attrs.len())];
+            let (key, value) = (&s[i..eq], &s[eq + 2..end - 1]);
+            let close = i + s[i..].find("/>")?;
+            let start = s[..i].rfind('<')?;
+            let name_end = start + 1 + s[start + 1..].find([' ', '/', '>'])?;
+            let element = &s[start + 1..name_end];
+            Some(format!(
+                "{}{}><{key}>{value}</{key}></{element}>{}",
+                &s[..i],
+                &s[end..close],
+                &s[close + 2..]
+            ))
+        }
+    }
+}
+
+/// Places `(start, '=' index, end after the closing quote)` of the known attributes of `s`
+/// (outside `<gazebo>`, which the bases use only with its own attribute `reference`).
+fn known_attribute_places(s: &str) -> Vec<(usize, usize, usize)> {
+    let mut out = Vec::new();
+    for name in KNOWN_ATTRIBUTES {
+        for (k, m) in s.match_indices(&format!(" {name}=\"")) {
+            let i = k + 1;
+            let eq = i + name.len();
+            if let Some(len) = s[k + m.len()..].find('"') {
+                let before = &s[..i];
+                let in_gazebo = before
+                    .rfind("<gazebo")
+                    .is_some_and(|g| before[g..].find("</gazebo>").is_none());
+                if !in_gazebo && !before.ends_with("robot ") {
+                    out.push((i, eq, k + m.len() + len + 1));
+                }
+            }
+        }
+    }
+    out.sort_unstable();
+    out
 }
 
 /// The loader's contract on any text: a model the algorithms accept, or a named error.
@@ -366,6 +500,44 @@ proptest! {
         }
         if let Err(why) = check(&xml) {
             prop_assert!(false, "{why}\n--- input ---\n{xml}");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases() / 10, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Every spelling of part A, anywhere the loader reads, in every base: refused, located,
+    /// on one line (a prefixed name or a child element as `LoadError::Spelling`; moving a
+    /// required attribute out may be refused first as missing).
+    #[test]
+    fn spelling_mutants_are_refused(base in 0usize..4, kind in 0usize..3, seed in any::<u64>()) {
+        let bases = bases_cached();
+        let Some(xml) = spell(&bases[base], kind, &mut Rng::new(seed)) else {
+            return Ok(());
+        };
+        match Model::from_urdf_str(&xml) {
+            Ok(_) => prop_assert!(false, "accepted a spelling the checks do not read:\n{xml}"),
+            Err(e) => {
+                let text = e.to_string();
+                prop_assert!(e.location().is_some() && !text.contains('\n'), "{text}");
+                let spelling = matches!(e, LoadError::Spelling { .. });
+                let missing = matches!(e, LoadError::MissingAttribute { .. });
+                prop_assert!(spelling || (kind == 2 && missing), "{text}\n{xml}");
+            }
+        }
+    }
+}
+
+/// Each spelling kind reaches every base (the property above would prove little otherwise).
+#[test]
+fn spellings_apply_to_every_base() {
+    for (b, base) in bases().iter().enumerate() {
+        for kind in 0..3 {
+            let hits = (0..50u64)
+                .filter(|&s| spell(base, kind, &mut Rng::new(s)).is_some())
+                .count();
+            assert!(hits > 0, "kind {kind} never applies to base {b}");
         }
     }
 }

@@ -184,7 +184,7 @@ pub enum LoadError {
     /// An element or attribute spelled in a way the loader does not read: a namespace prefix
     /// (`<x:joint>`, `x:xyz="…"`), an attribute written as a child element
     /// (`<origin><xyz>…</xyz></origin>`), or text where URDF has none.
-    #[error("{file}:{line}:{column}: {element}: {what} is not read by URDF parsers alike; {fix}")]
+    #[error("{file}:{line}:{column}: {element}: {what}: {fix}")]
     Spelling {
         /// File.
         file: String,

@@ -624,7 +624,11 @@ fn open(r: &mut Reader<'_>, name: &str, attrs: &[Attr<'_>], at: Pos) -> Result<(
         // An element URDF does not define here (e.g. <contact> in a link): skipped.
         return Ok(());
     }
-    let element = format!("<{name}> of {}", r.owner.describe());
+    let element = if path.len() == 2 {
+        format!("<{name}>")
+    } else {
+        format!("<{name}> of {}", r.owner.describe())
+    };
     check_attribute_spelling(r, element.clone(), attrs, at)?;
     let required = |attribute: &str, element: String| -> Result<String> {
         match get(attrs, attribute) {
