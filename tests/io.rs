@@ -459,3 +459,16 @@ fn unbounded_motion_files_are_refused_at_the_size_bound() {
     let e = read_motion(std::path::Path::new("/dev/zero"), &opts()).unwrap_err();
     assert!(matches!(e, IoError::TooLarge { .. }), "{e}");
 }
+
+#[test]
+fn messages_print_fields_and_times_shortly() {
+    let long = format!("1{}x", "0".repeat(300));
+    let e = parse_csv(&format!("time,q\n0,{long}\n"), "a.csv", &opts()).unwrap_err();
+    assert!(
+        e.to_string().len() < 200 && e.to_string().contains('…'),
+        "{e}"
+    );
+    let e = parse_csv("time,q\n1e300,0\n1e299,0\n", "a.csv", &opts()).unwrap_err();
+    assert!(matches!(e, IoError::NonIncreasingTime { .. }), "{e}");
+    assert!(e.to_string().len() < 200, "{e}");
+}

@@ -36,6 +36,7 @@
 //! `st_knee [N·m]`), which [`parse_csv`] reads back; numbers are written so that they parse back
 //! to the same `f64`.
 
+use super::error::{excerpt, short};
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
@@ -73,7 +74,7 @@ pub enum IoError {
         max: usize,
     },
     /// Two rows closer in time than [`MIN_TIME_STEP`].
-    #[error("{path}:{line}: column {column} (time): the step from the previous row ({previous} s) is {step:e} s, below the {min:e} s the readers accept (derivatives of the motion would overflow)")]
+    #[error("{path}:{line}: column {column} (time): the step from the previous row ({} s) is {step:e} s, below the {min:e} s the readers accept (derivatives of the motion would overflow)", short(*.previous))]
     TimeStep {
         /// File.
         path: String,
@@ -107,7 +108,7 @@ pub enum IoError {
         column: usize,
         /// Column name.
         name: String,
-        /// The field.
+        /// The field (shortened to 40 characters, line breaks shown as `\n`).
         text: String,
     },
     /// A field is NaN or infinite.
@@ -121,7 +122,7 @@ pub enum IoError {
         column: usize,
         /// Column name.
         name: String,
-        /// The field.
+        /// The field (shortened to 40 characters, line breaks shown as `\n`).
         text: String,
     },
     /// A row has a different number of fields than the header.
@@ -151,7 +152,7 @@ pub enum IoError {
         columns: String,
     },
     /// Time does not increase strictly.
-    #[error("{path}:{line}: column {column} (time): {time} does not increase (previous row: {previous})")]
+    #[error("{path}:{line}: column {column} (time): {} does not increase (previous row: {})", short(*.time), short(*.previous))]
     NonIncreasingTime {
         /// File.
         path: String,
@@ -476,7 +477,7 @@ fn number_rows<'a>(
                 line,
                 column: j + 1,
                 name: labels[j].clone(),
-                text: text.into(),
+                text: excerpt(text),
             })?;
             if !v.is_finite() {
                 return Err(IoError::NonFinite {
@@ -484,7 +485,7 @@ fn number_rows<'a>(
                     line,
                     column: j + 1,
                     name: labels[j].clone(),
-                    text: text.into(),
+                    text: excerpt(text),
                 });
             }
             values.push(v);
