@@ -26,6 +26,7 @@ use std::path::Path;
 /// Reads at most `max` bytes of a file as text: the bound counts the bytes actually read
 /// (`Read::take`), so a device or pipe that reports size 0 (`/dev/zero`) is refused at the
 /// bound instead of read until memory runs out.
+#[allow(clippy::result_large_err)] // the loaders' error, once per file
 pub(crate) fn read_bounded(path: &Path, file: &str, max: usize) -> Result<String, LoadError> {
     let io = |source| LoadError::Io {
         file: file.to_string(),
