@@ -392,7 +392,7 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
             vec![cmp_panel("(a) stance ankle inversion/eversion (+ shank tilts outward)", "torque (N·m/kg)", i_ank_add),
                  cmp_panel("(b) stance hip abduction (+ abductor)", "torque (N·m/kg)", i_add).with(Series::from_points(
                      "OpenSim's hip_adduction_r coordinate moment, sign flipped (60 Hz samples)", raw_add, GREY_C, Dash::Points))])
-            .note(format!("Mean stance abductor: model {add_mean:.3}, data mapped to st_hip_add {add_data:.3}, OpenSim's hip_adduction_r coordinate moment {raw_mean:.3} N·m/kg                 (the mapping projects OpenSim's whole hip moment vector, flexion and rotation included, on the skeleton's axes: docs/conventions.md).                 The model has no foot: its frontal ankle torque stands in for the centre of pressure.")),
+            .note(format!("Mean stance abductor: model {add_mean:.3}, data mapped to st_hip_add {add_data:.3}, OpenSim's hip_adduction_r coordinate moment {raw_mean:.3} N·m/kg (the mapping projects OpenSim's whole hip moment vector, flexion and rotation included, on the skeleton's axes: docs/conventions.md). The model has no foot: its frontal ankle torque stands in for the centre of pressure.")),
         "4.17".into(),
     ));
     part.summary.conventions.push(crate::summary::Convention {

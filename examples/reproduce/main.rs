@@ -111,7 +111,6 @@ fn run() -> Result<(), String> {
     };
     let studies: Vec<Study> = vec![
         ("static planar model", statics_study::run),
-        ("swing-leg double pendulum (chapter 1)", swing_study::run),
         ("normal-gait inputs and Fourier fits", inputs::run),
         ("forward dynamics, thesis set-up", forward_study::run_thesis),
         (
@@ -134,6 +133,7 @@ fn run() -> Result<(), String> {
             "inverse dynamics, thesis timing",
             inverse_study::run_thesis_timing,
         ),
+        ("swing-leg double pendulum (chapter 1)", swing_study::run),
     ];
     let n = studies.len();
     eprintln!("reproduce: {n} studies → {}", out.display());

@@ -88,6 +88,12 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
         ),
     });
 
+    part.summary.caveats.push(
+        "Chapter 1's double pendulum: Neumann's average torques and angles (the thesis's inputs and solid lines) are not available; \
+         the stride's left swing stands in (fitted with the thesis's 4 harmonics), so its rows test the thesis's claims about the model, \
+         not its curves."
+            .into(),
+    );
     write_csv(ctx, &mut part, &fwd, &inv)?;
     claims(&mut part, &fwd, &inv, &measured_path, &swing);
     figures(&mut part, &fwd, &inv, &swing, tsw);
