@@ -1,7 +1,7 @@
 //! The 6-DOF forward-dynamics studies of thesis §4.1 (figs. 4.2, 4.3, 4.5–4.7, 4.9–4.15,
 //! A.2–A.3), run with `gait_dyn::gait::forward`.
 
-use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, CASE_COLORS, GREY_C};
+use crate::plot::{Dash, Figure, Panel, Series, BLACK_C, CASE_COLORS, GREY_C};
 use crate::summary::{monotone, Convention, Dir, IntegratorInfo, Mode, Verdict};
 use crate::{Ctx, Part};
 use gait_dyn::gait::forward::metrics::abs_work;
@@ -241,15 +241,13 @@ fn kinematics_figure(
         "time from start of single support (s)",
         "hip rotation θ3 (rad)",
     )
-    .with(series_ref(runs[0], 2, theta3_ref))
-    .legend(Legend::UpperLeft);
+    .with(series_ref(runs[0], 2, theta3_ref));
     let mut b = Panel::new(
         "(b) frontal plane: pelvic obliquity ψ3 (+ swing side up)",
         "time from start of single support (s)",
         "pelvic obliquity ψ3 (rad)",
     )
-    .with(series_ref(runs[0], 3, ": pelvic obliquity"))
-    .legend(Legend::LowerLeft);
+    .with(series_ref(runs[0], 3, ": pelvic obliquity"));
     for (i, (r, l)) in runs.iter().zip(labels).enumerate() {
         a = a.with(series_z(r, 2, l, i));
         b = b.with(series_z(r, 3, l, i));

@@ -1,7 +1,7 @@
 //! The normal-gait inputs (thesis §4.1.1, fig. 4.1) and their 5-harmonic Fourier fits
 //! (Appendix C `CurveParams`), against the data.
 
-use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
+use crate::plot::{Dash, Figure, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
 use crate::summary::{Mode, Verdict};
 use crate::{Ctx, Part};
 use gait_dyn::gait::data::THESIS_HARMONICS;
@@ -241,8 +241,7 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
                     Dash::Solid,
                 ))
                 .band("single support (right stance)", ss0, ss1)
-                .x_range(0.0, 1.0)
-                .legend(Legend::UpperRight),
+                .x_range(0.0, 1.0),
             );
             fits.push(FitReport {
                 signal: s.name.into(),
@@ -309,8 +308,7 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
         100.0 * ev.right_toe_off,
         GREY_C,
     )
-    .x_range(0.0, 100.0)
-    .legend(Legend::UpperLeft);
+    .x_range(0.0, 100.0);
     part.figures.push((
         Figure::new("fig4_1_knee_angle", "Fig. 4.1 — knee angle over one normal gait cycle", vec![p])
             .note("Shaded: double support of this stride (events from the ground reaction forces, data/README.md)."),

@@ -2,8 +2,7 @@
 //! dots of 4.20, B.1–B.3), run with `gait_dyn::gait::inverse`.
 
 use crate::plot::{
-    Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, CASE_COLORS, GREEN_C, GREY_C, PURPLE_C,
-    RED_C,
+    Dash, Figure, Panel, Series, BLACK_C, BLUE_C, CASE_COLORS, GREEN_C, GREY_C, PURPLE_C, RED_C,
 };
 use crate::summary::{monotone, Dir, Mode, Verdict};
 use crate::{Ctx, Part};
@@ -385,7 +384,6 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
                 Dash::Dashed,
             ))
             .hline("zero", 0.0, GREY_C)
-            .legend(Legend::UpperRight)
     };
     part.figures.push((
         Figure::new("fig4_17_frontal_torques", "Fig. 4.17 — frontal-plane torques of normal gait: model (inverse dynamics) vs data",
@@ -421,8 +419,7 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
         ),
         100.0 * r.value("ch5_crutch_load_12deg")?,
         RED_C,
-    )
-    .legend(Legend::LowerRight);
+    );
     for (i, (c, name)) in cfs
         .iter()
         .zip(["vertical", "0.2 rad (code)", "12° (text)"])
@@ -449,8 +446,7 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
         "static lines and 10-DOF inverse-dynamics means (dots)",
         "crutch angle β from vertical (rad)",
         "stance hip abductor moment (N·m/kg)",
-    )
-    .legend(Legend::LowerLeft);
+    );
     let styles = [
         (BLACK_C, Dash::Solid),
         (BLUE_C, Dash::Dashed),
@@ -558,15 +554,13 @@ fn run_mode(ctx: &Ctx, timing: Timing) -> Result<Part, String> {
                 src.clone()
             }
         };
-        let mut p = Panel::new(title, xl, y)
-            .with(Series::new(
-                "data (OpenSim ID)",
-                &t,
-                &val(&normal, false),
-                BLACK_C,
-                Dash::Solid,
-            ))
-            .legend(Legend::UpperRight);
+        let mut p = Panel::new(title, xl, y).with(Series::new(
+            "data (OpenSim ID)",
+            &t,
+            &val(&normal, false),
+            BLACK_C,
+            Dash::Solid,
+        ));
         for (n, ts, d, c) in &cases {
             p = p.with(Series::new(*n, &ts.t, &val(ts, true), *c, *d));
         }

@@ -148,21 +148,6 @@ pub struct Band {
     pub x1: f64,
 }
 
-/// Where the legend goes.
-#[derive(Debug, Clone, Copy)]
-pub enum Legend {
-    /// Upper right corner.
-    UpperRight,
-    /// Upper left.
-    UpperLeft,
-    /// Lower right.
-    LowerRight,
-    /// Lower left.
-    LowerLeft,
-    /// Middle right.
-    MiddleRight,
-}
-
 /// One chart.
 #[derive(Debug, Clone)]
 pub struct Panel {
@@ -186,8 +171,6 @@ pub struct Panel {
     pub x_range: Option<(f64, f64)>,
     /// Fixed y range (else from the data).
     pub y_range: Option<(f64, f64)>,
-    /// Legend position.
-    pub legend: Legend,
 }
 
 impl Panel {
@@ -208,7 +191,6 @@ impl Panel {
             bands: Vec::new(),
             x_range: None,
             y_range: None,
-            legend: Legend::UpperRight,
         }
     }
 
@@ -255,12 +237,6 @@ impl Panel {
             x0,
             x1,
         });
-        self
-    }
-
-    /// Set the legend position.
-    pub fn legend(mut self, l: Legend) -> Self {
-        self.legend = l;
         self
     }
 

@@ -2,7 +2,7 @@
 //! moment against crutch angle for no crutch, 12.5 % and 25 % BW, the slip limit, and the
 //! chapter-1 cane number.
 
-use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, GREY_C, PURPLE_C, RED_C};
+use crate::plot::{Dash, Figure, Panel, Series, BLACK_C, BLUE_C, GREY_C, PURPLE_C, RED_C};
 use crate::summary::{Mode, Verdict};
 use crate::{Ctx, Part};
 use gait_dyn::gait::statics::{figure_4_20_angles, slip_limit, CrutchLoad, StaticPlanarModel};
@@ -104,8 +104,7 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
         "Static planar model, eq. 4.1",
         "crutch angle β from vertical (rad)",
         "hip abductor moment (N·m/kg)",
-    )
-    .legend(Legend::LowerLeft);
+    );
     // Lines end at the slip limit: beyond it the crutch tip slides (shaded, no line).
     let n_valid = angles.iter().filter(|&&a| a <= beta_max).count();
     let x_max = 0.5;

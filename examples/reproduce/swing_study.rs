@@ -2,7 +2,7 @@
 //! forward dynamics under the measured hip and knee torques, inverse dynamics along the
 //! measured motion, both set beside the measured curves (the thesis's solid lines).
 
-use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
+use crate::plot::{Dash, Figure, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
 use crate::summary::{Mode, Verdict};
 use crate::{Ctx, Part};
 use gait_dyn::gait::swing::{PendulumSample, SwingPendulum, SwingPhase, ThighAngle};
@@ -373,8 +373,7 @@ fn figures(
         fwd[k].t,
         RED_C,
     )
-    .x_range(0.0, tsw)
-    .legend(Legend::LowerRight);
+    .x_range(0.0, tsw);
     let z_panel = Panel::new(
         "(b) height of the ankle relative to the hip",
         x_label,
