@@ -442,10 +442,34 @@ type PanelSpec<'a> = (
 /// cycle (stance side at run time + 0.1 s, swing side at + 0.6 s of the thesis's 1 s cycle),
 /// normal gait (the reference z) in black on the angle panels.
 fn appendix_panels(runs: &[&ForwardRun], specs: &[PanelSpec]) -> Result<Vec<Panel>, String> {
-    let xl = "cycle (thesis's 1 s cycle: stance side t + 0.1, swing side t + 0.6)";
+    // The x axis: the thesis's 1 s cycle (stance side t + 0.1, swing side t + 0.6), or with the
+    // subject's timing each side's own leg's cycle fraction (right stance from left toe-off,
+    // left swing from its own toe-off, counted from left heel strike).
+    let ev = gait_dyn::gait::data::GaitEvents::SUBJECT01_WALK1;
+    let subject = runs.first().is_some_and(|r| r.timing == Timing::DataEvents);
+    let (xl, to_x): (String, Box<dyn Fn(f64, f64) -> f64>) = if subject {
+        let stance0 = ev.left_toe_off;
+        let swing0 = ev.left_toe_off - ev.left_heel_strike + 1.0;
+        let period = ev.cycle_time_s;
+        (
+            format!(
+                "cycle of each side's own leg (stance: right from {stance0:.3}; swing: left from {swing0:.3})"
+            ),
+            Box::new(move |c0: f64, t: f64| {
+                let start = if c0 < 0.5 { stance0 } else { swing0 };
+                start + t / period
+            }),
+        )
+    } else {
+        (
+            "cycle (thesis's 1 s cycle: stance side t + 0.1, swing side t + 0.6)".to_string(),
+            Box::new(|c0: f64, t: f64| c0 + t),
+        )
+    };
     let mut panels = Vec::new();
     for (title, y, c0, angle, power) in specs {
-        let mut p = Panel::new(*title, xl, *y);
+        let c0 = *c0;
+        let mut p = Panel::new(*title, xl.as_str(), *y);
         if let Some(joint) = power {
             // The thesis's black power curves: normal gait's, the baseline torques (those of
             // the full-strength case) times the reference motion's rates.
@@ -453,7 +477,7 @@ fn appendix_panels(runs: &[&ForwardRun], specs: &[PanelSpec]) -> Result<Vec<Pane
                 "normal gait (data torques × data rates)",
                 reference_power(runs[0], joint)?
                     .into_iter()
-                    .map(|(t, w)| (c0 + t, w))
+                    .map(|(t, w)| (to_x(c0, t), w))
                     .collect(),
                 BLACK_C,
                 Dash::Solid,
@@ -464,7 +488,7 @@ fn appendix_panels(runs: &[&ForwardRun], specs: &[PanelSpec]) -> Result<Vec<Pane
                 runs[0]
                     .samples
                     .iter()
-                    .map(|s| (c0 + s.t, angle(&s.z_ref)))
+                    .map(|s| (to_x(c0, s.t), angle(&s.z_ref)))
                     .collect(),
                 BLACK_C,
                 Dash::Solid,
@@ -472,7 +496,11 @@ fn appendix_panels(runs: &[&ForwardRun], specs: &[PanelSpec]) -> Result<Vec<Pane
         }
         for (i, r) in runs.iter().enumerate() {
             let pts: Vec<(f64, f64)> = match power {
-                None => r.samples.iter().map(|s| (c0 + s.t, angle(&s.z))).collect(),
+                None => r
+                    .samples
+                    .iter()
+                    .map(|s| (to_x(c0, s.t), angle(&s.z)))
+                    .collect(),
                 Some(joint) => {
                     let j = r
                         .joint_names
@@ -481,7 +509,7 @@ fn appendix_panels(runs: &[&ForwardRun], specs: &[PanelSpec]) -> Result<Vec<Pane
                         .ok_or_else(|| format!("no joint {joint}"))?;
                     r.samples
                         .iter()
-                        .map(|s| (c0 + s.t, s.tau[j] * s.qd[j] / r.body_mass_kg))
+                        .map(|s| (to_x(c0, s.t), s.tau[j] * s.qd[j] / r.body_mass_kg))
                         .collect()
                 }
             };
@@ -611,7 +639,7 @@ fn sagittal_figure(name: &str, runs: &[&ForwardRun]) -> Result<Figure, String> {
     .columns(2)
     .note("Powers τ·dq/dt of the applied joint torques per kg (the thesis plots the swing knee's and hip rotation's with the opposite sign, quirk Q18). \
            The thesis shows the swing side 0.6–1.0 and the stance side 0.1–0.5 of the cycle; runs end at toe strike, so both sides stop early. \
-           Normal gait (black) on the angle panels; the data's joint powers are in figB_1."))
+           Normal gait in black on every panel, as the thesis (its powers: the baseline torques times the data's rates)."))
 }
 
 /// Fig. A.2: hip rotation, obliquity and their powers for the abductor cases.
