@@ -2,7 +2,7 @@
 //! forward dynamics under the measured hip and knee torques, inverse dynamics along the
 //! measured motion, both set beside the measured curves (the thesis's solid lines).
 
-use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
+use crate::plot::{Dash, Figure, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
 use crate::summary::{Mode, Verdict};
 use crate::{Ctx, Part};
 use gait_dyn::gait::swing::{PendulumSample, SwingPendulum, SwingPhase, ThighAngle};
@@ -88,6 +88,12 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
         ),
     });
 
+    part.summary.caveats.push(
+        "Chapter 1's double pendulum: Neumann's average torques and angles (the thesis's inputs and solid lines) are not available; \
+         the stride's left swing stands in (fitted with the thesis's 4 harmonics), so its rows test the thesis's claims about the model, \
+         not its curves."
+            .into(),
+    );
     write_csv(ctx, &mut part, &fwd, &inv)?;
     claims(&mut part, &fwd, &inv, &measured_path, &swing);
     figures(&mut part, &fwd, &inv, &swing, tsw);
@@ -367,8 +373,7 @@ fn figures(
         fwd[k].t,
         RED_C,
     )
-    .x_range(0.0, tsw)
-    .legend(Legend::LowerRight);
+    .x_range(0.0, tsw);
     let z_panel = Panel::new(
         "(b) height of the ankle relative to the hip",
         x_label,
