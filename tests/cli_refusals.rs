@@ -251,6 +251,21 @@ fn fd_repeated_or_duplicate_initial_values_are_refused() {
         "--velocities",
     ]);
     assert_eq!(code(&o), 2, "{}", stderr(&o));
+    // Values beyond the bound model files are held to are usage errors, naming the option.
+    let o = run(&["fd", &model, &tau, "--t-end", "1", "--lock", "swing=1e300"]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("--lock"), "{}", stderr(&o));
+    let o = run(&[
+        "fd",
+        &model,
+        &tau,
+        "--t-end",
+        "1",
+        "--gravity",
+        "0,0,-1e300",
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("--gravity"), "{}", stderr(&o));
 }
 
 #[test]

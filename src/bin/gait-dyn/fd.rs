@@ -174,9 +174,9 @@ pub(crate) fn forward(args: &[String]) -> Result<(), CliError> {
     } else {
         let pairs: Vec<(&str, f64)> = locks.iter().map(|(n, v)| (n.as_str(), *v)).collect();
         full.lock_joints(&pairs).map_err(|e| match e {
-            ModelError::UnknownName { .. } | ModelError::NotMoving { .. } => {
-                usage(format!("--lock: {e}"))
-            }
+            ModelError::UnknownName { .. }
+            | ModelError::NotMoving { .. }
+            | ModelError::OutOfBounds { .. } => usage(format!("--lock: {e}")),
             _ => numeric(format!("--lock: {e}")),
         })?
     };
