@@ -428,12 +428,28 @@ impl Figure {
             let root = SVGBackend::new(&svg, size).into_drawing_area();
             draw_figure(&root, self, size).map_err(|e| format!("{}: {e}", svg.display()))?;
         }
+        let mut rgb = vec![0u8; (size.0 * size.1 * 3) as usize];
         {
-            let root = BitMapBackend::new(&png, size).into_drawing_area();
+            let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
             draw_figure(&root, self, size).map_err(|e| format!("{}: {e}", png.display()))?;
         }
-        Ok(())
+        write_png(&png, size, &rgb)
     }
+}
+
+/// Writes an RGB buffer as PNG with fast settings (one filter, fast deflate): the figures are
+/// mostly flat colour, and the default adaptive filtering was a tenth of the run's CPU.
+pub fn write_png(path: &Path, size: (u32, u32), rgb: &[u8]) -> Result<(), String> {
+    let e = |x: String| format!("{}: {x}", path.display());
+    let file = std::fs::File::create(path).map_err(|x| e(x.to_string()))?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), size.0, size.1);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    enc.set_filter(png::FilterType::Sub);
+    enc.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
+    let mut w = enc.write_header().map_err(|x| e(x.to_string()))?;
+    w.write_image_data(rgb).map_err(|x| e(x.to_string()))
 }
 
 fn err<E: std::fmt::Display>(e: E) -> String {
@@ -567,6 +583,8 @@ where
         .bold_line_style(RGBColor(215, 215, 215))
         .x_labels(8)
         .y_labels(8)
+        .x_label_formatter(&|v| tick(*v, x1 - x0))
+        .y_label_formatter(&|v| tick(*v, y1 - y0))
         .draw()
         .map_err(err)?;
     // Approximate pixel scales of the plotting area, for the dash patterns.
@@ -690,6 +708,22 @@ where
         mark_symbol_at(&root, (px.0 - ox, px.1 - oy), mi)?;
     }
     Ok(())
+}
+
+/// A tick label: digits enough for the axis span, trailing zeros dropped, never "-0".
+fn tick(v: f64, span: f64) -> String {
+    let prec = (2 - span.abs().max(1e-12).log10().floor() as i32).clamp(0, 6) as usize;
+    let t = format!("{v:.prec$}");
+    let t = if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    };
+    if t == "-0" {
+        "0".into()
+    } else {
+        t
+    }
 }
 
 /// Three pieces (pixel offsets along a 24 px legend sample) that look like the dash pattern.
