@@ -10,7 +10,7 @@ use gait_dyn::integrate::{self, IntegrateError, Options, MIN_RTOL};
 use gait_dyn::linear::LinearCoordinates;
 use gait_dyn::model::{FrameId, Model, MAX_MAGNITUDE};
 use gait_dyn::nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-use gait_dyn::signal::{CubicSpline, FourierSeries, TrajectoryError};
+use gait_dyn::signal::{CubicSpline, FourierSeries, SplineEnd, TrajectoryError};
 use std::convert::Infallible;
 use std::f64::consts::PI;
 
@@ -315,6 +315,13 @@ fn signal_fits_refuse_what_would_overflow() {
     ts[1] = ts[0] + 1e-300;
     let e = CubicSpline::smoothing(&ts, &y, 1e-4, None).unwrap_err();
     assert!(e.to_string().contains("smallest step"), "{e}");
+    let e = CubicSpline::interpolate(&ts, &y, SplineEnd::Natural).unwrap_err();
+    assert!(e.to_string().contains("1e-300"), "{e}");
+    // Values near f64::MAX: the slopes overflow; so do a Fourier series' derivatives.
+    let big: Vec<f64> = y.iter().map(|v| v * f64::MAX).collect();
+    assert!(CubicSpline::interpolate(&t, &big, SplineEnd::Natural).is_err());
+    let e = FourierSeries::fit(&t, &big, 1.0, 3).unwrap_err();
+    assert!(e.to_string().contains("rescale"), "{e}");
     // Negative, zero or non-finite cutoffs and steps.
     for (dt, fc) in [
         (0.01, -6.0),

@@ -204,10 +204,16 @@ impl FourierSeries {
         if bound.is_finite() {
             Ok(())
         } else {
+            let largest = self
+                .cos
+                .iter()
+                .chain(&self.sin)
+                .fold(self.a0.abs(), |m, x| m.max(x.abs()));
             Err(TrajectoryError::InvalidParameter(format!(
-                "period {:e} with {} harmonics: the second derivative (of order (2πK/period)² × \
-                 the coefficients) overflows double precision; use a period of the order of \
-                 the data's duration",
+                "period {:e} with {} harmonics and coefficients up to {largest:e}: the second \
+                 derivative (of order (2πK/period)² × the coefficients) overflows double \
+                 precision; use a period of the order of the data's duration, or rescale the \
+                 values",
                 self.period,
                 self.harmonics()
             )))
