@@ -4,7 +4,7 @@
 //! view), and `f(…)` leaves it in the [`Data`](crate::model::Data) and returns it borrowed
 //! (`&[f64]` or a matrix view, valid until the workspace is used again). A `Data` serves only
 //! the model that made it: every function refuses another's with
-//! [`Error::DataMismatch`](crate::error::Error::DataMismatch).
+//! [`Error::DataMismatch`].
 //!
 //! | function | what | RBDA |
 //! |---|---|---|
