@@ -354,7 +354,8 @@ fn spell(s: &str, kind: usize, r: &mut Rng) -> Option<String> {
             }
             let (i, eq, end) = attrs[r.below(attrs.len())];
             let (key, value) = (&s[i..eq], &s[eq + 2..end - 1]);
-            let close = i + s[i..].find("/>")?;
+            // The element's end after the value (a swapped value may itself contain "/>").
+            let close = end + s[end..].find("/>")?;
             let start = s[..i].rfind('<')?;
             let name_end = start + 1 + s[start + 1..].find([' ', '/', '>'])?;
             let element = &s[start + 1..name_end];
