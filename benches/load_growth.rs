@@ -78,6 +78,28 @@ fn osim(n: usize) -> String {
     s
 }
 
+/// An `.osim` chain of `n` bodies on PinJoints, each on the previous.
+fn osim_chain(n: usize) -> String {
+    let mut bodies = String::new();
+    let mut joints = String::new();
+    for i in 1..=n {
+        bodies.push_str(&format!(
+            "<Body name=\"b{i}\"><mass>1</mass><mass_center>0 -0.05 0</mass_center><inertia>0.01 0.01 0.01 0 0 0</inertia></Body>\n"
+        ));
+        let parent = if i == 1 {
+            "/ground".to_string()
+        } else {
+            format!("/bodyset/b{}", i - 1)
+        };
+        joints.push_str(&format!(
+            "<PinJoint name=\"j{i}\"><socket_parent_frame>{parent}</socket_parent_frame><socket_child_frame>/bodyset/b{i}</socket_child_frame><coordinates><Coordinate name=\"q{i}\"/></coordinates></PinJoint>\n"
+        ));
+    }
+    format!(
+        "<OpenSimDocument Version=\"40000\"><Model name=\"c\"><Ground name=\"ground\"/><BodySet><objects>{bodies}</objects></BodySet><JointSet><objects>{joints}</objects></JointSet></Model></OpenSimDocument>"
+    )
+}
+
 /// The pendulum `.osim` with `bytes` of text in a skipped element.
 fn osim_text(bytes: usize) -> String {
     osim(0).replace(
@@ -146,6 +168,12 @@ fn cases() -> Vec<(String, Input)> {
     ));
     for n in [100_000, 499_950, 500_000] {
         v.push((format!("osim one line, {n} elements"), Input::Osim(osim(n))));
+    }
+    for n in [512, 2048, 20_000] {
+        v.push((
+            format!("osim chain, {n} joints"),
+            Input::Osim(osim_chain(n)),
+        ));
     }
     v.push((
         "osim, 60 MB of text".into(),

@@ -112,27 +112,35 @@ fn link_of(r: BodyRef) -> usize {
 /// reversed joints) and bodies not reached are refused.
 fn tree_order(osim: &OsimModel, file: &str) -> Result<Vec<usize>, LoadError> {
     let nl = osim.bodies.len() + 1;
-    let mut level: Vec<Option<usize>> = vec![None; nl];
-    level[0] = Some(0);
+    // The joints leaving each link, in file order.
+    let mut out_of: Vec<Vec<usize>> = vec![Vec::new(); nl];
+    for (j, joint) in osim.joints.iter().enumerate() {
+        out_of[link_of(joint.parent.body)].push(j);
+    }
+    let mut placed = vec![false; nl];
+    placed[0] = true;
     let mut order = Vec::with_capacity(osim.joints.len());
     let mut used = vec![false; osim.joints.len()];
-    for lv in 1.. {
-        let mut added = false;
-        for (j, joint) in osim.joints.iter().enumerate() {
-            if used[j] {
-                continue;
-            }
-            let (p, c) = (link_of(joint.parent.body), link_of(joint.child.body));
-            if level[p] == Some(lv - 1) && level[c].is_none() {
-                level[c] = Some(lv);
+    // Level by level: the joints leaving the previous level, in file order, each placing its
+    // child unless an earlier one did (linear in the joints, not levels × joints).
+    let mut frontier = vec![0usize];
+    while !frontier.is_empty() {
+        let mut candidates: Vec<usize> = frontier
+            .iter()
+            .flat_map(|&l| out_of[l].iter().copied())
+            .collect();
+        candidates.sort_unstable();
+        let mut next = Vec::new();
+        for j in candidates {
+            let c = link_of(osim.joints[j].child.body);
+            if !placed[c] {
+                placed[c] = true;
                 used[j] = true;
                 order.push(j);
-                added = true;
+                next.push(c);
             }
         }
-        if !added {
-            break;
-        }
+        frontier = next;
     }
     if let Some(j) = used.iter().position(|u| !u) {
         let joint = &osim.joints[j];
@@ -145,7 +153,7 @@ fn tree_order(osim: &OsimModel, file: &str) -> Result<Vec<usize>, LoadError> {
                 .into(),
         ));
     }
-    if let Some(b) = (1..nl).find(|&l| level[l].is_none()) {
+    if let Some(b) = (1..nl).find(|&l| !placed[l]) {
         let body = &osim.bodies[b - 1];
         return Err(unsupported(
             file,
