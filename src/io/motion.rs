@@ -451,15 +451,19 @@ fn number_rows<'a>(
     header_line: usize,
     labels: &[String],
     rows: impl Iterator<Item = (usize, &'a str)>,
-    split: impl Fn(&'a str) -> Vec<&'a str>,
-    mut each: impl FnMut(usize, Vec<f64>) -> Result<(), IoError>,
+    split: impl Fn(&'a str, &mut Vec<&'a str>),
+    mut each: impl FnMut(usize, &[f64]) -> Result<(), IoError>,
 ) -> Result<(), IoError> {
     let ncol = labels.len();
+    // One buffer of fields and one of values for all rows (GRF files have thousands).
+    let mut fields = Vec::with_capacity(ncol);
+    let mut values = Vec::with_capacity(ncol);
     for (line, l) in rows {
         if skip_line(l) {
             continue;
         }
-        let fields = split(l);
+        fields.clear();
+        split(l, &mut fields);
         if fields.len() != ncol {
             return Err(IoError::Ragged {
                 path: path.into(),
@@ -469,7 +473,7 @@ fn number_rows<'a>(
                 header_line,
             });
         }
-        let mut values = Vec::with_capacity(ncol);
+        values.clear();
         for (j, f) in fields.iter().enumerate() {
             let text = f.trim();
             let v: f64 = text.parse().map_err(|_| IoError::BadNumber {
@@ -490,7 +494,7 @@ fn number_rows<'a>(
             }
             values.push(v);
         }
-        each(line, values)?;
+        each(line, &values)?;
     }
     Ok(())
 }
@@ -498,7 +502,7 @@ fn number_rows<'a>(
 fn parse_rows<'a>(
     spec: TableSpec<'_>,
     rows: impl Iterator<Item = (usize, &'a str)>,
-    split: impl Fn(&'a str) -> Vec<&'a str>,
+    split: impl Fn(&'a str, &mut Vec<&'a str>),
 ) -> Result<MotionTable, IoError> {
     let path = spec.path;
     let ncol = spec.labels.len();
@@ -621,8 +625,8 @@ pub struct RawTable {
 }
 
 /// Splits a CSV line into fields (quoted commas are not supported).
-fn split_csv(l: &str) -> Vec<&str> {
-    l.split(',').collect()
+fn split_csv<'a>(l: &'a str, out: &mut Vec<&'a str>) {
+    out.extend(l.split(','));
 }
 
 /// The CSV header read from `lines` (which are left after it): its line and its fields
@@ -639,8 +643,8 @@ fn csv_header<'a>(
                 path: path.into(),
                 what: "no header line".into(),
             })?;
-    let fields = split_csv(header)
-        .into_iter()
+    let fields = header
+        .split(',')
         .map(|f| f.trim().trim_matches('"').to_string())
         .collect();
     Ok((header_line, fields))
@@ -665,7 +669,7 @@ pub fn parse_csv_raw(text: &str, path: &str) -> Result<RawTable, IoError> {
         lines,
         split_csv,
         |line, values| {
-            rows.push((line, values));
+            rows.push((line, values.to_vec()));
             Ok(())
         },
     )?;
@@ -726,8 +730,41 @@ pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
 /// count, a field that is not a finite number, or times that do not increase (line and column
 /// named).
 pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTable, IoError> {
+    parse_storage_with(text, path, opts, true).map(|s| s.table)
+}
+
+/// An OpenSim storage file as OpenSim's `Storage` holds it: the numbers as written (no unit
+/// conversion), with the header's title and `inDegrees` flag.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StorageFile {
+    /// The first header line (OpenSim's storage name).
+    pub title: String,
+    /// The header's `inDegrees=yes` (absent: `false`).
+    pub in_degrees: bool,
+    /// Time and columns, unconverted.
+    pub table: MotionTable,
+}
+
+/// Parses OpenSim `.mot`/`.sto` text keeping the values as written (see [`StorageFile`]); the
+/// layout rules and errors are [`parse_mot`]'s.
+pub fn parse_storage(text: &str, path: &str) -> Result<StorageFile, IoError> {
+    parse_storage_with(text, path, &ReadOptions::default(), false)
+}
+
+/// Reads an OpenSim `.mot`/`.sto` file keeping the values as written ([`parse_storage`]).
+pub fn read_storage(path: &Path) -> Result<StorageFile, IoError> {
+    parse_storage(&read_text(path)?, &path.display().to_string())
+}
+
+fn parse_storage_with(
+    text: &str,
+    path: &str,
+    opts: &ReadOptions,
+    convert: bool,
+) -> Result<StorageFile, IoError> {
     let mut lines = numbered_lines(text);
     let mut in_degrees = false;
+    let mut title: Option<String> = None;
     // `nRows=` and `nColumns=` as declared, with their lines (checked against the data).
     let mut declared_rows: Option<(usize, usize)> = None;
     let mut declared_columns: Option<(usize, usize)> = None;
@@ -736,6 +773,9 @@ pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
     for (line, l) in lines.by_ref() {
         last_line = line;
         let t = l.trim();
+        if title.is_none() {
+            title = Some(t.to_string());
+        }
         if t.eq_ignore_ascii_case("endheader") {
             found_end = true;
             break;
@@ -825,7 +865,7 @@ pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
         .enumerate()
         .map(|(j, l)| {
             let translation = l.ends_with("_tx") || l.ends_with("_ty") || l.ends_with("_tz");
-            if in_degrees && j != time_col && !translation {
+            if convert && in_degrees && j != time_col && !translation {
                 std::f64::consts::PI / 180.0
             } else {
                 1.0
@@ -839,7 +879,7 @@ pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
         scale,
         time_col,
     };
-    let table = parse_rows(spec, lines, |l| l.split_whitespace().collect())?;
+    let table = parse_rows(spec, lines, |l, out| out.extend(l.split_ascii_whitespace()))?;
     if let Some((n, line)) = declared_rows {
         if n != table.len() {
             return Err(IoError::Header {
@@ -849,7 +889,11 @@ pub fn parse_mot(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
             });
         }
     }
-    Ok(table)
+    Ok(StorageFile {
+        title: title.unwrap_or_default(),
+        in_degrees,
+        table,
+    })
 }
 
 /// Parses a column map (`file_column,joint_name` per line); `path` names the source in errors.

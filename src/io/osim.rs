@@ -454,19 +454,19 @@ impl OsimModel {
 // ---------------------------------------------------------------------------------------------
 // The element tree: one pass of quick-xml, bounded, with positions.
 
-struct Node {
-    name: String,
-    attrs: Vec<(String, String)>,
-    text: String,
-    children: Vec<usize>,
-    at: Position,
+pub(crate) struct Node {
+    pub(crate) name: String,
+    pub(crate) attrs: Vec<(String, String)>,
+    pub(crate) text: String,
+    pub(crate) children: Vec<usize>,
+    pub(crate) at: Position,
 }
 
-struct Tree {
-    nodes: Vec<Node>,
+pub(crate) struct Tree {
+    pub(crate) nodes: Vec<Node>,
 }
 
-fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
+pub(crate) fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
     if xml.len() > MAX_OSIM_BYTES {
         return Err(LoadError::TooLarge {
             file: file.into(),
@@ -598,25 +598,25 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
 // ---------------------------------------------------------------------------------------------
 // Interpretation.
 
-struct Ctx<'t> {
-    tree: &'t Tree,
-    file: &'t str,
+pub(crate) struct Ctx<'t> {
+    pub(crate) tree: &'t Tree,
+    pub(crate) file: &'t str,
 }
 
 impl<'t> Ctx<'t> {
-    fn node(&self, i: usize) -> &'t Node {
+    pub(crate) fn node(&self, i: usize) -> &'t Node {
         &self.tree.nodes[i]
     }
 
-    fn children(&self, i: usize) -> impl Iterator<Item = usize> + 't {
+    pub(crate) fn children(&self, i: usize) -> impl Iterator<Item = usize> + 't {
         self.tree.nodes[i].children.iter().copied()
     }
 
-    fn child(&self, i: usize, name: &str) -> Option<usize> {
+    pub(crate) fn child(&self, i: usize, name: &str) -> Option<usize> {
         self.children(i).find(|&c| self.node(c).name == name)
     }
 
-    fn attr(&self, i: usize, key: &str) -> Option<&'t str> {
+    pub(crate) fn attr(&self, i: usize, key: &str) -> Option<&'t str> {
         self.node(i)
             .attrs
             .iter()
@@ -624,15 +624,15 @@ impl<'t> Ctx<'t> {
             .map(|(_, v)| v.as_str())
     }
 
-    fn name_of(&self, i: usize) -> String {
+    pub(crate) fn name_of(&self, i: usize) -> String {
         self.attr(i, "name").unwrap_or("").to_string()
     }
 
-    fn describe(&self, i: usize) -> String {
+    pub(crate) fn describe(&self, i: usize) -> String {
         format!("{} '{}'", self.node(i).name, self.name_of(i))
     }
 
-    fn missing(&self, i: usize, component: &str, missing: &str) -> LoadError {
+    pub(crate) fn missing(&self, i: usize, component: &str, missing: &str) -> LoadError {
         let at = self.node(i).at;
         LoadError::MissingElement {
             file: self.file.into(),
@@ -643,7 +643,7 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn bad(&self, i: usize, component: &str, reason: impl Into<String>) -> LoadError {
+    pub(crate) fn bad(&self, i: usize, component: &str, reason: impl Into<String>) -> LoadError {
         let n = self.node(i);
         let mut text: String = n.text.trim().chars().take(80).collect();
         if n.text.trim().chars().count() > 80 {
@@ -659,7 +659,12 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn unsupported(&self, i: usize, component: &str, reason: impl Into<String>) -> LoadError {
+    pub(crate) fn unsupported(
+        &self,
+        i: usize,
+        component: &str,
+        reason: impl Into<String>,
+    ) -> LoadError {
         let at = self.node(i).at;
         LoadError::Unsupported {
             file: self.file.into(),
@@ -670,7 +675,12 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn bad_frame(&self, i: usize, component: &str, reason: impl Into<String>) -> LoadError {
+    pub(crate) fn bad_frame(
+        &self,
+        i: usize,
+        component: &str,
+        reason: impl Into<String>,
+    ) -> LoadError {
         let at = self.node(i).at;
         LoadError::BadFrame {
             file: self.file.into(),
@@ -682,7 +692,12 @@ impl<'t> Ctx<'t> {
     }
 
     /// Whitespace-separated numbers of element `i`: exactly `n` when `n` is `Some`.
-    fn numbers(&self, i: usize, component: &str, n: Option<usize>) -> Result<Vec<f64>, LoadError> {
+    pub(crate) fn numbers(
+        &self,
+        i: usize,
+        component: &str,
+        n: Option<usize>,
+    ) -> Result<Vec<f64>, LoadError> {
         let text = &self.node(i).text;
         let mut out = Vec::new();
         // OpenSim writes vectors space-separated; some tools put parentheses or commas around
@@ -711,7 +726,12 @@ impl<'t> Ctx<'t> {
     }
 
     /// Like [`Ctx::numbers`], also bounded by [`MAX_MAGNITUDE`] (values the dynamics uses).
-    fn bounded(&self, i: usize, component: &str, n: Option<usize>) -> Result<Vec<f64>, LoadError> {
+    pub(crate) fn bounded(
+        &self,
+        i: usize,
+        component: &str,
+        n: Option<usize>,
+    ) -> Result<Vec<f64>, LoadError> {
         let v = self.numbers(i, component, n)?;
         if let Some(x) = v.iter().find(|x| x.abs() > MAX_MAGNITUDE) {
             return Err(self.bad(
@@ -723,12 +743,12 @@ impl<'t> Ctx<'t> {
         Ok(v)
     }
 
-    fn vec3(&self, i: usize, component: &str) -> Result<Vector3<f64>, LoadError> {
+    pub(crate) fn vec3(&self, i: usize, component: &str) -> Result<Vector3<f64>, LoadError> {
         let v = self.bounded(i, component, Some(3))?;
         Ok(Vector3::new(v[0], v[1], v[2]))
     }
 
-    fn child_vec3(
+    pub(crate) fn child_vec3(
         &self,
         i: usize,
         name: &str,
@@ -741,7 +761,7 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn child_f64(
+    pub(crate) fn child_f64(
         &self,
         i: usize,
         name: &str,
@@ -754,7 +774,7 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn child_bool(
+    pub(crate) fn child_bool(
         &self,
         i: usize,
         name: &str,
@@ -771,12 +791,12 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn child_text(&self, i: usize, name: &str) -> Option<&'t str> {
+    pub(crate) fn child_text(&self, i: usize, name: &str) -> Option<&'t str> {
         self.child(i, name).map(|c| self.node(c).text.trim())
     }
 
     /// The elements of a set's `<objects>` (the set element itself if it has none).
-    fn objects(&self, set: usize) -> Vec<usize> {
+    pub(crate) fn objects(&self, set: usize) -> Vec<usize> {
         match self.child(set, "objects") {
             Some(o) => self.children(o).collect(),
             None => Vec::new(),
