@@ -747,11 +747,18 @@ pub struct StorageFile {
 
 /// Parses OpenSim `.mot`/`.sto` text keeping the values as written (see [`StorageFile`]); the
 /// layout rules and errors are [`parse_mot`]'s.
+///
+/// # Errors
+/// Those of [`parse_mot`].
 pub fn parse_storage(text: &str, path: &str) -> Result<StorageFile, IoError> {
     parse_storage_with(text, path, &ReadOptions::default(), false)
 }
 
 /// Reads an OpenSim `.mot`/`.sto` file keeping the values as written ([`parse_storage`]).
+///
+/// # Errors
+/// [`IoError::Io`] when the file cannot be read, [`IoError::TooLarge`] above
+/// [`MAX_MOTION_BYTES`], and those of [`parse_mot`].
 pub fn read_storage(path: &Path) -> Result<StorageFile, IoError> {
     parse_storage(&read_text(path)?, &path.display().to_string())
 }
