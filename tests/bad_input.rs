@@ -1,4 +1,4 @@
-//! Hardening: everything urdf-rs lets through is caught with a named error that says where,
+//! Hardening: everything a lenient URDF reader (urdf-rs) lets through is caught with a named error that says where,
 //! and bad numeric input to the algorithms is refused.
 
 use gait_dyn::algorithms::{aba, crba, rnea};
