@@ -1,5 +1,5 @@
-//! Hardening: everything a lenient URDF reader (urdf-rs) lets through is caught with a named error that says where,
-//! and bad numeric input to the algorithms is refused.
+//! Hardening: everything a lenient URDF reader (urdf-rs) lets through is caught with a named
+//! error that says where, and bad numeric input to the algorithms is refused.
 
 use gait_dyn::algorithms::{aba, crba, rnea};
 use gait_dyn::error::{Error, NameKind};
