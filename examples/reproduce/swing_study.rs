@@ -96,7 +96,25 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
     );
     write_csv(ctx, &mut part, &fwd, &inv)?;
     claims(&mut part, &fwd, &inv, &measured_path, &swing);
-    figures(&mut part, &fwd, &inv, &swing, tsw);
+    // How well the thesis's 4 harmonics (over the whole cycle) follow the swing's samples.
+    let fit_rms = |k: usize, f: &dyn Fn(f64) -> f64| {
+        let n = swing.measured.len().max(1) as f64;
+        (swing
+            .measured
+            .iter()
+            .map(|r| (f(r[0]) - r[k]).powi(2))
+            .sum::<f64>()
+            / n)
+            .sqrt()
+    };
+    let fits = format!(
+        "4-harmonic fit RMS error over the swing samples: θ1 {:.1}°, θ2 {:.1}°, M1 {:.1} N·m, M2 {:.1} N·m",
+        fit_rms(1, &|t| swing.motion(t).0[0]).to_degrees(),
+        fit_rms(2, &|t| swing.motion(t).0[1]).to_degrees(),
+        fit_rms(3, &|t| swing.torque(t)[0]),
+        fit_rms(4, &|t| swing.torque(t)[1]),
+    );
+    figures(&mut part, &fwd, &inv, &swing, tsw, &fits);
     part.summary.notes.push(format!(
         "{STUDY}: eqs. 1.3–1.4 solved by the engine (ABA forward, RNEA inverse) on a two-link URDF (gait_dyn::gait::swing) \
          with the thesis's swing thigh and shank (Appendix C: m = 10.34 / 3.16 kg, L = 0.4222 / 0.4344 m, a = 0.1729 m, \
@@ -264,6 +282,7 @@ fn figures(
     inv: &[PendulumSample],
     swing: &SwingPhase,
     tsw: f64,
+    fits: &str,
 ) {
     let t: Vec<f64> = fwd.iter().map(|s| s.t).collect();
     let deg = |v: f64| v.to_degrees();
@@ -338,11 +357,11 @@ fn figures(
             "Fig. 1.13: swing-leg double pendulum, forward dynamics under the measured hip and knee torques",
             vec![hip, knee],
         )
-        .note(
+        .note(format!(
             "The thesis's solid lines are Neumann's average curves, not available: the solid line is this stride's left leg \
              (planar OpenSim model), fitted with 4 harmonics as the thesis fits its inputs. The thesis's figure has no numbers \
-             to compare. Knee flexion is positive (θ1 − θ2).",
-        ),
+             to compare. Knee flexion is positive (θ1 − θ2). {fits}."
+        )),
         "1.13".into(),
     ));
 
@@ -443,11 +462,11 @@ fn figures(
                 torque_panel(1, "(b) knee torque M2 (+ extensor)"),
             ],
         )
-        .note(
+        .note(format!(
             "Measured = the whole-body OpenSim inverse dynamics of the stride (planar model), the role of Neumann's curves in \
              the thesis. The pendulum's torques come from the same motion with the hip fixed: the pelvis's acceleration and \
-             the rest of the body are not in the model, which is the thesis's explanation of the difference.",
-        ),
+             the rest of the body are not in the model, which is the thesis's explanation of the difference. {fits}."
+        )),
         "1.15".into(),
     ));
 }
