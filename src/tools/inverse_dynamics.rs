@@ -482,19 +482,18 @@ fn check_forces(
     exclude: &[String],
     origin: Option<&SetupOrigin>,
 ) -> Result<(), IdToolError> {
-    let (file, at) = match origin {
-        Some(o) => (o.file.as_str(), o.forces_to_exclude),
-        None => ("(arguments)", Position::default()),
-    };
     let refuse = |component: String, reason: String| -> IdToolError {
-        LoadError::Unsupported {
-            file: file.into(),
-            line: at.line,
-            column: at.column,
-            component,
-            reason,
+        match origin {
+            Some(o) => LoadError::Unsupported {
+                file: o.file.clone(),
+                line: o.forces_to_exclude.line,
+                column: o.forces_to_exclude.column,
+                component,
+                reason,
+            }
+            .into(),
+            None => IdToolError::Invalid(format!("{component}: not supported: {reason}")),
         }
-        .into()
     };
     let keyword = |w: &str| exclude.iter().any(|e| e.eq_ignore_ascii_case(w));
     for e in exclude {
