@@ -40,6 +40,7 @@ use thiserror::Error;
 
 /// Errors of ExternalLoads reading, binding and evaluation.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum ExternalLoadsError {
     /// The XML (file, line, column, component).
     #[error(transparent)]

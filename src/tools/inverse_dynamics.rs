@@ -43,6 +43,7 @@ use thiserror::Error;
 
 /// Errors of the inverse dynamics tool.
 #[derive(Debug, Error)]
+#[non_exhaustive]
 pub enum IdToolError {
     /// The setup XML, the model file, or something in either that is refused (file, line,
     /// column, component, reason).
