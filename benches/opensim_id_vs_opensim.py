@@ -36,6 +36,8 @@ def time_opensim(runs):
     osim.Logger.setLevelString("error")
     cwd = os.getcwd()
     os.chdir(DATA)  # the setup names its files relative to itself
+    log = os.path.join(DATA, "opensim.log")
+    kept = open(log, "rb").read() if os.path.exists(log) else None
     try:
         t = time.perf_counter()
         model = osim.Model("subject01_simbody.osim")
@@ -52,6 +54,10 @@ def time_opensim(runs):
                 assert ok
     finally:
         os.chdir(cwd)
+        # OpenSim appends to opensim.log in the working directory: leave the shipped one as it was.
+        if kept is not None:
+            with open(log, "wb") as f:
+                f.write(kept)
     return load, times
 
 
