@@ -116,13 +116,15 @@ fn identifier(text: Option<&str>) -> Option<String> {
 
 impl ExternalLoadsSpec {
     /// Reads an ExternalLoads XML file.
+    ///
+    /// # Errors
+    /// [`ExternalLoadsError::Xml`] for a file that cannot be read or is not ExternalLoads XML,
+    /// as [`parse_external_loads`].
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ExternalLoadsError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let xml = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
-            file: file.clone(),
-            source,
-        })?;
+        // Bounded by the bytes actually read, as the model files are (`/dev/zero` is refused).
+        let xml = crate::io::read_bounded(path, &file, crate::io::osim::MAX_OSIM_BYTES)?;
         let dir = path.parent().unwrap_or_else(|| Path::new(""));
         parse_external_loads(&xml, &file, dir)
     }
@@ -130,6 +132,11 @@ impl ExternalLoadsSpec {
 
 /// Parses ExternalLoads XML; `file` names it in errors, `dir` is where a relative `datafile`
 /// is looked for.
+///
+/// # Errors
+/// [`ExternalLoadsError::Xml`] (file, line, column, component) for malformed XML, a root
+/// that is not `<ExternalLoads>`, an `<ExternalForce>` missing a required element, or one
+/// this reader refuses.
 pub fn parse_external_loads(
     xml: &str,
     file: &str,
@@ -339,6 +346,10 @@ pub struct ExternalLoads {
 impl ExternalLoads {
     /// Reads the XML file and its data file and binds them to `model`, the columns' splines
     /// fitted as `fit` says.
+    ///
+    /// # Errors
+    /// Those of [`ExternalLoads::from_file`] for the XML, [`ExternalLoadsError::Data`] for its
+    /// data file, and those of [`ExternalLoads::new`].
     pub fn from_file(
         path: impl AsRef<Path>,
         model: &Model,
@@ -351,6 +362,12 @@ impl ExternalLoads {
 
     /// Binds `spec` to `model` with the data file's table `data` (values as written), the
     /// columns' splines fitted as `fit` says ([`SplineFit::OpenSimSearch`] is OpenSim's own).
+    ///
+    /// # Errors
+    /// [`ExternalLoadsError::Xml`] for an `applied_to_body` or expressed-in body the model does
+    /// not have, or an identifier that does not pick exactly three columns of `data`;
+    /// [`ExternalLoadsError::Signal`] for a column that gives no function (non-finite values,
+    /// times that do not increase).
     pub fn new(
         spec: &ExternalLoadsSpec,
         data: &MotionTable,
@@ -501,6 +518,10 @@ impl ExternalLoads {
 
     /// Force `k`'s data at time `t`, in the frames the file gives them in
     /// (`ExternalForce::getForceAtTime`, `getPointAtTime`, `getTorqueAtTime`).
+    ///
+    /// # Errors
+    /// [`ExternalLoadsError::Signal`] for a time at which a column's function cannot be
+    /// evaluated (not finite).
     pub fn values(&self, k: usize, t: f64) -> Result<LoadValues, ExternalLoadsError> {
         let f = self.forces.get(k).ok_or_else(|| {
             ExternalLoadsError::Engine(crate::error::Error::UnknownName {
@@ -530,6 +551,10 @@ impl ExternalLoads {
     /// [`ExternalLoads::len`]): runs [`forward_kinematics`] on `data`, then, as
     /// `ExternalForce::implProduceForces`, expresses force and torque in ground and carries the
     /// point into the applied-to body. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`ExternalLoadsError::Engine`] for a `q` of the wrong length or not finite, or an `out`
+    /// of the wrong length; those of [`ExternalLoads::values`].
     pub fn forces_into(
         &self,
         model: &Model,

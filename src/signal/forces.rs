@@ -41,6 +41,9 @@ impl ColumnFunction {
     }
 
     /// [`ColumnFunction::new`] with a spline (4 rows or more) fitted as `how` says.
+    ///
+    /// # Errors
+    /// As [`ColumnFunction::new`].
     pub fn new_with(time: &[f64], values: &[f64], how: SplineFit) -> Result<Self, SignalError> {
         if values.len() != time.len() {
             return Err(SignalError::LengthMismatch {
@@ -79,6 +82,10 @@ impl ColumnFunction {
     /// One function per column of `columns` (each sampled at `time`), as
     /// [`ColumnFunction::new_with`] builds them; splines sharing `time` share one factorization
     /// ([`GcvSpline::interpolating_many`]).
+    ///
+    /// # Errors
+    /// As [`ColumnFunction::new_with`] for the first column that fails, and
+    /// [`SignalError::LengthMismatch`] for a column whose length is not `time`'s.
     pub fn many<C: AsRef<[f64]>>(
         time: &[f64],
         columns: &[C],

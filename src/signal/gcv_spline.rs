@@ -66,6 +66,9 @@ impl GcvSpline {
 
     /// The interpolating spline fitted as `how` says: OpenSim's search ([`GcvSpline::interpolating`])
     /// or the direct solve at p = 0.
+    ///
+    /// # Errors
+    /// Those of [`GcvSpline::fit`].
     pub fn interpolating_with(
         degree: usize,
         x: &[f64],
@@ -82,6 +85,10 @@ impl GcvSpline {
     /// [`SplineFit::Direct`] the banded system depends on `x` only, so it is factored once and
     /// solved per column: the same coefficients as [`GcvSpline::interpolating_with`], bit for
     /// bit, for a fraction of the work.
+    ///
+    /// # Errors
+    /// Those of [`GcvSpline::fit`] for the first column that fails, and
+    /// [`SignalError::LengthMismatch`] for a column whose length is not `x`'s.
     pub fn interpolating_many<C: AsRef<[f64]>>(
         degree: usize,
         x: &[f64],

@@ -56,6 +56,9 @@ pub fn resample(
 }
 
 /// [`resample`] with the splines fitted as `how` says.
+///
+/// # Errors
+/// As [`resample`].
 pub fn resample_with(
     time: &[f64],
     columns: &[Vec<f64>],
@@ -127,6 +130,9 @@ pub fn lowpass_table(
 }
 
 /// [`lowpass_table`] with the resampling splines fitted as `how` says.
+///
+/// # Errors
+/// As [`lowpass_table`].
 pub fn lowpass_table_with(
     time: &[f64],
     columns: &[Vec<f64>],

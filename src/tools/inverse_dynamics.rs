@@ -133,18 +133,25 @@ impl IdSetup {
     }
 
     /// Reads an `<InverseDynamicsTool>` setup file; relative paths are taken from its directory.
+    ///
+    /// # Errors
+    /// [`IdToolError::Setup`] when the file cannot be read or holds a setup this tool refuses
+    /// (file, line, column and element named), as [`parse_setup`].
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, IdToolError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let xml = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
-            file: file.clone(),
-            source,
-        })?;
+        // Bounded by the bytes actually read, as the model files are (`/dev/zero` is refused).
+        let xml = crate::io::read_bounded(path, &file, crate::io::osim::MAX_OSIM_BYTES)?;
         parse_setup(&xml, &file, path.parent().unwrap_or_else(|| Path::new("")))
     }
 }
 
 /// Parses an ID setup; `file` names it in errors, `dir` resolves its relative paths.
+///
+/// # Errors
+/// [`IdToolError::Setup`] for XML that is not an `<InverseDynamicsTool>` setup, a missing
+/// `model_file` or `coordinates_file`, a number that does not parse, or an element whose
+/// value this tool does not honour (see docs/opensim.md), each with line and column.
 pub fn parse_setup(xml: &str, file: &str, dir: &Path) -> Result<IdSetup, IdToolError> {
     let tree = read_tree(xml, file)?;
     let ctx = Ctx { tree: &tree, file };
@@ -289,6 +296,10 @@ pub struct IdModel {
 
 impl IdModel {
     /// Loads an `.osim` file.
+    ///
+    /// # Errors
+    /// [`IdToolError::Setup`] for a file that cannot be read or a model that is refused
+    /// ([`crate::io::LoadError`], with file, line, column and component).
     pub fn from_osim(path: impl AsRef<Path>) -> Result<Self, IdToolError> {
         let path = path.as_ref();
         let osim = OsimModel::from_file(path)?;
@@ -296,6 +307,10 @@ impl IdModel {
     }
 
     /// From an already read model file (`file` names it in errors).
+    ///
+    /// # Errors
+    /// [`IdToolError::Setup`] for a component the engine cannot represent, or a model the engine
+    /// refuses to build.
     pub fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Self, IdToolError> {
         let model = Model::from_osim_model(osim, file)?;
         let coordinates = model
@@ -372,6 +387,9 @@ impl IdResult {
     /// Writes OpenSim storage as the tool's `Storage::print` does: header
     /// `Inverse Dynamics Generalized Forces`, `version=1`, `nRows`, `nColumns`, `inDegrees=no`,
     /// `endheader`, tab-separated labels, then rows of `%16.8f` fields separated by tabs.
+    ///
+    /// # Errors
+    /// [`IoError`] when writing to `out` fails.
     pub fn write_sto<W: Write>(&self, mut out: W) -> Result<(), IoError> {
         let mut s = String::with_capacity(32 + 17 * (self.ncols() + 1) * (self.times.len() + 1));
         let _ = write!(
@@ -402,6 +420,9 @@ impl IdResult {
     }
 
     /// Writes CSV: `time [s]`, then `<label> [N·m]` or `<label> [N]`, full precision.
+    ///
+    /// # Errors
+    /// [`IoError`] when writing to `out` fails.
     pub fn write_csv<W: Write>(&self, out: W) -> Result<(), IoError> {
         let columns: Vec<Vec<f64>> = (0..self.ncols()).map(|k| self.column(k)).collect();
         let mut cols = vec![OutputColumn {
@@ -421,6 +442,10 @@ impl IdResult {
 
     /// Writes to `path`: `.sto` as OpenSim storage, `.csv` as CSV (case-insensitive); any other
     /// extension is refused before the file is created.
+    ///
+    /// # Errors
+    /// [`IdToolError::Invalid`] for an extension other than `.sto` or `.csv` (nothing is
+    /// created); [`IdToolError::Io`] when the file cannot be created or written.
     pub fn write(&self, path: &Path) -> Result<(), IdToolError> {
         let sto = output_format(path)?;
         let file = std::fs::File::create(path).map_err(|source| IoError::Io {
@@ -445,6 +470,9 @@ impl IdResult {
 }
 
 /// `true` for `.sto`, `false` for `.csv`, else an error naming the path.
+///
+/// # Errors
+/// [`IdToolError::Invalid`] for any other extension, or none.
 pub fn output_format(path: &Path) -> Result<bool, IdToolError> {
     match path
         .extension()
@@ -560,6 +588,9 @@ fn rows_around(table: &MotionTable, span: (f64, f64), margin: usize) -> Option<M
 }
 
 /// Runs a setup: loads its model, then [`inverse_dynamics`].
+///
+/// # Errors
+/// Those of [`IdModel::from_osim`] and [`inverse_dynamics`].
 pub fn run_setup(setup: &IdSetup) -> Result<IdResult, IdToolError> {
     let model = IdModel::from_osim(&setup.model_file)?;
     inverse_dynamics(&model, setup)
@@ -568,6 +599,14 @@ pub fn run_setup(setup: &IdSetup) -> Result<IdResult, IdToolError> {
 /// The tool on an already loaded model (OpenSim's `InverseDynamicsTool::run` after
 /// `setModel`): reads the coordinates file and the external loads, runs the signal pipeline
 /// and the dynamics at every frame. Allocates nothing per frame.
+///
+/// # Errors
+/// [`IdToolError::Io`] for a coordinates file that cannot be read; [`IdToolError::Signal`]
+/// when its columns cannot be filtered or splined (too few rows, times that do not increase,
+/// an empty time range); [`IdToolError::Loads`] for external loads that cannot be read,
+/// bound to the model or evaluated; [`IdToolError::Invalid`] when no column of the file is a
+/// model coordinate; [`IdToolError::Model`] when the dynamics fails at a frame (e.g. a
+/// non-finite result).
 pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdToolError> {
     check_forces(m, &setup.forces_to_exclude, setup.origin.as_ref())?;
     let model = &m.model;
