@@ -27,14 +27,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixV
         model.nv(),
     );
     let nv = model.nv();
-    super::check_matrix(
-        "crba",
-        "M",
-        nv,
-        data.mass_matrix.iter().copied(),
-        model,
-        &[("q", q)],
-    )?;
+    super::check_matrix_slice("crba", "M", nv, &data.mass_matrix, model, &[("q", q)])?;
     Ok(data.mass_matrix())
 }
 
@@ -59,13 +52,14 @@ pub fn crba_into(
         // entries are exactly the contiguous run from its first, borrowed mutably here.
         let m = unsafe { std::slice::from_raw_parts_mut(out.as_mut_ptr(), nv * nv) };
         fill_mass_matrix(model, &data.coord_os, &data.seg_ic, m, nv);
+        super::check_matrix_slice("crba", "M", nv, m, model, &[("q", q)])
     } else {
         // A view with gaps between its columns: fill the workspace's matrix and copy.
         let m = &mut data.mass_matrix;
         fill_mass_matrix(model, &data.coord_os, &data.seg_ic, m, nv);
         out.copy_from(&DMatrixView::from_slice(m, nv, nv));
+        super::check_matrix_slice("crba", "M", nv, m, model, &[("q", q)])
     }
-    super::check_matrix("crba", "M", nv, out.iter().copied(), model, &[("q", q)])
 }
 
 /// The checks, segment transforms, world placements, world subspace columns and composite

@@ -135,6 +135,34 @@ pub(crate) fn largest_input(
     }
 }
 
+/// [`check_matrix`] for a contiguous column-major matrix: one branch-free pass (`x − x` is 0 for
+/// a finite `x`, NaN otherwise; eight sums, so it vectorises) and the locating pass only when it
+/// fails. On crba/chain_96 the per-entry test cost 37 % of the call (callgrind); this ~3 %.
+pub(crate) fn check_matrix_slice(
+    algorithm: &'static str,
+    what: &'static str,
+    rows: usize,
+    values: &[f64],
+    model: &Model,
+    inputs: &[(&'static str, &[f64])],
+) -> Result<()> {
+    let mut acc = [0.0; 8];
+    let chunks = values.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for k in 0..8 {
+            acc[k] += c[k] - c[k];
+        }
+    }
+    for (k, x) in rest.iter().enumerate() {
+        acc[k] += x - x;
+    }
+    if acc.iter().sum::<f64>() == 0.0 {
+        return Ok(());
+    }
+    check_matrix(algorithm, what, rows, values.iter().copied(), model, inputs)
+}
+
 /// [`check_output`] for matrix results (`values` column-major; the error names the entry).
 pub(crate) fn check_matrix(
     algorithm: &'static str,
