@@ -162,7 +162,10 @@ fn trajectories(c: &mut Criterion) {
 /// instead, times them (after a tenth as many to warm up) and prints `<ns per call>`, the
 /// plain loop that `benches/pinocchio_compare.sh` interleaves with Pinocchio's.
 fn probe() -> bool {
-    let (spec, timed) = match (std::env::var("GAIT_DYN_PROBE"), std::env::var("GAIT_DYN_TIME")) {
+    let (spec, timed) = match (
+        std::env::var("GAIT_DYN_PROBE"),
+        std::env::var("GAIT_DYN_TIME"),
+    ) {
         (Ok(s), _) => (s, false),
         (_, Ok(s)) => (s, true),
         _ => return false,

@@ -35,7 +35,10 @@ if [ ! -x "$OUT/harness" ] || [ benches/pinocchio/harness.cpp -nt "$OUT/harness"
   echo "# building the Pinocchio harness (g++ -O3 -march=native)" >&2
   # Pinocchio's own interface definitions (lib/cmake/pinocchio), without
   # PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION: the algorithms compile here from the headers.
-  g++ -std=c++17 -O3 -march=native -DNDEBUG -DBOOST_MPL_LIMIT_LIST_SIZE=30 \
+  # Eigen's alignment stays at the prebuilt parser library's 16 bytes (ABI), the code is
+  # -march=native (AVX2/AVX-512, FMA) all the same.
+  g++ -std=c++17 -O3 -march=native -DNDEBUG -DEIGEN_MAX_ALIGN_BYTES=16 \
+    -DEIGEN_MAX_STATIC_ALIGN_BYTES=16 -DBOOST_MPL_LIMIT_LIST_SIZE=30 \
     -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS \
     -DBOOST_FUSION_INVOKE_MAX_ARITY=12 -DPINOCCHIO_WITH_URDFDOM \
     -DPINOCCHIO_URDFDOM_HEADERS_MAJOR_VERSION=3 -DPINOCCHIO_URDFDOM_HEADERS_MINOR_VERSION=0 \
@@ -71,9 +74,9 @@ for r in $(seq "$ROUNDS"); do
       if [ -n "$NATIVE_EXE" ]; then
         echo "$name $alg native $(GAIT_DYN_TIME=$alg/$name/$calls "$NATIVE_EXE")" >>"$RAW"
       fi
-      echo "$name $alg pin_local $("$OUT/harness" "$u" $alg $calls local)" >>"$RAW"
+      echo "$name $alg pin_local $("$OUT/harness" "$u" $alg $calls local 2>/dev/null)" >>"$RAW"
       if [ "$alg" != rnea ]; then
-        echo "$name $alg pin_world $("$OUT/harness" "$u" $alg $calls world)" >>"$RAW"
+        echo "$name $alg pin_world $("$OUT/harness" "$u" $alg $calls world 2>/dev/null)" >>"$RAW"
       fi
     done
   done

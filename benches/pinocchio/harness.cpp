@@ -26,7 +26,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s <urdf> <rnea|aba|crba> <calls> [local|world]\n", argv[0]);
     return 2;
   }
-  pinocchio::Model model;
+  // The parser lives in PyPI's prebuilt libpinocchio_parsers, compiled without -march=native:
+  // the Model it fills is never destroyed here (its destructor across that boundary crashes),
+  // the process ends with _Exit after printing.
+  pinocchio::Model& model = *new pinocchio::Model;
   pinocchio::urdf::buildModel(argv[1], model);
   pinocchio::Data data(model);
   const std::string alg = argv[2];
@@ -54,7 +57,12 @@ int main(int argc, char** argv) {
   run(calls);
   const auto t1 = std::chrono::steady_clock::now();
   const double ns = std::chrono::duration<double, std::nano>(t1 - t0).count() / double(calls);
+  // The result's norm (independent of the joint order) for a check against gait_dyn's.
+  double norm = 0.0;
+  if (alg == "rnea") norm = pinocchio::rnea(model, data, q, v, a).norm();
   std::printf("%.1f\n", ns);
-  if (!std::isfinite(acc)) return 1;
-  return 0;
+  std::fprintf(stderr, "norm %.12g\n", norm);
+  std::fflush(stdout);
+  std::fflush(stderr);
+  std::_Exit(std::isfinite(acc) ? 0 : 1);
 }

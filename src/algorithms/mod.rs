@@ -135,9 +135,9 @@ pub(crate) fn largest_input(
     }
 }
 
-/// [`check_matrix`] for a contiguous column-major matrix: one branch-free pass (`x − x` is 0 for
+/// [`check_matrix`] for a contiguous column-major matrix: one branch-free pass (`0·x` is 0 for
 /// a finite `x`, NaN otherwise; eight sums, so it vectorises) and the locating pass only when it
-/// fails. On crba/chain_96 the per-entry test cost 37 % of the call (callgrind); this ~3 %.
+/// fails. On crba/chain_96 the per-entry test cost 37 % of the call (callgrind); this ~6 %.
 pub(crate) fn check_matrix_slice(
     algorithm: &'static str,
     what: &'static str,
@@ -151,11 +151,11 @@ pub(crate) fn check_matrix_slice(
     let rest = chunks.remainder();
     for c in chunks {
         for k in 0..8 {
-            acc[k] += c[k] - c[k];
+            acc[k] += c[k] * 0.0;
         }
     }
     for (k, x) in rest.iter().enumerate() {
-        acc[k] += x - x;
+        acc[k] += x * 0.0;
     }
     if acc.iter().sum::<f64>() == 0.0 {
         return Ok(());
