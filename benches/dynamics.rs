@@ -162,6 +162,10 @@ fn trajectories(c: &mut Criterion) {
 /// instead, times them (after a tenth as many to warm up) and prints `<ns per call>`, the
 /// plain loop that `benches/pinocchio_compare.sh` interleaves with Pinocchio's.
 fn probe() -> bool {
+    if let Ok(path) = std::env::var("GAIT_DYN_DUMP") {
+        dump(&load(&path));
+        return true;
+    }
     let (spec, timed) = match (
         std::env::var("GAIT_DYN_PROBE"),
         std::env::var("GAIT_DYN_TIME"),
@@ -212,6 +216,53 @@ fn probe() -> bool {
         println!("{acc}");
     }
     true
+}
+
+/// `GAIT_DYN_DUMP=<urdf>`: the model as benches/pinocchio/harness.cpp builds it (uncollapsed, one
+/// line per joint: parent (−1 for the base), `R`/`P` and axis, the joint origin in the parent
+/// (rotation row-major, position), mass, centre of mass, inertia about it row-major), then the
+/// gravity and the norm of RNEA at the bench state, which the harness checks its own against.
+fn dump(model: &Model) {
+    let m = model.uncollapsed();
+    let g = m.gravity();
+    let parents = m.parents();
+    for (i, j) in m.joints().iter().enumerate() {
+        let x = &m.tree_transforms()[i];
+        let r = x.placement_rotation();
+        let inertia = &m.body_inertias()[i];
+        let (c, ic) = (inertia.com(), inertia.inertia_about_com());
+        let kind = match j.kind {
+            gait_dyn::model::JointKind::Prismatic => "P",
+            _ => "R",
+        };
+        let mut line = format!(
+            "{} {kind} {} {} {}",
+            parents[i].map_or(-1, |p| p as i64),
+            j.axis[0],
+            j.axis[1],
+            j.axis[2]
+        );
+        for k in 0..9 {
+            line += &format!(" {}", r[(k / 3, k % 3)]);
+        }
+        for k in 0..3 {
+            line += &format!(" {}", x.trans[k]);
+        }
+        line += &format!(" {} {} {} {}", inertia.mass, c[0], c[1], c[2]);
+        for k in 0..9 {
+            line += &format!(" {}", ic[(k / 3, k % 3)]);
+        }
+        println!("{line}");
+    }
+    let n = m.nv();
+    let (q, v, a) = (state(n, 0.1), state(n, 1.7), state(n, 2.9));
+    let mut data = m.data();
+    let tau = rnea(&m, &mut data, &q, &v, &a)
+        .map(|t| t.to_vec())
+        .unwrap_or_default();
+    let norm = tau.iter().map(|t| t * t).sum::<f64>().sqrt();
+    println!("gravity {} {} {}", g[0], g[1], g[2]);
+    println!("norm {norm:.15e}");
 }
 
 criterion_group!(benches, dynamics, trajectories);

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# gait_dyn against Pinocchio (C++, built here from PyPI's `pin`, `cmeel-eigen` and
-# `cmeel-urdfdom-headers` headers,
-# -O3 -march=native) on the same URDFs, interleaved in one invocation so that the ratio is never
-# taken across runs: each round runs ours then theirs for every (model, algorithm); the table
-# gives the medians over the rounds and the ratio ours / Pinocchio's faster convention.
+# gait_dyn against Pinocchio (C++, built here from PyPI's `pin` and `cmeel-eigen` headers,
+# -O3 -march=native) on the same URDFs (read by gait_dyn, handed to the harness joint by joint
+# and checked by RNEA), interleaved in one invocation so that the ratio is never taken across
+# runs: each round runs ours then theirs for every (model, algorithm); the table gives the
+# medians over the rounds and the ratio ours / Pinocchio's faster convention.
 #
 # Usage: bash benches/pinocchio_compare.sh [--native] [--rounds N]
 #   --native   also build and time gait_dyn with RUSTFLAGS="-C target-cpu=native"
@@ -26,27 +26,20 @@ done
 VENV=${PINBENCH_VENV:-$ROOT/target/pinbench-venv}
 if ! "$VENV/bin/python" -c "import cmeel, pinocchio" 2>/dev/null; then
   python3 -m venv "$VENV"
-  "$VENV/bin/pip" install -q "pin==4.1.0" cmeel-eigen cmeel-urdfdom-headers
+  "$VENV/bin/pip" install -q "pin==4.1.0" cmeel-eigen
 fi
 PREFIX=$(echo "$VENV"/lib/python3*/site-packages/cmeel.prefix)
 OUT=$ROOT/target/pinbench
 mkdir -p "$OUT"
 if [ ! -x "$OUT/harness" ] || [ benches/pinocchio/harness.cpp -nt "$OUT/harness" ]; then
-  echo "# building the Pinocchio harness (g++ -O3 -march=native)" >&2
+  echo "# building the Pinocchio harness (g++ -O3 -march=native, header-only)" >&2
   # Pinocchio's own interface definitions (lib/cmake/pinocchio), without
-  # PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION: the algorithms compile here from the headers.
-  # Eigen's alignment stays at the prebuilt parser library's 16 bytes (ABI), the code is
-  # -march=native (AVX2/AVX-512, FMA) all the same.
-  g++ -std=c++17 -O3 -march=native -DNDEBUG -DEIGEN_MAX_ALIGN_BYTES=16 \
-    -DEIGEN_MAX_STATIC_ALIGN_BYTES=16 -DBOOST_MPL_LIMIT_LIST_SIZE=30 \
+  # PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION: the algorithms compile here from the headers, and
+  # no prebuilt Pinocchio library is linked (the harness builds its models itself).
+  g++ -std=c++17 -O3 -march=native -DNDEBUG -DBOOST_MPL_LIMIT_LIST_SIZE=30 \
     -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS \
-    -DBOOST_FUSION_INVOKE_MAX_ARITY=12 -DPINOCCHIO_WITH_URDFDOM \
-    -DPINOCCHIO_URDFDOM_HEADERS_MAJOR_VERSION=3 -DPINOCCHIO_URDFDOM_HEADERS_MINOR_VERSION=0 \
-    -DPINOCCHIO_URDFDOM_HEADERS_PATCH_VERSION=0 \
-    -I"$PREFIX/include" -I"$PREFIX/include/eigen3" -I"$PREFIX/include/urdfdom_headers" \
-    benches/pinocchio/harness.cpp \
-    -L"$PREFIX/lib" -Wl,-rpath,"$PREFIX/lib" -lpinocchio_parsers -lpinocchio_default \
-    -lurdfdom_model -lconsole_bridge -ltinyxml2 -o "$OUT/harness"
+    -DBOOST_FUSION_INVOKE_MAX_ARITY=12 -I"$PREFIX/include" -I"$PREFIX/include/eigen3" \
+    benches/pinocchio/harness.cpp -o "$OUT/harness"
 fi
 bench_exe() { # the bench binary cargo builds (last "Executable" line)
   "$@" cargo bench --bench dynamics --no-run 2>&1 | tee /dev/stderr |
@@ -62,6 +55,12 @@ fi
 MODELS="gait_skeleton:urdf/gait_skeleton.urdf:urdf/gait_skeleton_pelvis_inertia.urdf:300000
 chain_6:urdf/bench/chain_6.urdf:urdf/bench/chain_6.urdf:300000
 chain_96:urdf/bench/chain_96.urdf:urdf/bench/chain_96.urdf:15000"
+# The models for the harness, as gait_dyn reads the URDFs (checked by the harness's RNEA).
+for line in $MODELS; do
+  IFS=: read -r name urdf aba_urdf calls <<<"$line"
+  GAIT_DYN_DUMP=$urdf "$OURS" >"$OUT/$name.txt"
+  GAIT_DYN_DUMP=$aba_urdf "$OURS" >"$OUT/${name}_aba.txt"
+done
 RAW=$OUT/raw.txt
 : > "$RAW"
 echo "# $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) (start)"
@@ -69,14 +68,14 @@ for r in $(seq "$ROUNDS"); do
   for line in $MODELS; do
     IFS=: read -r name urdf aba_urdf calls <<<"$line"
     for alg in rnea aba crba; do
-      u=$urdf; [ "$alg" = aba ] && u=$aba_urdf
+      u=$OUT/$name.txt; [ "$alg" = aba ] && u=$OUT/${name}_aba.txt
       echo "$name $alg ours $(GAIT_DYN_TIME=$alg/$name/$calls "$OURS")" >>"$RAW"
       if [ -n "$NATIVE_EXE" ]; then
         echo "$name $alg native $(GAIT_DYN_TIME=$alg/$name/$calls "$NATIVE_EXE")" >>"$RAW"
       fi
-      echo "$name $alg pin_local $("$OUT/harness" "$u" $alg $calls local 2>/dev/null)" >>"$RAW"
+      echo "$name $alg pin_local $("$OUT/harness" "$u" $alg $calls local)" >>"$RAW"
       if [ "$alg" != rnea ]; then
-        echo "$name $alg pin_world $("$OUT/harness" "$u" $alg $calls world 2>/dev/null)" >>"$RAW"
+        echo "$name $alg pin_world $("$OUT/harness" "$u" $alg $calls world)" >>"$RAW"
       fi
     done
   done
