@@ -2,10 +2,10 @@
 //! forward dynamics under the measured hip and knee torques, inverse dynamics along the
 //! measured motion, both set beside the measured curves (the thesis's solid lines).
 
-use crate::plot::{Dash, Figure, Legend, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
+use crate::plot::{Dash, Figure, Panel, Series, BLACK_C, BLUE_C, GREY_C, RED_C};
 use crate::summary::{Mode, Verdict};
 use crate::{Ctx, Part};
-use gait_dyn::gait::swing::{PendulumSample, SwingPendulum, SwingPhase};
+use gait_dyn::gait::swing::{PendulumSample, SwingPendulum, SwingPhase, ThighAngle};
 
 const STUDY: &str = "Swing-leg double pendulum (§1.1.5, figs. 1.13–1.15)";
 
@@ -61,9 +61,60 @@ pub fn run(ctx: &Ctx) -> Result<Part, String> {
         })
         .fold(0.0f64, f64::max);
 
+    // The convention: θ1 as hip flexion alone (no pelvis tilt), run the same way.
+    let alt = SwingPhase::subject01_with(ThighAngle::HipFlexion).map_err(e)?;
+    let (a0, ad0, _) = alt.motion(0.0);
+    let alt_fwd = pend
+        .simulate(&|t| alt.torque(t), a0, ad0, alt.duration_s, DT, TOL)
+        .map_err(e)?;
+    let alt_inv = pend.inverse(&|t| alt.motion(t), &times).map_err(e)?;
+    let (m, ma) = (
+        outcome(&fwd, &inv, &swing),
+        outcome(&alt_fwd, &alt_inv, &alt),
+    );
+    part.summary.conventions.push(crate::summary::Convention {
+        choice: "ch. 1 pendulum: θ1 = the thigh from the vertical (pelvis tilt + hip flexion), as §1.1.5.1 defines it".into(),
+        alternative: format!(
+            "θ1 = hip flexion alone (the thigh relative to the pelvis; here {:.1}° less on average over swing)",
+            inv.iter()
+                .zip(&alt_inv)
+                .map(|(a, b)| (a.theta[0] - b.theta[0]).to_degrees())
+                .sum::<f64>()
+                / inv.len() as f64
+        ),
+        effect: format!(
+            "forward: longest step at {:.3} → {:.3} s, falls back {:.3} → {:.3} m; inverse: RMS difference hip / knee {:.0} / {:.0} → {:.0} / {:.0} % of the measured peak",
+            m.0, ma.0, m.1, ma.1, m.2, m.3, ma.2, ma.3
+        ),
+    });
+
+    part.summary.caveats.push(
+        "Chapter 1's double pendulum: Neumann's average torques and angles (the thesis's inputs and solid lines) are not available; \
+         the stride's left swing stands in (fitted with the thesis's 4 harmonics), so its rows test the thesis's claims about the model, \
+         not its curves."
+            .into(),
+    );
     write_csv(ctx, &mut part, &fwd, &inv)?;
     claims(&mut part, &fwd, &inv, &measured_path, &swing);
-    figures(&mut part, &fwd, &inv, &swing, tsw);
+    // How well the thesis's 4 harmonics (over the whole cycle) follow the swing's samples.
+    let fit_rms = |k: usize, f: &dyn Fn(f64) -> f64| {
+        let n = swing.measured.len().max(1) as f64;
+        (swing
+            .measured
+            .iter()
+            .map(|r| (f(r[0]) - r[k]).powi(2))
+            .sum::<f64>()
+            / n)
+            .sqrt()
+    };
+    let fits = format!(
+        "4-harmonic fit RMS error over the swing samples: θ1 {:.1}°, θ2 {:.1}°, M1 {:.1} N·m, M2 {:.1} N·m",
+        fit_rms(1, &|t| swing.motion(t).0[0]).to_degrees(),
+        fit_rms(2, &|t| swing.motion(t).0[1]).to_degrees(),
+        fit_rms(3, &|t| swing.torque(t)[0]),
+        fit_rms(4, &|t| swing.torque(t)[1]),
+    );
+    figures(&mut part, &fwd, &inv, &swing, tsw, &fits);
     part.summary.notes.push(format!(
         "{STUDY}: eqs. 1.3–1.4 solved by the engine (ABA forward, RNEA inverse) on a two-link URDF (gait_dyn::gait::swing) \
          with the thesis's swing thigh and shank (Appendix C: m = 10.34 / 3.16 kg, L = 0.4222 / 0.4344 m, a = 0.1729 m, \
@@ -107,6 +158,27 @@ fn write_csv(
         )?;
     }
     Ok(())
+}
+
+/// (time of the forward run's longest step s, how far it falls back m, ID RMS difference at
+/// hip and knee in % of the measured peak).
+fn outcome(
+    fwd: &[PendulumSample],
+    inv: &[PendulumSample],
+    swing: &SwingPhase,
+) -> (f64, f64, f64, f64) {
+    let x: Vec<f64> = fwd.iter().map(|p| p.ankle[0]).collect();
+    let k = argmax(&x);
+    let rms = |j: usize| {
+        let d: Vec<(f64, f64)> = inv
+            .iter()
+            .map(|p| (p.torque[j], swing.torque(p.t)[j]))
+            .collect();
+        let r = (d.iter().map(|(a, b)| (a - b) * (a - b)).sum::<f64>() / d.len() as f64).sqrt();
+        let peak = d.iter().fold(0.0f64, |m, v| m.max(v.1.abs()));
+        100.0 * r / peak
+    };
+    (fwd[k].t, x[k] - x[x.len() - 1], rms(0), rms(1))
 }
 
 fn argmax(v: &[f64]) -> usize {
@@ -210,6 +282,7 @@ fn figures(
     inv: &[PendulumSample],
     swing: &SwingPhase,
     tsw: f64,
+    fits: &str,
 ) {
     let t: Vec<f64> = fwd.iter().map(|s| s.t).collect();
     let deg = |v: f64| v.to_degrees();
@@ -284,11 +357,11 @@ fn figures(
             "Fig. 1.13: swing-leg double pendulum, forward dynamics under the measured hip and knee torques",
             vec![hip, knee],
         )
-        .note(
+        .note(format!(
             "The thesis's solid lines are Neumann's average curves, not available: the solid line is this stride's left leg \
              (planar OpenSim model), fitted with 4 harmonics as the thesis fits its inputs. The thesis's figure has no numbers \
-             to compare. Knee flexion is positive (θ1 − θ2).",
-        ),
+             to compare. Knee flexion is positive (θ1 − θ2). {fits}."
+        )),
         "1.13".into(),
     ));
 
@@ -319,8 +392,7 @@ fn figures(
         fwd[k].t,
         RED_C,
     )
-    .x_range(0.0, tsw)
-    .legend(Legend::LowerRight);
+    .x_range(0.0, tsw);
     let z_panel = Panel::new(
         "(b) height of the ankle relative to the hip",
         x_label,
@@ -390,11 +462,11 @@ fn figures(
                 torque_panel(1, "(b) knee torque M2 (+ extensor)"),
             ],
         )
-        .note(
+        .note(format!(
             "Measured = the whole-body OpenSim inverse dynamics of the stride (planar model), the role of Neumann's curves in \
              the thesis. The pendulum's torques come from the same motion with the hip fixed: the pelvis's acceleration and \
-             the rest of the body are not in the model, which is the thesis's explanation of the difference.",
-        ),
+             the rest of the body are not in the model, which is the thesis's explanation of the difference. {fits}."
+        )),
         "1.15".into(),
     ));
 }

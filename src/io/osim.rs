@@ -80,8 +80,11 @@ pub const MAX_OSIM_BYTES: usize = 64 * 1024 * 1024;
 /// Deepest element nesting accepted (a model needs about 12 levels, each nested
 /// `MultiplierFunction` two more).
 pub const MAX_OSIM_DEPTH: usize = 64;
-/// Most elements accepted.
-pub const MAX_OSIM_ELEMENTS: usize = 4_000_000;
+/// Most elements accepted: 70 times the largest public full-body models (Rajagopal 2016,
+/// about 7,000 elements), and what keeps a file of tiny elements within about 150 MB and a
+/// second (the reader holds the element tree: about 300 bytes per element with the
+/// components it lists; `benches/load_growth.rs`).
+pub const MAX_OSIM_ELEMENTS: usize = 500_000;
 /// Largest magnitude accepted for a number the dynamics uses (SI units).
 pub const MAX_MAGNITUDE: f64 = 1e9;
 /// Oldest document version read: the OpenSim 4 layout.
@@ -399,20 +402,7 @@ impl OsimModel {
     pub fn from_file(path: impl AsRef<Path>) -> Result<OsimModel, LoadError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let io = |source| LoadError::Io {
-            file: file.clone(),
-            source,
-        };
-        let len = std::fs::metadata(path).map_err(io)?.len();
-        if len > MAX_OSIM_BYTES as u64 {
-            return Err(LoadError::TooLarge {
-                file,
-                line: 1,
-                column: 1,
-                what: format!("{len} bytes, above the {MAX_OSIM_BYTES} byte bound"),
-            });
-        }
-        let text = std::fs::read_to_string(path).map_err(io)?;
+        let text = super::read_bounded(path, &file, MAX_OSIM_BYTES)?;
         parse_osim(&text, &file)
     }
 
@@ -464,46 +454,19 @@ impl OsimModel {
 // ---------------------------------------------------------------------------------------------
 // The element tree: one pass of quick-xml, bounded, with positions.
 
-struct Node {
-    name: String,
-    attrs: Vec<(String, String)>,
-    text: String,
-    children: Vec<usize>,
-    at: Position,
+pub(crate) struct Node {
+    pub(crate) name: String,
+    pub(crate) attrs: Vec<(String, String)>,
+    pub(crate) text: String,
+    pub(crate) children: Vec<usize>,
+    pub(crate) at: Position,
 }
 
-struct Tree {
-    nodes: Vec<Node>,
+pub(crate) struct Tree {
+    pub(crate) nodes: Vec<Node>,
 }
 
-/// Byte offset → line and column.
-struct Lines<'a> {
-    text: &'a str,
-    starts: Vec<usize>,
-}
-
-impl<'a> Lines<'a> {
-    fn new(text: &'a str) -> Self {
-        let mut starts = vec![0];
-        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
-        Lines { text, starts }
-    }
-    fn pos(&self, offset: u64) -> Position {
-        let offset = usize::try_from(offset)
-            .unwrap_or(usize::MAX)
-            .min(self.text.len());
-        let line = self.starts.partition_point(|&s| s <= offset).max(1);
-        let start = self.starts[line - 1];
-        let column = self
-            .text
-            .get(start..offset)
-            .map_or(offset - start, |s| s.chars().count())
-            + 1;
-        Position { line, column }
-    }
-}
-
-fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
+pub(crate) fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
     if xml.len() > MAX_OSIM_BYTES {
         return Err(LoadError::TooLarge {
             file: file.into(),
@@ -512,7 +475,9 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
             what: format!("{} bytes, above the {MAX_OSIM_BYTES} byte bound", xml.len()),
         });
     }
-    let lines = Lines::new(xml);
+    // Line and column counted forward from the previous event (linear in the file).
+    let mut cursor = super::Cursor::new(xml);
+    let mut pos = |offset: u64| cursor.pos(usize::try_from(offset).unwrap_or(usize::MAX));
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut nodes: Vec<Node> = Vec::new();
     let mut stack: Vec<usize> = Vec::new();
@@ -524,10 +489,11 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
     };
     loop {
         let offset = reader.buffer_position();
-        let event = reader
-            .read_event()
-            .map_err(|e| xml_err(lines.pos(reader.error_position()), e.to_string()))?;
-        let at = lines.pos(offset);
+        let event = match reader.read_event() {
+            Ok(event) => event,
+            Err(e) => return Err(xml_err(pos(reader.error_position()), e.to_string())),
+        };
+        let at = pos(offset);
         match event {
             Event::Start(ref e) | Event::Empty(ref e) => {
                 if nodes.len() >= MAX_OSIM_ELEMENTS {
@@ -550,16 +516,11 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
                     return Err(xml_err(at, "a second root element".into()));
                 }
                 let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
-                let mut attrs = Vec::new();
-                for a in e.attributes() {
-                    let a = a.map_err(|err| xml_err(at, err.to_string()))?;
-                    let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
-                    let value = a
-                        .unescape_value()
-                        .map_err(|err| xml_err(at, format!("attribute {key}: {err}")))?
-                        .into_owned();
-                    attrs.push((key, value));
-                }
+                let attrs = super::read_attributes(e)
+                    .map_err(|message| xml_err(at, message))?
+                    .into_iter()
+                    .map(|(k, v)| (k.into_owned(), v.into_owned()))
+                    .collect();
                 let index = nodes.len();
                 nodes.push(Node {
                     name,
@@ -637,25 +598,25 @@ fn read_tree(xml: &str, file: &str) -> Result<Tree, LoadError> {
 // ---------------------------------------------------------------------------------------------
 // Interpretation.
 
-struct Ctx<'t> {
-    tree: &'t Tree,
-    file: &'t str,
+pub(crate) struct Ctx<'t> {
+    pub(crate) tree: &'t Tree,
+    pub(crate) file: &'t str,
 }
 
 impl<'t> Ctx<'t> {
-    fn node(&self, i: usize) -> &'t Node {
+    pub(crate) fn node(&self, i: usize) -> &'t Node {
         &self.tree.nodes[i]
     }
 
-    fn children(&self, i: usize) -> impl Iterator<Item = usize> + 't {
+    pub(crate) fn children(&self, i: usize) -> impl Iterator<Item = usize> + 't {
         self.tree.nodes[i].children.iter().copied()
     }
 
-    fn child(&self, i: usize, name: &str) -> Option<usize> {
+    pub(crate) fn child(&self, i: usize, name: &str) -> Option<usize> {
         self.children(i).find(|&c| self.node(c).name == name)
     }
 
-    fn attr(&self, i: usize, key: &str) -> Option<&'t str> {
+    pub(crate) fn attr(&self, i: usize, key: &str) -> Option<&'t str> {
         self.node(i)
             .attrs
             .iter()
@@ -663,15 +624,15 @@ impl<'t> Ctx<'t> {
             .map(|(_, v)| v.as_str())
     }
 
-    fn name_of(&self, i: usize) -> String {
+    pub(crate) fn name_of(&self, i: usize) -> String {
         self.attr(i, "name").unwrap_or("").to_string()
     }
 
-    fn describe(&self, i: usize) -> String {
+    pub(crate) fn describe(&self, i: usize) -> String {
         format!("{} '{}'", self.node(i).name, self.name_of(i))
     }
 
-    fn missing(&self, i: usize, component: &str, missing: &str) -> LoadError {
+    pub(crate) fn missing(&self, i: usize, component: &str, missing: &str) -> LoadError {
         let at = self.node(i).at;
         LoadError::MissingElement {
             file: self.file.into(),
@@ -682,7 +643,7 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn bad(&self, i: usize, component: &str, reason: impl Into<String>) -> LoadError {
+    pub(crate) fn bad(&self, i: usize, component: &str, reason: impl Into<String>) -> LoadError {
         let n = self.node(i);
         let mut text: String = n.text.trim().chars().take(80).collect();
         if n.text.trim().chars().count() > 80 {
@@ -698,7 +659,12 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn unsupported(&self, i: usize, component: &str, reason: impl Into<String>) -> LoadError {
+    pub(crate) fn unsupported(
+        &self,
+        i: usize,
+        component: &str,
+        reason: impl Into<String>,
+    ) -> LoadError {
         let at = self.node(i).at;
         LoadError::Unsupported {
             file: self.file.into(),
@@ -709,7 +675,12 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn bad_frame(&self, i: usize, component: &str, reason: impl Into<String>) -> LoadError {
+    pub(crate) fn bad_frame(
+        &self,
+        i: usize,
+        component: &str,
+        reason: impl Into<String>,
+    ) -> LoadError {
         let at = self.node(i).at;
         LoadError::BadFrame {
             file: self.file.into(),
@@ -721,7 +692,12 @@ impl<'t> Ctx<'t> {
     }
 
     /// Whitespace-separated numbers of element `i`: exactly `n` when `n` is `Some`.
-    fn numbers(&self, i: usize, component: &str, n: Option<usize>) -> Result<Vec<f64>, LoadError> {
+    pub(crate) fn numbers(
+        &self,
+        i: usize,
+        component: &str,
+        n: Option<usize>,
+    ) -> Result<Vec<f64>, LoadError> {
         let text = &self.node(i).text;
         let mut out = Vec::new();
         // OpenSim writes vectors space-separated; some tools put parentheses or commas around
@@ -750,7 +726,12 @@ impl<'t> Ctx<'t> {
     }
 
     /// Like [`Ctx::numbers`], also bounded by [`MAX_MAGNITUDE`] (values the dynamics uses).
-    fn bounded(&self, i: usize, component: &str, n: Option<usize>) -> Result<Vec<f64>, LoadError> {
+    pub(crate) fn bounded(
+        &self,
+        i: usize,
+        component: &str,
+        n: Option<usize>,
+    ) -> Result<Vec<f64>, LoadError> {
         let v = self.numbers(i, component, n)?;
         if let Some(x) = v.iter().find(|x| x.abs() > MAX_MAGNITUDE) {
             return Err(self.bad(
@@ -762,12 +743,12 @@ impl<'t> Ctx<'t> {
         Ok(v)
     }
 
-    fn vec3(&self, i: usize, component: &str) -> Result<Vector3<f64>, LoadError> {
+    pub(crate) fn vec3(&self, i: usize, component: &str) -> Result<Vector3<f64>, LoadError> {
         let v = self.bounded(i, component, Some(3))?;
         Ok(Vector3::new(v[0], v[1], v[2]))
     }
 
-    fn child_vec3(
+    pub(crate) fn child_vec3(
         &self,
         i: usize,
         name: &str,
@@ -780,7 +761,7 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn child_f64(
+    pub(crate) fn child_f64(
         &self,
         i: usize,
         name: &str,
@@ -793,7 +774,7 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn child_bool(
+    pub(crate) fn child_bool(
         &self,
         i: usize,
         name: &str,
@@ -810,12 +791,12 @@ impl<'t> Ctx<'t> {
         }
     }
 
-    fn child_text(&self, i: usize, name: &str) -> Option<&'t str> {
+    pub(crate) fn child_text(&self, i: usize, name: &str) -> Option<&'t str> {
         self.child(i, name).map(|c| self.node(c).text.trim())
     }
 
     /// The elements of a set's `<objects>` (the set element itself if it has none).
-    fn objects(&self, set: usize) -> Vec<usize> {
+    pub(crate) fn objects(&self, set: usize) -> Vec<usize> {
         match self.child(set, "objects") {
             Some(o) => self.children(o).collect(),
             None => Vec::new(),

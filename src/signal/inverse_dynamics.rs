@@ -2,21 +2,24 @@
 //! 1–7 of `docs/opensim.md`): from a coordinates table to q, q̇, q̈ at the tool's frames.
 
 use super::error::{check_columns, check_increasing, SignalError};
-use super::gcv_spline::GcvSpline;
+use super::gcv_spline::{GcvSpline, SplineFit};
 use super::pad::pad_table;
-use super::resample::lowpass_table;
+use super::resample::lowpass_table_with;
 
 /// What the ID tool's setup says about the coordinates file.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IdSignalOptions {
     /// `time_range`: frames from the last grid row at or before the start to the last at or
-    /// before the end.
+    /// before the end; `(-∞, ∞)` (OpenSim's default) takes every row of the processed grid,
+    /// padding included.
     pub time_range: (f64, f64),
     /// `lowpass_cutoff_frequency_for_coordinates` in Hz; `None` for a negative value (no
     /// padding, no resampling, no filtering).
     pub lowpass_cutoff: Option<f64>,
     /// The file's `inDegrees=yes`: rotational columns are converted to radians after filtering.
     pub in_degrees: bool,
+    /// How the resampling and coordinate splines are fitted.
+    pub splines: SplineFit,
 }
 
 /// q, q̇, q̈ as the ID tool computes them, per frame.
@@ -49,7 +52,7 @@ pub fn degrees_to_radians(v: f64) -> f64 {
 ///
 /// Steps (as `InverseDynamicsTool::run` in OpenSim 4.6): with a cutoff, pad ⌊N/2⌋ rows at each
 /// end by odd reflection ([`pad_table`]), resample at the smallest step and low-pass filter
-/// ([`lowpass_table`]); convert rotational columns to radians when `in_degrees`; fit each
+/// ([`lowpass_table`](super::lowpass_table)); convert rotational columns to radians when `in_degrees`; fit each
 /// column with a quintic [`GcvSpline`]; take the grid rows in the time range as frames and
 /// evaluate value, first and second derivative there.
 ///
@@ -73,17 +76,18 @@ pub fn id_coordinates(
         });
     }
     let (start, end) = options.time_range;
-    if !(start.is_finite() && end.is_finite() && start <= end) {
+    // ±∞ is OpenSim's default range (all of the processed grid); NaN is refused by `<=`.
+    if !(start <= end && start < f64::INFINITY && end > f64::NEG_INFINITY) {
         return Err(SignalError::InvalidArgument {
             argument: "time_range",
             value: end - start,
-            reason: "must be finite with start <= end",
+            reason: "must have start <= end, not NaN, start < +inf, end > -inf",
         });
     }
     let (grid, mut data) = match options.lowpass_cutoff {
         Some(cutoff) => {
             let (t, c) = pad_table(time, columns, time.len() / 2);
-            let filtered = lowpass_table(&t, &c, cutoff)?;
+            let filtered = lowpass_table_with(&t, &c, cutoff, options.splines)?;
             (filtered.time, filtered.columns)
         }
         None => (time.to_vec(), columns.to_vec()),
@@ -95,10 +99,7 @@ pub fn id_coordinates(
             }
         }
     }
-    let splines = data
-        .iter()
-        .map(|c| GcvSpline::interpolating(5, &grid, c))
-        .collect::<Result<Vec<_>, _>>()?;
+    let splines = GcvSpline::interpolating_many(5, &grid, &data, options.splines)?;
 
     let (first, last) = (grid[0], grid[grid.len() - 1]);
     if end < first || start > last {
