@@ -3,6 +3,9 @@
 //! `data/thesis_reference.json` (a misspelt id would otherwise fail only at the end of a full
 //! run), every id there is compared or listed in `NOT_COMPARED`, and the studies the summary
 //! reads are listed.
+// The example it reads draws its animations in parallel (rayon): it needs `parallel`, as the
+// example does (`required-features`).
+#![cfg(feature = "parallel")]
 
 use std::collections::BTreeSet;
 
