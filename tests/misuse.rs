@@ -497,3 +497,22 @@ fn breakpoints_instead_of_a_max_step_of_the_smallest_gap() {
         Err(IntegrateError::InvalidInput(_))
     ));
 }
+
+/// The gait floor's data files are read within the motion files' byte bound: a device that
+/// reports size 0 and never ends (`/dev/zero`) is refused at the bound, not read until memory
+/// runs out.
+#[test]
+fn gait_data_files_are_read_within_the_bound() {
+    use gait_dyn::gait::data::{DataError, NormalGait, Sagittal2d};
+    let zero = std::path::Path::new("/dev/zero");
+    if !zero.exists() {
+        return;
+    }
+    let e = Sagittal2d::from_path(zero).unwrap_err();
+    assert!(
+        matches!(&e, DataError::Io { .. }) && e.to_string().contains("larger than"),
+        "{e}"
+    );
+    let e = NormalGait::from_paths(zero, zero).unwrap_err();
+    assert!(e.to_string().contains("larger than"), "{e}");
+}

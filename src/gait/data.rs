@@ -116,6 +116,20 @@ impl Timing {
     }
 }
 
+/// A data file's text, bounded like the motion files ([`crate::io::read_text`]).
+fn read_data_file(path: &Path) -> Result<String, DataError> {
+    crate::io::read_text(path).map_err(|e| DataError::Io {
+        file: path.display().to_string(),
+        source: match e {
+            crate::io::IoError::Io { source, .. } => source,
+            _ => std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                format!("larger than {} bytes", crate::io::MAX_MOTION_BYTES),
+            ),
+        },
+    })
+}
+
 /// Errors of loading and converting the normal-gait data.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -602,12 +616,7 @@ impl NormalGait {
     /// # Errors
     /// [`DataError::Io`] when a file cannot be read, and those of [`NormalGait::from_strs`].
     pub fn from_paths(angles: &Path, moments: &Path) -> Result<Self, DataError> {
-        let read = |p: &Path| {
-            std::fs::read_to_string(p).map_err(|e| DataError::Io {
-                file: p.display().to_string(),
-                source: e,
-            })
-        };
+        let read = read_data_file;
         Self::from_strs(
             &read(angles)?,
             &angles.display().to_string(),
@@ -788,10 +797,7 @@ impl Sagittal2d {
     /// [`DataError::Io`] when the file cannot be read, and those of
     /// [`Sagittal2d::from_str_named`].
     pub fn from_path(path: &Path) -> Result<Self, DataError> {
-        let text = std::fs::read_to_string(path).map_err(|e| DataError::Io {
-            file: path.display().to_string(),
-            source: e,
-        })?;
+        let text = read_data_file(path)?;
         Self::from_str_named(&text, &path.display().to_string())
     }
 

@@ -316,8 +316,13 @@ pub struct OutputColumn<'a> {
     pub values: &'a [f64],
 }
 
-/// Reads at most [`MAX_MOTION_BYTES`] of a file (the bound counts the bytes read).
-fn read_text(path: &Path) -> Result<String, IoError> {
+/// Reads a text file of at most [`MAX_MOTION_BYTES`] (the bound counts the bytes read, so a
+/// device such as `/dev/zero` is refused at the bound instead of read until memory runs out).
+///
+/// # Errors
+/// [`IoError::Io`] when the file cannot be opened or read or is not UTF-8 text;
+/// [`IoError::TooLarge`] past the bound.
+pub fn read_text(path: &Path) -> Result<String, IoError> {
     use std::io::Read;
     let io = |source| IoError::Io {
         path: path.display().to_string(),
