@@ -662,29 +662,22 @@ fn open(r: &mut Reader<'_>, name: &str, attrs: &[Attr<'_>], at: Pos) -> Result<(
     let v1 = |key: &str| -> Option<f64> { values.get(key).map(|v| v[0]) };
     let pose = || -> Result<PoseRec> {
         let quat = values.get("quat_xyzw").map(|v| [v[0], v[1], v[2], v[3]]);
+        let bad_quat = |reason: &str| LoadError::BadNumber {
+            file: file.to_string(),
+            line,
+            column,
+            element: element.clone(),
+            attribute: "quat_xyzw".into(),
+            text: excerpt(get(attrs, "quat_xyzw").unwrap_or_default()),
+            reason: reason.into(),
+        };
         if quat.is_some() && values.contains_key("rpy") {
-            return Err(LoadError::BadNumber {
-                file: file.to_string(),
-                line,
-                column,
-                element: element.clone(),
-                attribute: "quat_xyzw".into(),
-                text: excerpt(get(attrs, "quat_xyzw").unwrap_or_default()),
-                reason: "is given together with rpy (write one of them)".into(),
-            });
+            return Err(bad_quat("is given together with rpy (write one of them)"));
         }
         if let Some(q) = quat {
             let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
             if n <= 1e-9 {
-                return Err(LoadError::BadNumber {
-                    file: file.to_string(),
-                    line,
-                    column,
-                    element: element.clone(),
-                    attribute: "quat_xyzw".into(),
-                    text: excerpt(get(attrs, "quat_xyzw").unwrap_or_default()),
-                    reason: "has zero length, not a rotation".into(),
-                });
+                return Err(bad_quat("has zero length, not a rotation"));
             }
         }
         Ok(PoseRec {
