@@ -417,7 +417,7 @@ fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
     let mut rest = Some(text);
     std::iter::from_fn(move || {
         let t = rest?;
-        match t.find(['\n', '\r']) {
+        match line_end(t) {
             Some(i) => {
                 let skip = if t[i..].starts_with("\r\n") { 2 } else { 1 };
                 rest = Some(&t[i + skip..]);
@@ -433,9 +433,55 @@ fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
     .map(|(i, l)| (i + 1, l.trim_end()))
 }
 
+/// The byte offset of the first `\n` or `\r` in `t`. Two single-byte searches (std's `memchr`
+/// for one ASCII character) instead of one search for either character, which decodes `t`
+/// character by character: on a 1501-row GRF file this was a tenth of the whole tool's run.
+fn line_end(t: &str) -> Option<usize> {
+    let newline = t.find('\n');
+    let upto = newline.unwrap_or(t.len());
+    t[..upto].find('\r').or(newline)
+}
+
 fn skip_line(l: &str) -> bool {
     let t = l.trim();
     t.is_empty() || t.starts_with('#')
+}
+
+/// 10^k for k = 0 … 22, each exact in binary64.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// `text.parse::<f64>()` for the plain decimals motion files hold (`[+-]digits[.digits]`, at
+/// most 19 digits), `None` for any other text (exponents, more digits, `inf`, `NaN`,
+/// surrounding spaces, non-numbers: those go to std's parser). The digits as an integer
+/// m ≤ 2⁵³ and 10^k with k ≤ 22 are exact doubles, so their IEEE quotient is the correctly
+/// rounded value of the decimal, which is what std's parser returns (Clinger's fast path,
+/// *PLDI* 1990), without std's general scanning.
+fn fast_decimal(b: &[u8]) -> Option<f64> {
+    let (negative, digits) = match b.first()? {
+        b'-' => (true, &b[1..]),
+        b'+' => (false, &b[1..]),
+        _ => (false, b),
+    };
+    let (mut m, mut count, mut fraction, mut point) = (0_u64, 0_usize, 0_usize, false);
+    for &c in digits {
+        match c {
+            b'0'..=b'9' => {
+                m = m.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
+                count += 1;
+                fraction += usize::from(point);
+            }
+            b'.' if !point => point = true,
+            _ => return None,
+        }
+    }
+    if count == 0 || count > 19 || m > 1 << 53 || fraction >= POW10.len() {
+        return None;
+    }
+    let v = m as f64 / POW10[fraction];
+    Some(if negative { -v } else { v })
 }
 
 /// Shared body: given the header line and data lines, builds the table.
@@ -448,56 +494,116 @@ struct TableSpec<'a> {
     time_col: usize,
 }
 
+/// How the fields of a data row are separated.
+#[derive(Clone, Copy)]
+enum Separator {
+    /// Runs of ASCII whitespace (`str::split_ascii_whitespace`): OpenSim storage.
+    Whitespace,
+    /// Commas, each field trimmed: CSV.
+    Comma,
+}
+
+/// Calls `each` with every field of `l` as `sep` splits it; returns the number of fields.
+/// Byte loops, not `str` iterators: the whitespace split of a GRF file's 28 000 fields was a
+/// fifth of the reading.
+fn for_each_field<'a>(l: &'a str, sep: Separator, mut each: impl FnMut(&'a str)) -> usize {
+    let b = l.as_bytes();
+    let mut count = 0;
+    match sep {
+        Separator::Whitespace => {
+            let mut i = 0;
+            loop {
+                while i < b.len() && b[i].is_ascii_whitespace() {
+                    i += 1;
+                }
+                if i == b.len() {
+                    return count;
+                }
+                let start = i;
+                while i < b.len() && !b[i].is_ascii_whitespace() {
+                    i += 1;
+                }
+                // Both ends are ASCII bytes or the ends of `l`: character boundaries.
+                each(&l[start..i]);
+                count += 1;
+            }
+        }
+        Separator::Comma => {
+            for f in l.split(',') {
+                each(f);
+                count += 1;
+            }
+            count
+        }
+    }
+}
+
 /// Data rows under a header of `labels` (on line `header_line`): blank and `#` lines skipped,
-/// each row split by `split` and every field parsed as a finite number, then handed to `each`
-/// as `(line, values)`, in file order; the one row parser of every table reader here.
+/// each row split as `sep` says and every field parsed as a finite number, then handed to
+/// `each` as `(line, values)`, in file order; the one row parser of every table reader here.
+/// A row with the wrong number of fields is refused as such before its numbers are judged.
 fn number_rows<'a>(
     path: &str,
     header_line: usize,
     labels: &[String],
     rows: impl Iterator<Item = (usize, &'a str)>,
-    split: impl Fn(&'a str, &mut Vec<&'a str>),
+    sep: Separator,
     mut each: impl FnMut(usize, &[f64]) -> Result<(), IoError>,
 ) -> Result<(), IoError> {
     let ncol = labels.len();
-    // One buffer of fields and one of values for all rows (GRF files have thousands).
-    let mut fields = Vec::with_capacity(ncol);
+    // One buffer of values for all rows (GRF files have thousands).
     let mut values = Vec::with_capacity(ncol);
     for (line, l) in rows {
         if skip_line(l) {
             continue;
         }
-        fields.clear();
-        split(l, &mut fields);
-        if fields.len() != ncol {
+        values.clear();
+        // The first field that is not a finite number: its index, text, and whether it parsed.
+        let mut bad: Option<(usize, &str, bool)> = None;
+        let found = for_each_field(l, sep, |f| {
+            let j = values.len();
+            let v = fast_decimal(f.as_bytes()).or_else(|| {
+                let text = f.trim();
+                match text.parse::<f64>() {
+                    Ok(v) if v.is_finite() => Some(v),
+                    parsed => {
+                        if bad.is_none() {
+                            bad = Some((j, text, parsed.is_ok()));
+                        }
+                        None
+                    }
+                }
+            });
+            values.push(v.unwrap_or(f64::NAN));
+        });
+        if found != ncol {
             return Err(IoError::Ragged {
                 path: path.into(),
                 line,
                 expected: ncol,
-                found: fields.len(),
+                found,
                 header_line,
             });
         }
-        values.clear();
-        for (j, f) in fields.iter().enumerate() {
-            let text = f.trim();
-            let v: f64 = text.parse().map_err(|_| IoError::BadNumber {
-                path: path.into(),
-                line,
-                column: j + 1,
-                name: labels[j].clone(),
-                text: excerpt(text),
-            })?;
-            if !v.is_finite() {
-                return Err(IoError::NonFinite {
-                    path: path.into(),
+        if let Some((j, text, parsed)) = bad {
+            let (path, column, name, text) = (path.into(), j + 1, labels[j].clone(), excerpt(text));
+            return Err(if parsed {
+                IoError::NonFinite {
+                    path,
                     line,
-                    column: j + 1,
-                    name: labels[j].clone(),
-                    text: excerpt(text),
-                });
-            }
-            values.push(v);
+                    column,
+                    name,
+                    text,
+                }
+            } else {
+                IoError::BadNumber {
+                    path,
+                    line,
+                    column,
+                    name,
+                    text,
+                }
+            });
         }
         each(line, &values)?;
     }
@@ -507,7 +613,7 @@ fn number_rows<'a>(
 fn parse_rows<'a>(
     spec: TableSpec<'_>,
     rows: impl Iterator<Item = (usize, &'a str)>,
-    split: impl Fn(&'a str, &mut Vec<&'a str>),
+    sep: Separator,
 ) -> Result<MotionTable, IoError> {
     let path = spec.path;
     let ncol = spec.labels.len();
@@ -518,7 +624,7 @@ fn parse_rows<'a>(
         spec.header_line,
         &spec.labels,
         rows,
-        split,
+        sep,
         |line, values| {
             let t = values[spec.time_col];
             if let Some(&previous) = time.last() {
@@ -629,11 +735,6 @@ pub struct RawTable {
     pub rows: Vec<(usize, Vec<f64>)>,
 }
 
-/// Splits a CSV line into fields (quoted commas are not supported).
-fn split_csv<'a>(l: &'a str, out: &mut Vec<&'a str>) {
-    out.extend(l.split(','));
-}
-
 /// The CSV header read from `lines` (which are left after it): its line and its fields
 /// (trimmed of spaces and double quotes).
 fn csv_header<'a>(
@@ -672,7 +773,7 @@ pub fn parse_csv_raw(text: &str, path: &str) -> Result<RawTable, IoError> {
         header_line,
         &header,
         lines,
-        split_csv,
+        Separator::Comma,
         |line, values| {
             rows.push((line, values.to_vec()));
             Ok(())
@@ -724,7 +825,7 @@ pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
         scale,
         time_col,
     };
-    parse_rows(spec, lines, split_csv)
+    parse_rows(spec, lines, Separator::Comma)
 }
 
 /// Parses OpenSim `.mot`/`.sto` text (see the module docs); `path` names the source in errors.
@@ -891,7 +992,7 @@ fn parse_storage_with(
         scale,
         time_col,
     };
-    let table = parse_rows(spec, lines, |l, out| out.extend(l.split_ascii_whitespace()))?;
+    let table = parse_rows(spec, lines, Separator::Whitespace)?;
     if let Some((n, line)) = declared_rows {
         if n != table.len() {
             return Err(IoError::Header {
@@ -1199,6 +1300,89 @@ mod tests {
             let mut s = String::new();
             push_number(&mut s, v);
             assert_eq!(s.parse::<f64>().ok(), Some(v), "{s}");
+        }
+    }
+
+    /// The fast decimal path returns std's value bit for bit where it applies (every other
+    /// text goes to std's parser).
+    #[test]
+    fn fast_number_parse_is_std_parse() {
+        let mut texts: Vec<String> = [
+            "0",
+            "-0",
+            "+0",
+            "-0.00000000",
+            "0.0017",
+            "101.5119767",
+            "-47.44870554",
+            ".5",
+            "5.",
+            "-.5",
+            ".",
+            "-",
+            "+",
+            "",
+            "1.2.3",
+            "1e5",
+            "1E-5",
+            "inf",
+            "-infinity",
+            "NaN",
+            " 1.0",
+            "1.0 ",
+            "1,0",
+            "9007199254740992",
+            "9007199254740993",
+            "18446744073709551615",
+            "1234567890123456789",
+            "12345678901234567890",
+            "0.0000000000000000000001",
+            "0.00000000000000000000001",
+            "1.7976931348623157",
+            "00000000000000000001.5",
+            "0x10",
+            "1_000",
+            "٣",
+            "1.0\u{a0}",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        // Pseudo-random decimals of 1..=20 digits, the point anywhere (a fixed LCG: reproducible).
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..20_000 {
+            x = x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            let digits = 1 + (x >> 59) as usize % 20;
+            let mut s = String::new();
+            if x & 1 == 1 {
+                s.push('-');
+            }
+            let point = (x >> 40) as usize % (digits + 1);
+            let mut y = x;
+            for k in 0..digits {
+                if k == point {
+                    s.push('.');
+                }
+                y = y
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1442695040888963407);
+                s.push(char::from(b'0' + (y >> 60) as u8 % 10));
+            }
+            texts.push(s);
+        }
+        let mut fast = 0;
+        for t in &texts {
+            if let Some(a) = fast_decimal(t.as_bytes()) {
+                let b = t
+                    .parse::<f64>()
+                    .expect("std parses what the fast path parses");
+                assert_eq!(a.to_bits(), b.to_bits(), "{t}: {a} vs {b}");
+                fast += 1;
+            }
+        }
+        assert!(fast > 10_000, "the fast path took only {fast} texts");
+        for t in ["101.5119767", "-0.00000000", "0.0017", ".5", "5."] {
+            assert!(fast_decimal(t.as_bytes()).is_some(), "{t}");
         }
     }
 
