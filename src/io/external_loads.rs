@@ -17,7 +17,7 @@
 //!   nothing). Each identifier selects the columns whose label starts with it, in file order;
 //!   there must be exactly three. Each column becomes the function `ExternalForce` builds:
 //!   a constant (1 row), piecewise linear (2–3 rows), else a cubic GCVSPL spline through all rows
-//!   ([`ColumnFunction`], fitted as [`SplineFit`] says); the data are never filtered. Body names must be bodies of the model or
+//!   ([`crate::signal::ColumnFunction`], fitted as [`SplineFit`] says); the data are never filtered. Body names must be bodies of the model or
 //!   its ground (OpenSim falls back to ground with a warning for an unknown expressed-in body;
 //!   here that is an error).
 //! - **Applying** ([`ExternalLoads::forces_into`]): at time t and configuration q, force and
@@ -33,7 +33,7 @@ use super::motion::{read_storage, IoError, MotionTable};
 use super::osim::{read_tree, Ctx};
 use crate::algorithms::{forward_kinematics, ExternalForce};
 use crate::model::{Data, FrameId, Model};
-use crate::signal::{ColumnFunction, SignalError, SplineFit};
+use crate::signal::{ColumnFunctions, SignalError, SplineFit};
 use nalgebra::{Matrix3, Vector3};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -298,17 +298,15 @@ fn external_force(ctx: &Ctx<'_>, f: usize) -> Result<ExternalForceSpec, External
     Ok(spec)
 }
 
-/// Three data columns as functions of time.
+/// Three data columns as functions of time (sharing the data file's fit).
 #[derive(Debug, Clone, PartialEq)]
-struct Triple([ColumnFunction; 3]);
+struct Triple(ColumnFunctions);
 
 impl Triple {
     fn at(&self, t: f64) -> Result<Vector3<f64>, SignalError> {
-        Ok(Vector3::new(
-            self.0[0].value(t)?,
-            self.0[1].value(t)?,
-            self.0[2].value(t)?,
-        ))
+        let mut v = [0.0; 3];
+        self.0.values_into(t, &mut v)?;
+        Ok(Vector3::from(v))
     }
 }
 
@@ -461,7 +459,7 @@ impl ExternalLoads {
         used.sort_unstable();
         used.dedup();
         let picked: Vec<&[f64]> = used.iter().map(|&j| &data.columns[j][..]).collect();
-        let functions = ColumnFunction::many(&data.time, &picked, fit).map_err(|source| {
+        let functions = ColumnFunctions::new(&data.time, &picked, fit).map_err(|source| {
             ExternalLoadsError::Signal {
                 file: datafile.clone(),
                 force: resolved
@@ -471,8 +469,9 @@ impl ExternalLoads {
                 source,
             }
         })?;
-        let function = |j: usize| functions[used.binary_search(&j).unwrap_or(0)].clone();
-        let triple = |c: Option<[usize; 3]>| c.map(|c| Triple(c.map(function)));
+        let triple = |c: Option<[usize; 3]>| {
+            c.map(|c| Triple(functions.select(&c.map(|j| used.binary_search(&j).unwrap_or(0)))))
+        };
         let forces = resolved
             .into_iter()
             .map(|r| BoundForce {

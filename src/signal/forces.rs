@@ -2,7 +2,7 @@
 //! `ExternalForce` does: never filtered, one function per column through all its rows.
 
 use super::error::{check_columns, check_finite, check_increasing, SignalError};
-use super::gcv_spline::{GcvSpline, SplineFit};
+use super::gcv_spline::{GcvSpline, GcvSplineSet, SplineFit};
 
 /// OpenSim's `ROUNDOFF_ERROR` (end-knot snapping of `PiecewiseLinearFunction`).
 const ROUNDOFF: f64 = 0.0000000000002;
@@ -91,18 +91,10 @@ impl ColumnFunction {
         columns: &[C],
         how: SplineFit,
     ) -> Result<Vec<Self>, SignalError> {
-        check_columns(time, columns)?;
-        if time.len() < 4 {
-            return columns
-                .iter()
-                .map(|c| Self::new_with(time, c.as_ref(), how))
-                .collect();
-        }
-        check_increasing("time", time)?;
-        Ok(GcvSpline::interpolating_many(3, time, columns, how)?
-            .into_iter()
-            .map(Self::Spline)
-            .collect())
+        Ok(match ColumnFunctions::new(time, columns, how)? {
+            ColumnFunctions::Splines(set) => set.splines().into_iter().map(Self::Spline).collect(),
+            ColumnFunctions::Each(f) => f,
+        })
     }
 
     /// The value at `t`. A spline refuses `t` outside its data (OpenSim would extrapolate its
@@ -146,6 +138,96 @@ impl ColumnFunction {
                 Ok(y[k] + (t - x[k]) * slope[k])
             }
             Self::Spline(s) => s.value(t),
+        }
+    }
+}
+
+/// The functions of columns sharing one time column, as [`ColumnFunction::many`] builds them,
+/// kept together: with four rows or more, one [`GcvSplineSet`] (one fit, one interval search
+/// per time for all columns); else one constant or piecewise-linear function per column.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ColumnFunctions {
+    /// Four rows or more: the columns' cubic splines.
+    Splines(GcvSplineSet),
+    /// One to three rows: a function per column.
+    Each(Vec<ColumnFunction>),
+}
+
+impl ColumnFunctions {
+    /// The functions of `columns` (each sampled at `time`), fitted as `how` says.
+    ///
+    /// # Errors
+    /// As [`ColumnFunction::many`].
+    pub fn new<C: AsRef<[f64]>>(
+        time: &[f64],
+        columns: &[C],
+        how: SplineFit,
+    ) -> Result<Self, SignalError> {
+        check_columns(time, columns)?;
+        if time.len() < 4 {
+            return columns
+                .iter()
+                .map(|c| ColumnFunction::new_with(time, c.as_ref(), how))
+                .collect::<Result<_, _>>()
+                .map(Self::Each);
+        }
+        check_increasing("time", time)?;
+        GcvSplineSet::interpolating(3, time, columns, how).map(Self::Splines)
+    }
+
+    /// The number of columns.
+    pub fn len(&self) -> usize {
+        match self {
+            Self::Splines(s) => s.len(),
+            Self::Each(f) => f.len(),
+        }
+    }
+
+    /// Whether there is no column.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The functions of `columns` (indices, any order) as a group of their own.
+    ///
+    /// # Panics
+    /// For an index ≥ [`ColumnFunctions::len`].
+    pub fn select(&self, columns: &[usize]) -> Self {
+        match self {
+            Self::Splines(s) => Self::Splines(s.select(columns)),
+            Self::Each(f) => Self::Each(columns.iter().map(|&j| f[j].clone()).collect()),
+        }
+    }
+
+    /// Every column's value at `t`, into `out` (one per column), as [`ColumnFunction::value`]
+    /// gives each. Allocates nothing.
+    ///
+    /// # Errors
+    /// As [`ColumnFunction::value`], and [`SignalError::InvalidArgument`] for an `out` of the
+    /// wrong length.
+    pub fn values_into(&self, t: f64, out: &mut [f64]) -> Result<(), SignalError> {
+        if !t.is_finite() {
+            return Err(SignalError::InvalidArgument {
+                argument: "t",
+                value: t,
+                reason: "must be finite",
+            });
+        }
+        match self {
+            Self::Splines(s) => s.derivatives_into(0, t, out),
+            Self::Each(f) => {
+                if out.len() != f.len() {
+                    return Err(SignalError::InvalidArgument {
+                        argument: "out",
+                        value: out.len() as f64,
+                        reason: "needs one entry per column",
+                    });
+                }
+                for (o, f) in out.iter_mut().zip(f) {
+                    *o = f.value(t)?;
+                }
+                Ok(())
+            }
         }
     }
 }

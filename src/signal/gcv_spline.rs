@@ -101,40 +101,7 @@ impl GcvSpline {
                 .map(|c| Self::interpolating(degree, x, c.as_ref()))
                 .collect();
         }
-        let m = half_order(degree, x)?;
-        let n = x.len();
-        // GCVSPL with MD = 1, VAL = 0 (`fit`'s path for SmoothingParameter(0)): BASIS, PREP,
-        // then SPLC's factorization and solve; its statistics (TRINV) are not needed.
-        let mut w = Work::new(m, n);
-        let el = w.basis(x);
-        let el = w.prep(x) / el;
-        w.factor(0.0, 1e-15, el);
-        let mut out = Vec::with_capacity(columns.len());
-        for (j, col) in columns.iter().enumerate() {
-            let y = col.as_ref();
-            if y.len() != n {
-                return Err(SignalError::LengthMismatch {
-                    column: j,
-                    len: y.len(),
-                    expected: n,
-                });
-            }
-            check_finite("y", Some(j), y)?;
-            let mut c = vec![0.0; n];
-            w.bansol(y, &mut c);
-            if c.iter().any(|v| !v.is_finite()) {
-                return Err(SignalError::NumericalFailure {
-                    what: "GCVSpline fit",
-                });
-            }
-            out.push(Self {
-                m,
-                x: x.to_vec(),
-                c,
-                smoothing: w.stat[4],
-            });
-        }
-        Ok(out)
+        Ok(GcvSplineSet::interpolating(degree, x, columns, how)?.splines())
     }
 
     /// Fits a spline of odd `degree` (1, 3, 5 or 7) to `(x, y)` with unit weights.
@@ -247,21 +214,239 @@ impl GcvSpline {
             });
         }
         let n = self.x.len();
-        // Simbody's first guess for the interval; `search` corrects it.
+        // Simbody's first guess for the interval; `search` corrects it (the interval found does
+        // not depend on the guess).
         let mut l = (n as f64 * (t - min) / (max - min)).ceil() as isize;
         let mut q = [0.0; 2 * MAX_HALF_ORDER + 1];
-        let v = splder(
+        let mut v = [0.0];
+        splder(
             order as isize,
             self.m as isize,
             n as isize,
             t,
             &self.x,
             &self.c,
+            1,
             &mut l,
             &mut q,
+            &mut v,
         );
+        let v = v[0];
         if v.is_finite() {
             Ok(v)
+        } else {
+            Err(SignalError::NumericalFailure {
+                what: "GCVSpline evaluation",
+            })
+        }
+    }
+}
+
+/// Interpolating GCVSPL splines of one degree on shared knots, one per data column (OpenSim's
+/// `GCVSplineSet` over a table's columns), fitted and evaluated together.
+///
+/// With [`SplineFit::Direct`] the banded system (B + p·WE, which depends on the knots only) is
+/// factored once and solved for all columns in one sweep; the evaluation finds the interval
+/// once per time for all columns. Per column the arithmetic is GCVSPL's, in its order, so every
+/// coefficient and every value is bit for bit the one [`GcvSpline`] gives for that column alone.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GcvSplineSet {
+    m: usize,
+    x: Vec<f64>,
+    ncols: usize,
+    /// `c[i · ncols + j]`: B-spline coefficient `i` of column `j`.
+    c: Vec<f64>,
+    /// Per column, the smoothing parameter GCVSPL settled on.
+    smoothing: Vec<f64>,
+}
+
+/// Columns evaluated per pass of [`GcvSplineSet::derivatives_into`] (its scratch is on the stack).
+const SET_CHUNK: usize = 32;
+
+impl GcvSplineSet {
+    /// One interpolating spline of odd `degree` per column, all at abscissae `x`, fitted as
+    /// `how` says (as [`GcvSpline::interpolating_with`] per column).
+    ///
+    /// # Errors
+    /// Those of [`GcvSpline::fit`] for the first column that fails, and
+    /// [`SignalError::LengthMismatch`] for a column whose length is not `x`'s.
+    pub fn interpolating<C: AsRef<[f64]>>(
+        degree: usize,
+        x: &[f64],
+        columns: &[C],
+        how: SplineFit,
+    ) -> Result<Self, SignalError> {
+        let m = half_order(degree, x)?;
+        let (n, nc) = (x.len(), columns.len());
+        for (j, col) in columns.iter().enumerate() {
+            let y = col.as_ref();
+            if y.len() != n {
+                return Err(SignalError::LengthMismatch {
+                    column: j,
+                    len: y.len(),
+                    expected: n,
+                });
+            }
+            check_finite("y", Some(j), y)?;
+        }
+        let mut c = vec![0.0; n * nc];
+        let smoothing = match how {
+            SplineFit::OpenSimSearch => {
+                let mut smoothing = Vec::with_capacity(nc);
+                for (j, col) in columns.iter().enumerate() {
+                    let s = GcvSpline::interpolating(degree, x, col.as_ref())?;
+                    for (i, v) in s.c.iter().enumerate() {
+                        c[i * nc + j] = *v;
+                    }
+                    smoothing.push(s.smoothing);
+                }
+                smoothing
+            }
+            SplineFit::Direct => {
+                // GCVSPL with MD = 1, VAL = 0 (`fit`'s path for SmoothingParameter(0)): BASIS,
+                // PREP, then SPLC's factorization and solve; its statistics (TRINV) are not
+                // needed.
+                let mut w = Work::new(m, n);
+                let el = w.basis(x);
+                let el = w.prep(x) / el;
+                w.factor(0.0, 1e-15, el);
+                for (j, col) in columns.iter().enumerate() {
+                    for (i, v) in col.as_ref().iter().enumerate() {
+                        c[i * nc + j] = *v;
+                    }
+                }
+                w.bansol(&mut c, nc);
+                if c.iter().any(|v| !v.is_finite()) {
+                    return Err(SignalError::NumericalFailure {
+                        what: "GCVSpline fit",
+                    });
+                }
+                vec![w.stat[4]; nc]
+            }
+        };
+        Ok(Self {
+            m,
+            x: x.to_vec(),
+            ncols: nc,
+            c,
+            smoothing,
+        })
+    }
+
+    /// The number of splines (columns).
+    pub fn len(&self) -> usize {
+        self.ncols
+    }
+
+    /// Whether there is no spline.
+    pub fn is_empty(&self) -> bool {
+        self.ncols == 0
+    }
+
+    /// The splines' degree 2m − 1.
+    pub fn degree(&self) -> usize {
+        2 * self.m - 1
+    }
+
+    /// The knots (the data's abscissae).
+    pub fn knots(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// First and last knot.
+    pub fn range(&self) -> (f64, f64) {
+        (self.x[0], self.x[self.x.len() - 1])
+    }
+
+    /// Spline `j` alone (its evaluation is the set's for that column).
+    ///
+    /// # Panics
+    /// For `j` ≥ [`GcvSplineSet::len`].
+    pub fn spline(&self, j: usize) -> GcvSpline {
+        assert!(j < self.ncols, "spline {j} of a set of {}", self.ncols);
+        GcvSpline {
+            m: self.m,
+            x: self.x.clone(),
+            c: self.c.iter().skip(j).step_by(self.ncols).copied().collect(),
+            smoothing: self.smoothing[j],
+        }
+    }
+
+    /// Every spline alone, in column order.
+    pub fn splines(&self) -> Vec<GcvSpline> {
+        (0..self.ncols).map(|j| self.spline(j)).collect()
+    }
+
+    /// The splines of columns `columns` (indices into this set, any order, repeats allowed) as
+    /// a set of their own, sharing this one's fit.
+    ///
+    /// # Panics
+    /// For an index ≥ [`GcvSplineSet::len`].
+    pub fn select(&self, columns: &[usize]) -> GcvSplineSet {
+        let nc = columns.len();
+        let mut c = Vec::with_capacity(self.x.len() * nc);
+        for row in self.c.chunks_exact(self.ncols.max(1)) {
+            c.extend(columns.iter().map(|&j| row[j]));
+        }
+        GcvSplineSet {
+            m: self.m,
+            x: self.x.clone(),
+            ncols: nc,
+            c,
+            smoothing: columns.iter().map(|&j| self.smoothing[j]).collect(),
+        }
+    }
+
+    /// The `order`-th derivative (0 = value) of every spline at `t`, into `out` (one per
+    /// column); zero for `order ≥ 2m`. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`SignalError::OutOfRange`] for `t` outside the knots (where Simbody asserts),
+    /// [`SignalError::InvalidArgument`] for an `out` of the wrong length,
+    /// [`SignalError::NumericalFailure`] for a non-finite result.
+    pub fn derivatives_into(
+        &self,
+        order: usize,
+        t: f64,
+        out: &mut [f64],
+    ) -> Result<(), SignalError> {
+        if out.len() != self.ncols {
+            return Err(SignalError::InvalidArgument {
+                argument: "out",
+                value: out.len() as f64,
+                reason: "needs one entry per spline of the set",
+            });
+        }
+        let (min, max) = self.range();
+        if !(t >= min && t <= max) {
+            return Err(SignalError::OutOfRange {
+                what: "GCVSpline",
+                t,
+                min,
+                max,
+            });
+        }
+        let n = self.x.len();
+        // Simbody's first guess for the interval, as `GcvSpline::derivative`.
+        let mut l = (n as f64 * (t - min) / (max - min)).ceil() as isize;
+        let mut q = [0.0; (2 * MAX_HALF_ORDER + 1) * SET_CHUNK];
+        for (k, chunk) in out.chunks_mut(SET_CHUNK).enumerate() {
+            let nc = chunk.len();
+            splder(
+                order as isize,
+                self.m as isize,
+                n as isize,
+                t,
+                &self.x,
+                &self.c[k * SET_CHUNK..],
+                self.ncols,
+                &mut l,
+                &mut q[..(2 * self.m + 1) * nc],
+                chunk,
+            );
+        }
+        if out.iter().all(|v| v.is_finite()) {
+            Ok(())
         } else {
             Err(SignalError::NumericalFailure {
                 what: "GCVSpline evaluation",
@@ -609,7 +794,8 @@ impl Work {
         let dp = self.factor(p, eps, el);
         let n = self.n;
         let m = self.m;
-        self.bansol(y, c);
+        c.copy_from_slice(y);
+        self.bansol(c, 1);
         self.stat[3] = self.trinv() * dp;
         let trn = self.stat[3] / n as f64;
         let mut esn = 0.0;
@@ -705,46 +891,43 @@ impl Work {
         }
     }
 
-    /// BANSOL: solves BWE·c = y with BANDET's factors.
-    fn bansol(&self, y: &[f64], c: &mut [f64]) {
-        let (m, n) = (self.m, self.n);
-        let e = |l: isize, i: isize| self.bwe[self.ei(l, i)];
-        let ci = |i: isize| (i - 1) as usize;
-        let nm1 = n - 1;
-        if m == 0 {
-            for i in 1..=n {
-                c[ci(i)] = y[ci(i)] / e(0, i);
-            }
-            return;
-        }
-        if m == 1 {
-            c[0] = y[0];
-            for i in 2..=n {
-                c[ci(i)] = y[ci(i)] - e(-1, i) * c[ci(i - 1)];
-            }
-            c[ci(n)] /= e(0, n);
-            for i in (1..=nm1).rev() {
-                c[ci(i)] = (c[ci(i)] - e(1, i) * c[ci(i + 1)]) / e(0, i);
-            }
-            return;
-        }
-        c[0] = y[0];
+    /// BANSOL: solves BWE·c = y with BANDET's factors for `nc` right-hand sides at once, in
+    /// place: `c` holds y on entry and the solution on return, row by row (`c[i·nc + j]`: row
+    /// `i` of column `j`). Each column sees GCVSPL's operations in GCVSPL's order (its
+    /// M = 1 branch is the general one with one band).
+    fn bansol(&self, c: &mut [f64], nc: usize) {
+        let (m, n) = (self.m as usize, self.n as usize);
+        let w = 2 * m + 1;
+        // BWE(l, i) for 1-based row i.
+        let e = |l: usize, sign: isize, i: usize| -> f64 {
+            self.bwe[(m as isize + sign * l as isize) as usize + (i - 1) * w]
+        };
+        // Row i (1-based) of c, and the rows before (or after) it.
         for i in 2..=n {
-            let mi = m.min(i - 1);
-            let mut d = y[ci(i)];
-            for l in 1..=mi {
-                d -= e(-l, i) * c[ci(i - l)];
+            let (done, rest) = c.split_at_mut((i - 1) * nc);
+            let row = &mut rest[..nc];
+            for l in 1..=m.min(i - 1) {
+                let f = e(l, -1, i);
+                let other = &done[(i - 1 - l) * nc..(i - l) * nc];
+                for (d, o) in row.iter_mut().zip(other) {
+                    *d -= f * o;
+                }
             }
-            c[ci(i)] = d;
         }
-        c[ci(n)] /= e(0, n);
-        for i in (1..=nm1).rev() {
-            let mi = m.min(n - i);
-            let mut d = c[ci(i)];
-            for l in 1..=mi {
-                d -= e(l, i) * c[ci(i + l)];
+        let last = e(0, 1, n);
+        c[(n - 1) * nc..].iter_mut().for_each(|v| *v /= last);
+        for i in (1..n).rev() {
+            let (head, done) = c.split_at_mut(i * nc);
+            let row = &mut head[(i - 1) * nc..];
+            for l in 1..=m.min(n - i) {
+                let f = e(l, 1, i);
+                let other = &done[(l - 1) * nc..l * nc];
+                for (d, o) in row.iter_mut().zip(other) {
+                    *d -= f * o;
+                }
             }
-            c[ci(i)] = d / e(0, i);
+            let pivot = e(0, 1, i);
+            row.iter_mut().for_each(|v| *v /= pivot);
         }
     }
 
@@ -797,8 +980,22 @@ impl Work {
     }
 }
 
-/// SPLDER: the `ider`-th derivative at `t` of the spline (knots `x`, coefficients `c`);
-/// `l` is the interval guess, updated by `search`; `q` is scratch Q(1..2M) (index 0 unused).
+/// Row `r` of the scratch `q` (one entry per column) and row `r − 1` before it.
+fn rows(q: &mut [f64], nc: usize, r: usize) -> (&[f64], &mut [f64]) {
+    let (before, from) = q.split_at_mut(r * nc);
+    (&before[(r - 1) * nc..], &mut from[..nc])
+}
+
+/// SPLDER: the `ider`-th derivative at `t` of `nc = out.len()` splines on the knots `x`, into
+/// `out`. `c` holds their coefficients row by row, `stride` apart (`c[i·stride + j]`:
+/// coefficient `i` of spline `j`; for one spline, its coefficients with stride 1); `l` is the
+/// interval guess, updated by `search`; `q` is scratch of `(2m + 1)·nc` (row 0 unused, as the
+/// Fortran's Q(1..2M)).
+///
+/// GCVSPL's control flow and arithmetic, run once per call with each operation on Q applied to
+/// every spline in turn: per spline the operations, their operands and their order are the
+/// Fortran's, so each result is bit for bit what a call for that spline alone gives, and the
+/// interval search and index bookkeeping are shared by all.
 #[allow(clippy::too_many_arguments)]
 fn splder(
     ider: isize,
@@ -807,18 +1004,22 @@ fn splder(
     t: f64,
     x: &[f64],
     c: &[f64],
+    stride: usize,
     l: &mut isize,
     q: &mut [f64],
-) -> f64 {
+    out: &mut [f64],
+) {
+    let nc = out.len();
     let m2 = 2 * m;
     let k = m2 - ider;
     if k < 1 {
-        return 0.0;
+        out.fill(0.0);
+        return;
     }
     search(n, x, t, l);
     let l = *l;
     let xx = |i: isize| x[(i - 1) as usize];
-    let qi = |i: isize| i as usize;
+    let row = |r: isize| r as usize * nc..(r as usize + 1) * nc;
     let tt = t;
     let (mp1, npm, m2m1, k1, nk) = (m + 1, n + m, m2 - 1, k - 1, n - k);
     let lk1 = l - k + 1;
@@ -827,11 +1028,13 @@ fn splder(
     let mut ii = n - m2;
     let mut ml = -l;
     for j in jl..=ju {
-        q[qi(j + ml)] = if j >= mp1 && j <= npm {
-            c[(j - m - 1) as usize]
+        let r = row(j + ml);
+        if j >= mp1 && j <= npm {
+            let i = (j - m - 1) as usize;
+            q[r].copy_from_slice(&c[i * stride..i * stride + nc]);
         } else {
-            0.0
-        };
+            q[r].fill(0.0);
+        }
     }
     if ider > 0 {
         jl -= m2;
@@ -846,8 +1049,11 @@ fn splder(
             if j1 <= j2 {
                 for _ in j1..=j2 {
                     j -= 1;
-                    let jm = ml + j;
-                    q[qi(jm)] = (q[qi(jm)] - q[qi(jm - 1)]) / (xx(j + mi) - xx(j));
+                    let d = xx(j + mi) - xx(j);
+                    let (prev, cur) = rows(q, nc, (ml + j) as usize);
+                    for (v, p) in cur.iter_mut().zip(prev) {
+                        *v = (*v - p) / d;
+                    }
                 }
             }
             if jl >= 1 {
@@ -858,13 +1064,15 @@ fn splder(
             if i1 <= ml {
                 for _ in i1..=ml {
                     j -= 1;
-                    q[qi(j)] = -q[qi(j - 1)];
+                    let (prev, cur) = rows(q, nc, j as usize);
+                    for (v, p) in cur.iter_mut().zip(prev) {
+                        *v = -p;
+                    }
                 }
             }
         }
-        for j in 1..=k {
-            q[qi(j)] = q[qi(j + ider)];
-        }
+        let shift = ider as usize * nc;
+        q.copy_within(nc + shift..(k as usize + 1) * nc + shift, nc);
     }
     if k1 >= 1 {
         for i in 1..=k1 {
@@ -875,7 +1083,11 @@ fn splder(
             let nki1 = nki + 1;
             if l >= nki1 {
                 for _ in nki1..=l {
-                    q[qi(ir)] = q[qi(ir - 1)] + (tt - xx(jj)) * q[qi(ir)];
+                    let w = tt - xx(jj);
+                    let (prev, cur) = rows(q, nc, ir as usize);
+                    for (v, p) in cur.iter_mut().zip(prev) {
+                        *v = p + w * *v;
+                    }
                     jj -= 1;
                     ir -= 1;
                 }
@@ -886,8 +1098,12 @@ fn splder(
             if j1 <= j2 {
                 for _ in j1..=j2 {
                     let xjki = xx(jj + ki);
-                    let z = q[qi(ir)];
-                    q[qi(ir)] = z + (xjki - tt) * (q[qi(ir - 1)] - z) / (xjki - xx(jj));
+                    let (u, d) = (xjki - tt, xjki - xx(jj));
+                    let (prev, cur) = rows(q, nc, ir as usize);
+                    for (v, p) in cur.iter_mut().zip(prev) {
+                        let z = *v;
+                        *v = z + u * (p - z) / d;
+                    }
                     ir -= 1;
                     jj -= 1;
                 }
@@ -895,20 +1111,24 @@ fn splder(
             if lk1i <= 0 {
                 let mut jj = ki;
                 for _ in 1..=(1 - lk1i) {
-                    q[qi(ir)] += (xx(jj) - tt) * q[qi(ir - 1)];
+                    let w = xx(jj) - tt;
+                    let (prev, cur) = rows(q, nc, ir as usize);
+                    for (v, p) in cur.iter_mut().zip(prev) {
+                        *v += w * p;
+                    }
                     jj -= 1;
                     ir -= 1;
                 }
             }
         }
     }
-    let mut z = q[qi(k)];
+    out.copy_from_slice(&q[row(k)]);
     if ider > 0 {
         for j in k..=m2m1 {
-            z *= j as f64;
+            let f = j as f64;
+            out.iter_mut().for_each(|z| *z *= f);
         }
     }
-    z
 }
 
 /// SEARCH: the interval `l` with x(l) ≤ t < x(l+1) (0 below the first knot, n at or above the last).
@@ -956,6 +1176,61 @@ fn search(n: isize, x: &[f64], t: f64, l: &mut isize) {
             iu = *l;
         } else {
             il = *l;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A set's fit and evaluation are each column's alone, bit for bit: every degree, both
+    /// fits, at knots, between knots and at the ends, every derivative order, more columns
+    /// than one pass of the scratch holds; and `select` keeps the columns' splines.
+    #[test]
+    fn a_set_is_its_columns_bit_for_bit() {
+        let n = 23;
+        let x: Vec<f64> = (0..n)
+            .map(|i| 0.1 * i as f64 + 0.003 * ((i * 7) % 5) as f64)
+            .collect();
+        let columns: Vec<Vec<f64>> = (0..SET_CHUNK + 5)
+            .map(|j| {
+                x.iter()
+                    .map(|&t| (3.0 * t + j as f64).sin() * (1.0 + j as f64))
+                    .collect()
+            })
+            .collect();
+        let mut ts: Vec<f64> = x.clone();
+        ts.extend(x.windows(2).map(|w| 0.3 * w[0] + 0.7 * w[1]));
+        for degree in [1, 3, 5, 7] {
+            for how in [SplineFit::Direct, SplineFit::OpenSimSearch] {
+                let set = GcvSplineSet::interpolating(degree, &x, &columns, how).unwrap();
+                let alone: Vec<GcvSpline> = columns
+                    .iter()
+                    .map(|c| GcvSpline::interpolating_with(degree, &x, c, how).unwrap())
+                    .collect();
+                assert_eq!(
+                    set.splines(),
+                    alone,
+                    "degree {degree}, {how:?}: coefficients"
+                );
+                let picked = set.select(&[4, 0, SET_CHUNK + 2]);
+                let mut out = vec![0.0; set.len()];
+                let mut three = [0.0; 3];
+                for order in 0..=degree + 1 {
+                    for &t in &ts {
+                        set.derivatives_into(order, t, &mut out).unwrap();
+                        picked.derivatives_into(order, t, &mut three).unwrap();
+                        for (j, s) in alone.iter().enumerate() {
+                            let v = s.derivative(order, t).unwrap();
+                            assert_eq!(out[j].to_bits(), v.to_bits(), "{degree} {order} {t} {j}");
+                        }
+                        assert_eq!(three, [out[4], out[0], out[SET_CHUNK + 2]]);
+                    }
+                }
+                assert!(set.derivatives_into(0, x[n - 1] + 1e-9, &mut out).is_err());
+                assert!(set.derivatives_into(0, 0.5, &mut three).is_err());
+            }
         }
     }
 }

@@ -2,7 +2,7 @@
 //! 1–7 of `docs/opensim.md`): from a coordinates table to q, q̇, q̈ at the tool's frames.
 
 use super::error::{check_columns, check_increasing, SignalError};
-use super::gcv_spline::{GcvSpline, SplineFit};
+use super::gcv_spline::{GcvSpline, GcvSplineSet, SplineFit};
 use super::pad::pad_table;
 use super::resample::lowpass_table_with;
 
@@ -99,7 +99,7 @@ pub fn id_coordinates(
             }
         }
     }
-    let splines = GcvSpline::interpolating_many(5, &grid, &data, options.splines)?;
+    let splines = GcvSplineSet::interpolating(5, &grid, &data, options.splines)?;
 
     let (first, last) = (grid[0], grid[grid.len() - 1]);
     if end < first || start > last {
@@ -116,7 +116,10 @@ pub fn id_coordinates(
     let eval = |order: usize| -> Result<Vec<Vec<f64>>, SignalError> {
         times
             .iter()
-            .map(|&t| splines.iter().map(|s| s.derivative(order, t)).collect())
+            .map(|&t| {
+                let mut row = vec![0.0; splines.len()];
+                splines.derivatives_into(order, t, &mut row).map(|()| row)
+            })
             .collect()
     };
     Ok(IdCoordinates {
@@ -125,7 +128,7 @@ pub fn id_coordinates(
         qddot: eval(2)?,
         times,
         grid,
-        splines,
+        splines: splines.splines(),
     })
 }
 

@@ -13,7 +13,7 @@
 //! | pad | `Signal::Pad`, `Storage::pad` | [`pad_odd`], [`pad_table`] |
 //! | resample | `Storage::resample` | [`resample`], [`min_time_step`] |
 //! | filter | `Signal::LowpassIIR`, `Storage::lowpassIIR` | [`lowpass_iir`], [`Butterworth3`], [`lowpass_table`] |
-//! | splines | `GCVSpline` (Simbody `SplineFitter`, GCVSPL) | [`GcvSpline`] |
+//! | splines | `GCVSpline` (Simbody `SplineFitter`, GCVSPL), `GCVSplineSet` | [`GcvSpline`], [`GcvSplineSet`] |
 //! | whole coordinate pipeline | `InverseDynamicsTool::run` | [`id_coordinates`] |
 //! | external-load columns | `ExternalForce` | [`ColumnFunction`], [`evaluate_columns`] |
 //! | `NaturalCubicSpline` in .osim | `SimmSpline` | [`SimmSpline`] |
@@ -38,9 +38,9 @@ mod simm_spline;
 pub use butterworth::{lowpass_iir, lowpass_iir_into, Butterworth3};
 pub use cubic_spline::{CubicSpline, SplineEnd};
 pub use error::SignalError;
-pub use forces::{evaluate_columns, ColumnFunction};
+pub use forces::{evaluate_columns, ColumnFunction, ColumnFunctions};
 pub use fourier::{FourierSeries, FourierSet};
-pub use gcv_spline::{GcvCriterion, GcvSpline, SplineFit};
+pub use gcv_spline::{GcvCriterion, GcvSpline, GcvSplineSet, SplineFit};
 pub use inverse_dynamics::{
     degrees_to_radians, find_index, id_coordinates, IdCoordinates, IdSignalOptions,
 };

@@ -2,7 +2,7 @@
 
 use super::butterworth::lowpass_iir_into;
 use super::error::{check_columns, check_increasing, SignalError};
-use super::gcv_spline::{GcvSpline, SplineFit};
+use super::gcv_spline::{GcvSplineSet, SplineFit};
 
 /// `SimTK::Eps`, the tolerance `Storage::lowpassIIR` compares time steps with.
 const SIMTK_EPS: f64 = f64::EPSILON;
@@ -89,21 +89,22 @@ pub fn resample_with(
     if (last - first) / dt > MAX_RESAMPLE_SIZE {
         dt = (last - first) / MAX_RESAMPLE_SIZE;
     }
-    let splines = GcvSpline::interpolating_many(degree, time, columns, how)?;
+    let splines = GcvSplineSet::interpolating(degree, time, columns, how)?;
     let mut grid = Vec::new();
     let mut x = first;
     while x <= last {
         grid.push(x);
         x += dt;
     }
-    let columns = splines
-        .iter()
-        .map(|s| {
-            grid.iter()
-                .map(|&t| s.value(t))
-                .collect::<Result<Vec<_>, _>>()
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    // All columns at each grid time (one interval search per time), then stored by column.
+    let mut columns = vec![vec![0.0; grid.len()]; splines.len()];
+    let mut row = vec![0.0; splines.len()];
+    for (i, &t) in grid.iter().enumerate() {
+        splines.derivatives_into(0, t, &mut row)?;
+        for (c, v) in columns.iter_mut().zip(&row) {
+            c[i] = *v;
+        }
+    }
     Ok(Resampled {
         time: grid,
         columns,
