@@ -412,25 +412,43 @@ fn is_degrees(unit: &str) -> bool {
 /// Lines with their 1-based numbers, BOM and line ends removed. A line ends at `\n`, `\r\n`
 /// or a lone `\r` (classic Mac OS line ends: without it such a file is one line whose "header"
 /// holds every row).
-fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut rest = Some(text);
-    std::iter::from_fn(move || {
-        let t = rest?;
-        match line_end(t) {
+fn numbered_lines(text: &str) -> Lines<'_> {
+    Lines {
+        rest: Some(text.strip_prefix('\u{feff}').unwrap_or(text)),
+        line: 0,
+    }
+}
+
+/// The iterator of [`numbered_lines`], which also gives the text not yet read.
+struct Lines<'a> {
+    /// The text after the last line returned (`None` at the end).
+    rest: Option<&'a str>,
+    /// The number of the last line returned.
+    line: usize,
+}
+
+impl<'a> Iterator for Lines<'a> {
+    type Item = (usize, &'a str);
+
+    fn next(&mut self) -> Option<(usize, &'a str)> {
+        let t = self.rest?;
+        let l = match line_end(t) {
             Some(i) => {
                 let skip = if t[i..].starts_with("\r\n") { 2 } else { 1 };
-                rest = Some(&t[i + skip..]);
-                Some(&t[..i])
+                self.rest = Some(&t[i + skip..]);
+                &t[..i]
             }
             None => {
-                rest = None;
-                (!t.is_empty()).then_some(t)
+                self.rest = None;
+                if t.is_empty() {
+                    return None;
+                }
+                t
             }
-        }
-    })
-    .enumerate()
-    .map(|(i, l)| (i + 1, l.trim_end()))
+        };
+        self.line += 1;
+        Some((self.line, l.trim_end()))
+    }
 }
 
 /// The byte offset of the first `\n` or `\r` in `t`. Two single-byte searches (std's `memchr`
@@ -460,24 +478,44 @@ const POW10: [f64; 23] = [
 /// rounded value of the decimal, which is what std's parser returns (Clinger's fast path,
 /// *PLDI* 1990), without std's general scanning.
 fn fast_decimal(b: &[u8]) -> Option<f64> {
-    let (negative, digits) = match b.first()? {
-        b'-' => (true, &b[1..]),
-        b'+' => (false, &b[1..]),
-        _ => (false, b),
-    };
-    let (mut m, mut count, mut fraction, mut point) = (0_u64, 0_usize, 0_usize, false);
-    for &c in digits {
-        match c {
-            b'0'..=b'9' => {
-                m = m.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
-                count += 1;
-                fraction += usize::from(point);
-            }
-            b'.' if !point => point = true,
-            _ => return None,
+    let mut i = 0;
+    let v = decimal_prefix(b, &mut i)?;
+    (i == b.len()).then_some(v)
+}
+
+/// The plain decimal `[+-]digits[.digits]` at `b[*i..]` (see [`fast_decimal`]), `*i` moved
+/// past it; `None` when there is none or it is outside the fast path's bounds.
+fn decimal_prefix(b: &[u8], i: &mut usize) -> Option<f64> {
+    let negative = match b.get(*i) {
+        Some(b'-') => {
+            *i += 1;
+            true
         }
+        Some(b'+') => {
+            *i += 1;
+            false
+        }
+        _ => false,
+    };
+    let mut m = 0_u64;
+    let start = *i;
+    while let Some(&c) = b.get(*i).filter(|c| c.is_ascii_digit()) {
+        m = m.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
+        *i += 1;
     }
-    if count == 0 || count > 19 || m > 1 << 53 || fraction >= POW10.len() {
+    let mut digits = *i - start;
+    let mut fraction = 0;
+    if b.get(*i) == Some(&b'.') {
+        *i += 1;
+        let from = *i;
+        while let Some(&c) = b.get(*i).filter(|c| c.is_ascii_digit()) {
+            m = m.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
+            *i += 1;
+        }
+        fraction = *i - from;
+        digits += fraction;
+    }
+    if digits == 0 || digits > 19 || m > 1 << 53 || fraction >= POW10.len() {
         return None;
     }
     let v = m as f64 / POW10[fraction];
@@ -542,77 +580,156 @@ fn for_each_field<'a>(l: &'a str, sep: Separator, mut each: impl FnMut(&'a str))
 /// each row split as `sep` says and every field parsed as a finite number, then handed to
 /// `each` as `(line, values)`, in file order; the one row parser of every table reader here.
 /// A row with the wrong number of fields is refused as such before its numbers are judged.
-fn number_rows<'a>(
+///
+/// Whitespace-separated rows of plain decimals (every storage file OpenSim writes) are split
+/// and parsed in one pass over their bytes ([`fast_row`]); any other row (exponents, `#`,
+/// non-ASCII bytes, …) goes through [`row_values`], which defines what a row means.
+fn number_rows(
     path: &str,
     header_line: usize,
     labels: &[String],
-    rows: impl Iterator<Item = (usize, &'a str)>,
+    mut rows: Lines<'_>,
     sep: Separator,
     mut each: impl FnMut(usize, &[f64]) -> Result<(), IoError>,
 ) -> Result<(), IoError> {
     let ncol = labels.len();
     // One buffer of values for all rows (GRF files have thousands).
     let mut values = Vec::with_capacity(ncol);
-    for (line, l) in rows {
-        if skip_line(l) {
-            continue;
-        }
-        values.clear();
-        // The first field that is not a finite number: its index, text, and whether it parsed.
-        let mut bad: Option<(usize, &str, bool)> = None;
-        let found = for_each_field(l, sep, |f| {
-            let j = values.len();
-            let v = fast_decimal(f.as_bytes()).or_else(|| {
-                let text = f.trim();
-                match text.parse::<f64>() {
-                    Ok(v) if v.is_finite() => Some(v),
-                    parsed => {
-                        if bad.is_none() {
-                            bad = Some((j, text, parsed.is_ok()));
-                        }
-                        None
-                    }
+    loop {
+        if let (Separator::Whitespace, Some(text)) = (sep, rows.rest) {
+            values.clear();
+            if let Some((fields, used)) = fast_row(text.as_bytes(), &mut values) {
+                rows.line += 1;
+                rows.rest = (used < text.len()).then(|| &text[used..]);
+                if fields == 0 {
+                    continue; // a blank line
                 }
-            });
-            values.push(v.unwrap_or(f64::NAN));
-        });
-        if found != ncol {
-            return Err(IoError::Ragged {
-                path: path.into(),
-                line,
-                expected: ncol,
-                found,
-                header_line,
-            });
-        }
-        if let Some((j, text, parsed)) = bad {
-            let (path, column, name, text) = (path.into(), j + 1, labels[j].clone(), excerpt(text));
-            return Err(if parsed {
-                IoError::NonFinite {
-                    path,
-                    line,
-                    column,
-                    name,
-                    text,
+                if fields != ncol {
+                    return Err(IoError::Ragged {
+                        path: path.into(),
+                        line: rows.line,
+                        expected: ncol,
+                        found: fields,
+                        header_line,
+                    });
                 }
-            } else {
-                IoError::BadNumber {
-                    path,
-                    line,
-                    column,
-                    name,
-                    text,
-                }
-            });
+                each(rows.line, &values)?;
+                continue;
+            }
         }
-        each(line, &values)?;
+        let Some((line, l)) = rows.next() else {
+            return Ok(());
+        };
+        if row_values(path, header_line, labels, line, l, sep, &mut values)? {
+            each(line, &values)?;
+        }
     }
-    Ok(())
 }
 
-fn parse_rows<'a>(
+/// One row of `text`'s start when it is ASCII spaces, tabs and form feeds around plain
+/// decimals (as [`fast_decimal`] reads them) up to its line end: its values appended to
+/// `values`, the number of fields and the bytes used (line end included). `None` for any
+/// other row, left to [`row_values`].
+fn fast_row(b: &[u8], values: &mut Vec<f64>) -> Option<(usize, usize)> {
+    let mut i = 0;
+    let mut fields = 0;
+    loop {
+        while i < b.len() && matches!(b[i], b' ' | b'\t' | b'\x0C') {
+            i += 1;
+        }
+        match b.get(i) {
+            None => return Some((fields, i)),
+            Some(b'\n') => return Some((fields, i + 1)),
+            Some(b'\r') => {
+                let end = if b.get(i + 1) == Some(&b'\n') { 2 } else { 1 };
+                return Some((fields, i + end));
+            }
+            _ => {}
+        }
+        values.push(decimal_prefix(b, &mut i)?);
+        fields += 1;
+        if !matches!(
+            b.get(i),
+            None | Some(b' ' | b'\t' | b'\x0C' | b'\n' | b'\r')
+        ) {
+            return None;
+        }
+    }
+}
+
+/// Parses one (trimmed) data line `l` into `values` as `sep` splits it; `false` for a line
+/// to skip (blank or `#`).
+///
+/// # Errors
+/// [`IoError::Ragged`] for a field count other than the header's, else
+/// [`IoError::BadNumber`] or [`IoError::NonFinite`] for the first field that is not a finite
+/// number.
+fn row_values(
+    path: &str,
+    header_line: usize,
+    labels: &[String],
+    line: usize,
+    l: &str,
+    sep: Separator,
+    values: &mut Vec<f64>,
+) -> Result<bool, IoError> {
+    if skip_line(l) {
+        return Ok(false);
+    }
+    values.clear();
+    // The first field that is not a finite number: its index, text, and whether it parsed.
+    let mut bad: Option<(usize, &str, bool)> = None;
+    let found = for_each_field(l, sep, |f| {
+        let j = values.len();
+        let v = fast_decimal(f.as_bytes()).or_else(|| {
+            let text = f.trim();
+            match text.parse::<f64>() {
+                Ok(v) if v.is_finite() => Some(v),
+                parsed => {
+                    if bad.is_none() {
+                        bad = Some((j, text, parsed.is_ok()));
+                    }
+                    None
+                }
+            }
+        });
+        values.push(v.unwrap_or(f64::NAN));
+    });
+    if found != labels.len() {
+        return Err(IoError::Ragged {
+            path: path.into(),
+            line,
+            expected: labels.len(),
+            found,
+            header_line,
+        });
+    }
+    if let Some((j, text, parsed)) = bad {
+        let (path, column, name, text) = (path.into(), j + 1, labels[j].clone(), excerpt(text));
+        return Err(if parsed {
+            IoError::NonFinite {
+                path,
+                line,
+                column,
+                name,
+                text,
+            }
+        } else {
+            IoError::BadNumber {
+                path,
+                line,
+                column,
+                name,
+                text,
+            }
+        });
+    }
+    Ok(true)
+}
+
+fn parse_rows(
     spec: TableSpec<'_>,
-    rows: impl Iterator<Item = (usize, &'a str)>,
+    rows: Lines<'_>,
     sep: Separator,
 ) -> Result<MotionTable, IoError> {
     let path = spec.path;
@@ -1383,6 +1500,53 @@ mod tests {
         assert!(fast > 10_000, "the fast path took only {fast} texts");
         for t in ["101.5119767", "-0.00000000", "0.0017", ".5", "5."] {
             assert!(fast_decimal(t.as_bytes()).is_some(), "{t}");
+        }
+    }
+
+    /// Rows of plain decimals (the fused scanner) read as the same rows written with exponents
+    /// (which go through the general row reader): same tables, same errors on the same lines.
+    #[test]
+    fn fast_rows_read_as_general_rows() {
+        let header = "trial\nversion=1\ninDegrees=no\nendheader\ntime\ta\tb\n";
+        let bodies = [
+            "0.0\t1.5\t-2\n0.1\t.25\t3.\n",
+            "0.0 1.5 -2\r\n\r\n  0.1 \t 0.25 3\r\n",
+            "0.0\t1.5\t-2\r0.1\t0.25\t3\r",
+            "0.0\t1.5\t-2\n# note\n\n   \n0.1\t0.25\t3",
+            "0.0\t1.5\t-2\n0.1\t0.25\n",
+            "0.0\t1.5\t-2\n0.1\t0.25\t3\t4\n",
+            "0.0\t1.5\t-2\n0.1\t0.2.5\t3\n",
+            "0.0\t1.5\t-2\n0.1\t-\t3\n",
+            "0.1\t1.5\t-2\n0.0\t0.25\t3\n",
+            "0.0\t1.5\t-2\n0.1\t0.25\t3\x0C\n",
+        ];
+        let with_exponents = |body: &str| -> String {
+            body.split_inclusive(|c: char| c.is_ascii_whitespace())
+                .map(|f| {
+                    let t = f.trim_end_matches(|c: char| c.is_ascii_whitespace());
+                    let end = &f[t.len()..];
+                    if t.parse::<f64>().is_ok() {
+                        format!("{t}e0{end}")
+                    } else {
+                        f.to_string()
+                    }
+                })
+                .collect()
+        };
+        for body in bodies {
+            let slow = with_exponents(body);
+            assert_ne!(slow, body);
+            let a = parse_storage(&format!("{header}{body}"), "f.sto");
+            let b = parse_storage(&format!("{header}{slow}"), "f.sto");
+            match (a, b) {
+                (Ok(a), Ok(b)) => assert_eq!(a, b, "{body:?}"),
+                (Err(a), Err(b)) => assert_eq!(
+                    a.to_string().replace("e0", ""),
+                    b.to_string().replace("e0", ""),
+                    "{body:?}"
+                ),
+                (a, b) => panic!("{body:?}: {a:?} vs {b:?}"),
+            }
         }
     }
 
