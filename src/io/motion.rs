@@ -478,48 +478,47 @@ const POW10: [f64; 23] = [
 /// rounded value of the decimal, which is what std's parser returns (Clinger's fast path,
 /// *PLDI* 1990), without std's general scanning.
 fn fast_decimal(b: &[u8]) -> Option<f64> {
-    let mut i = 0;
-    let v = decimal_prefix(b, &mut i)?;
-    (i == b.len()).then_some(v)
+    decimal_prefix(b, 0).and_then(|(v, end)| (end == b.len()).then_some(v))
 }
 
-/// The plain decimal `[+-]digits[.digits]` at `b[*i..]` (see [`fast_decimal`]), `*i` moved
-/// past it; `None` when there is none or it is outside the fast path's bounds.
-fn decimal_prefix(b: &[u8], i: &mut usize) -> Option<f64> {
-    let negative = match b.get(*i) {
-        Some(b'-') => {
-            *i += 1;
-            true
-        }
-        Some(b'+') => {
-            *i += 1;
-            false
-        }
-        _ => false,
-    };
-    let mut m = 0_u64;
-    let start = *i;
-    while let Some(&c) = b.get(*i).filter(|c| c.is_ascii_digit()) {
-        m = m.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
-        *i += 1;
+/// The plain decimal `[+-]digits[.digits]` starting at `b[i]` (see [`fast_decimal`]) and the
+/// index just past it; `None` when there is none or it is outside the fast path's bounds.
+fn decimal_prefix(b: &[u8], mut i: usize) -> Option<(f64, usize)> {
+    let negative = b.get(i) == Some(&b'-');
+    if negative || b.get(i) == Some(&b'+') {
+        i += 1;
     }
-    let mut digits = *i - start;
-    let mut fraction = 0;
-    if b.get(*i) == Some(&b'.') {
-        *i += 1;
-        let from = *i;
-        while let Some(&c) = b.get(*i).filter(|c| c.is_ascii_digit()) {
-            m = m.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
-            *i += 1;
+    let mut m = 0_u64;
+    let start = i;
+    while i < b.len() {
+        let d = b[i].wrapping_sub(b'0');
+        if d > 9 {
+            break;
         }
-        fraction = *i - from;
+        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        i += 1;
+    }
+    let mut digits = i - start;
+    let mut fraction = 0;
+    if i < b.len() && b[i] == b'.' {
+        i += 1;
+        let from = i;
+        while i < b.len() {
+            let d = b[i].wrapping_sub(b'0');
+            if d > 9 {
+                break;
+            }
+            m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+            i += 1;
+        }
+        fraction = i - from;
         digits += fraction;
     }
     if digits == 0 || digits > 19 || m > 1 << 53 || fraction >= POW10.len() {
         return None;
     }
     let v = m as f64 / POW10[fraction];
-    Some(if negative { -v } else { v })
+    Some((if negative { -v } else { v }, i))
 }
 
 /// Shared body: given the header line and data lines, builds the table.
@@ -646,7 +645,9 @@ fn fast_row(b: &[u8], values: &mut Vec<f64>) -> Option<(usize, usize)> {
             }
             _ => {}
         }
-        values.push(decimal_prefix(b, &mut i)?);
+        let (v, end) = decimal_prefix(b, i)?;
+        values.push(v);
+        i = end;
         fields += 1;
         if !matches!(
             b.get(i),

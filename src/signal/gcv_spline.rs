@@ -260,8 +260,10 @@ pub struct GcvSplineSet {
     smoothing: Vec<f64>,
 }
 
-/// Columns evaluated per pass of [`GcvSplineSet::derivatives_into`] (its scratch is on the stack).
-const SET_CHUNK: usize = 32;
+/// Columns evaluated per pass of [`GcvSplineSet::derivatives_into`]: its scratch is on the stack
+/// and zeroed per call, so it is kept small (72 numbers); a pass costs ~300 instructions of
+/// bookkeeping.
+const SET_CHUNK: usize = 8;
 
 impl GcvSplineSet {
     /// One interpolating spline of odd `degree` per column, all at abscissae `x`, fitted as

@@ -404,10 +404,11 @@ impl IdResult {
             s.push_str(l);
         }
         s.push('\n');
-        for (i, t) in self.times.iter().enumerate() {
-            let _ = write!(s, "{t:16.8}");
-            for v in self.frame(i) {
-                let _ = write!(s, "\t{v:16.8}");
+        for (i, &t) in self.times.iter().enumerate() {
+            push_fixed8(&mut s, t);
+            for &v in self.frame(i) {
+                s.push('\t');
+                push_fixed8(&mut s, v);
             }
             s.push('\n');
         }
@@ -467,6 +468,71 @@ impl IdResult {
         })?;
         Ok(())
     }
+}
+
+/// Appends `v` as `format!("{v:16.8}")` writes it (OpenSim's `%16.8f`): eight decimals of the
+/// exact binary value rounded half to even, the sign kept (also of a value that rounds to
+/// zero), right-aligned in 16 characters. For |v| < 10¹⁰ the rounding is done in integers:
+/// v = m·2^e exactly, so v·10⁸ = m·10⁸·2^e (m·10⁸ < 2⁸⁰) shifted right by −e with the
+/// remainder compared to half; larger or non-finite values go through `core::fmt`, which gives
+/// the same digits at ~10× the cost (the 1 700 fields of the gait2354 result were a tenth of
+/// the tool's run).
+fn push_fixed8(s: &mut String, v: f64) {
+    if !(v.abs() < 1e10) {
+        let _ = write!(s, "{v:16.8}");
+        return;
+    }
+    let bits = v.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1 << 52) - 1);
+    let (m, e) = if exponent == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1 << 52), exponent - 1075)
+    };
+    let x = u128::from(m) * 100_000_000;
+    let scaled: u128 = if e >= 0 {
+        x << e
+    } else {
+        let shift = (-e) as u32;
+        if shift >= 128 {
+            0 // below 2⁻⁷⁴ · 10⁸: far under half of the last decimal
+        } else {
+            let (q, r) = (x >> shift, x & ((1_u128 << shift) - 1));
+            let half = 1_u128 << (shift - 1);
+            q + u128::from(r > half || (r == half && q & 1 == 1))
+        }
+    };
+    // |v| < 10¹⁰, so v·10⁸ rounded is below 10¹⁸ + 1: a u64.
+    let scaled = scaled as u64;
+    let (int, mut frac) = (scaled / 100_000_000, scaled % 100_000_000);
+    let mut digits = [0_u8; 32];
+    let mut at = digits.len();
+    for _ in 0..8 {
+        at -= 1;
+        digits[at] = b'0' + (frac % 10) as u8;
+        frac /= 10;
+    }
+    at -= 1;
+    digits[at] = b'.';
+    let mut rest = int;
+    loop {
+        at -= 1;
+        digits[at] = b'0' + (rest % 10) as u8;
+        rest /= 10;
+        if rest == 0 {
+            break;
+        }
+    }
+    if v.is_sign_negative() {
+        at -= 1;
+        digits[at] = b'-';
+    }
+    for _ in digits.len() - at..16 {
+        s.push(' ');
+    }
+    // Digits, a point and a sign: ASCII.
+    s.push_str(std::str::from_utf8(&digits[at..]).unwrap_or_default());
 }
 
 /// `true` for `.sto`, `false` for `.csv`, else an error naming the path.
@@ -735,4 +801,60 @@ pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdTool
         forces,
         missing_coordinates: missing,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::push_fixed8;
+
+    /// The integer formatter writes what `core::fmt`'s `{:16.8}` writes: ties of the exact
+    /// binary value (k/512 and the like), values that round to ±0, subnormals, the 10¹⁰ edge,
+    /// and pseudo-random values over the magnitudes a generalized force can take.
+    #[test]
+    fn fixed8_is_cores_16_8() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.001953125,
+            0.005859375,
+            -0.001953125,
+            2.5e-9,
+            5e-9,
+            -5e-9,
+            4.999999999e-9,
+            1e-12,
+            -1e-12,
+            5e-324,
+            -5e-324,
+            0.5,
+            1.5,
+            123456789.123456789,
+            9_999_999_999.999_998,
+            1e10,
+            -1e10,
+            1e300,
+            f64::MAX,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.39999976,
+        ];
+        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        for _ in 0..200_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let mantissa = (x >> 11) as f64 / (1_u64 << 53) as f64;
+            let power = (x % 25) as i32 - 12;
+            let v = mantissa * 10f64.powi(power);
+            values.push(if x & (1 << 5) == 0 { v } else { -v });
+            // Exact ties at the 9th decimal: odd multiples of 2⁻⁹ · 10⁰ … scaled by 2^k.
+            values.push(((x % 100_000) as f64 * 2.0 + 1.0) / 512.0);
+        }
+        for v in values {
+            let mut s = String::new();
+            push_fixed8(&mut s, v);
+            assert_eq!(s, format!("{v:16.8}"), "{v:e}");
+        }
+    }
 }
