@@ -547,9 +547,8 @@ impl ExternalLoads {
     }
 
     /// The loads at time `t` and configuration `q` as engine forces, written into `out` (length
-    /// [`ExternalLoads::len`]): runs [`forward_kinematics`] on `data`, then, as
-    /// `ExternalForce::implProduceForces`, expresses force and torque in ground and carries the
-    /// point into the applied-to body. Allocates nothing.
+    /// [`ExternalLoads::len`]): runs [`forward_kinematics`] on `data`, then
+    /// [`ExternalLoads::forces_at`] with its frame placements. Allocates nothing.
     ///
     /// # Errors
     /// [`ExternalLoadsError::Engine`] for a `q` of the wrong length or not finite, or an `out`
@@ -562,25 +561,40 @@ impl ExternalLoads {
         t: f64,
         out: &mut [ExternalForce],
     ) -> Result<(), ExternalLoadsError> {
-        if out.len() != self.forces.len() {
-            return Err(crate::error::Error::Dimension {
-                what: "external forces out",
-                expected: self.forces.len(),
-                got: out.len(),
-            }
-            .into());
-        }
+        self.check_out(out)?;
         forward_kinematics(model, data, q)?;
+        self.forces_at(
+            t,
+            |id| data.frame_rotation(id).zip(data.frame_position(id)),
+            out,
+        )
+    }
+
+    /// The loads at time `t` as engine forces, written into `out` (length
+    /// [`ExternalLoads::len`]), with the world placement (rotation, origin) of each frame given
+    /// by `placement` (as [`Data::frame_rotation`] and [`Data::frame_position`] give them after
+    /// [`forward_kinematics`], e.g. computed earlier for this frame's q). As
+    /// `ExternalForce::implProduceForces`: force and torque expressed in ground, the point
+    /// carried into the applied-to body. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`ExternalLoadsError::Engine`] for an `out` of the wrong length or a frame `placement`
+    /// does not give; those of [`ExternalLoads::values`].
+    pub fn forces_at(
+        &self,
+        t: f64,
+        placement: impl Fn(FrameId) -> Option<(Matrix3<f64>, Vector3<f64>)>,
+        out: &mut [ExternalForce],
+    ) -> Result<(), ExternalLoadsError> {
+        self.check_out(out)?;
         let pose = |id: FrameId| -> Result<(Matrix3<f64>, Vector3<f64>), ExternalLoadsError> {
-            data.frame_rotation(id)
-                .zip(data.frame_position(id))
-                .ok_or_else(|| {
-                    crate::error::Error::UnknownName {
-                        kind: crate::error::NameKind::Frame,
-                        name: format!("#{} (a workspace of another model?)", id.0),
-                    }
-                    .into()
-                })
+            placement(id).ok_or_else(|| {
+                crate::error::Error::UnknownName {
+                    kind: crate::error::NameKind::Frame,
+                    name: format!("#{} (a workspace of another model?)", id.0),
+                }
+                .into()
+            })
         };
         for (k, (f, o)) in self.forces.iter().zip(out.iter_mut()).enumerate() {
             let v = self.values(k, t)?;
@@ -597,6 +611,18 @@ impl ExternalLoads {
                 }
             };
             *o = ExternalForce::new(f.applied, point, force).with_couple(couple);
+        }
+        Ok(())
+    }
+
+    fn check_out(&self, out: &[ExternalForce]) -> Result<(), ExternalLoadsError> {
+        if out.len() != self.forces.len() {
+            return Err(crate::error::Error::Dimension {
+                what: "external forces out",
+                expected: self.forces.len(),
+                got: out.len(),
+            }
+            .into());
         }
         Ok(())
     }

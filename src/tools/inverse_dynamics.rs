@@ -28,14 +28,14 @@
 // Errors carry file, line, column and component, as `io::osim`'s.
 #![allow(clippy::result_large_err)]
 
-use crate::algorithms::{rnea_into, ExternalForce};
+use crate::algorithms::{forward_kinematics, rnea_into, ExternalForce};
 use crate::io::external_loads::{ExternalLoads, ExternalLoadsError, ExternalLoadsSpec};
 use crate::io::osim::{read_tree, Component, Ctx, MotionType, OsimModel};
 use crate::io::{read_storage, write_csv, IoError, MotionTable, OutputColumn};
 use crate::io::{LoadError, Position};
 use crate::model::{FrameId, Model};
-use crate::signal::{id_coordinates, IdSignalOptions, SignalError, SplineFit};
-use nalgebra::Vector3;
+use crate::signal::{id_coordinates, IdCoordinates, IdSignalOptions, SignalError, SplineFit};
+use nalgebra::{Matrix3, Vector3};
 use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -478,7 +478,8 @@ impl IdResult {
 /// the same digits at ~10× the cost (the 1 700 fields of the gait2354 result were a tenth of
 /// the tool's run).
 fn push_fixed8(s: &mut String, v: f64) {
-    if !(v.abs() < 1e10) {
+    // (NaN fails the comparison too.)
+    if v.is_nan() || v.abs() >= 1e10 {
         let _ = write!(s, "{v:16.8}");
         return;
     }
@@ -755,52 +756,162 @@ pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdTool
         )?))
     };
     // The two inputs are independent: read and fit the loads on a second thread while this one
-    // runs the coordinates' pipeline (results are the same either way).
-    let (id, loads) = std::thread::scope(|scope| {
+    // runs the coordinates' pipeline and the frames' kinematics (results are the same either
+    // way).
+    let with_loads = setup.external_loads_file.is_some();
+    let (states, loads) = std::thread::scope(|scope| {
         let handle = scope.spawn(external);
-        let id = coordinates();
+        let states = coordinates().and_then(|id| {
+            let states = FrameStates::new(m, &slot, id);
+            let poses = if with_loads {
+                frame_placements(model, &states)?
+            } else {
+                Vec::new()
+            };
+            Ok((states, poses))
+        });
         let loads = handle.join().unwrap_or_else(|_| {
             Err(IdToolError::Invalid(
                 "reading the external loads failed (thread panicked)".into(),
             ))
         });
-        (id, loads)
+        (states, loads)
     });
-    let (id, loads) = (id?, loads?);
-
-    let nv = model.nv();
-    let nf = id.times.len();
-    let mut data = model.data();
-    let (mut q, mut v, mut a) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
-    let nloads = loads.as_ref().map_or(0, ExternalLoads::len);
-    let mut fext = vec![ExternalForce::new(FrameId(0), Vector3::zeros(), Vector3::zeros()); nloads];
-    let mut forces = vec![0.0; nf * nv];
-    for (i, (&t, out)) in id.times.iter().zip(forces.chunks_exact_mut(nv)).enumerate() {
-        for (k, s) in slot.iter().enumerate() {
-            match *s {
-                Some(j) => {
-                    q[k] = id.q[i][j];
-                    v[k] = id.qdot[i][j];
-                    a[k] = id.qddot[i][j];
-                }
-                None => {
-                    q[k] = m.coordinates[k].1;
-                    v[k] = 0.0;
-                    a[k] = 0.0;
-                }
-            }
-        }
-        if let Some(l) = &loads {
-            l.forces_into(model, &mut data, &q, t, &mut fext)?;
-        }
-        rnea_into(model, &mut data, &q, &v, &a, &fext, out)?;
-    }
+    let ((states, poses), loads) = (states?, loads?);
+    let forces = generalized_forces(model, &states, &poses, loads.as_ref())?;
     Ok(IdResult {
-        times: id.times,
+        times: states.times,
         labels: m.column_labels(),
         forces,
         missing_coordinates: missing,
     })
+}
+
+/// A frame's world placement: rotation and origin.
+type Placement = (Matrix3<f64>, Vector3<f64>);
+
+/// q, q̇, q̈ of every model coordinate at every frame (`q[frame · nv + k]`): the file's
+/// columns as the pipeline processed them, a coordinate without a column at its default value
+/// and at rest.
+struct FrameStates {
+    times: Vec<f64>,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+}
+
+impl FrameStates {
+    /// `slot[k]`: the pipeline column of model coordinate `k`, if the file has one.
+    fn new(m: &IdModel, slot: &[Option<usize>], id: IdCoordinates) -> Self {
+        let nv = slot.len();
+        let nf = id.times.len();
+        let mut states = FrameStates {
+            times: id.times,
+            q: vec![0.0; nf * nv],
+            v: vec![0.0; nf * nv],
+            a: vec![0.0; nf * nv],
+        };
+        for i in 0..nf {
+            for (k, s) in slot.iter().enumerate() {
+                let at = i * nv + k;
+                match *s {
+                    Some(j) => {
+                        states.q[at] = id.q[i][j];
+                        states.v[at] = id.qdot[i][j];
+                        states.a[at] = id.qddot[i][j];
+                    }
+                    None => states.q[at] = m.coordinates[k].1,
+                }
+            }
+        }
+        states
+    }
+}
+
+/// The world placement (rotation, origin) of every frame of the model at every frame's q
+/// (`[frame · nframes + id]`), by [`forward_kinematics`]: what the external loads need to carry
+/// their points into the bodies. Computed while the loads are still being read.
+fn frame_placements(
+    model: &Model,
+    states: &FrameStates,
+) -> Result<Vec<Placement>, IdToolError> {
+    let (nv, nframes) = (model.nv(), model.frames().len());
+    let mut data = model.data();
+    let mut poses = Vec::with_capacity(states.times.len() * nframes);
+    for q in states.q.chunks_exact(nv.max(1)).take(states.times.len()) {
+        forward_kinematics(model, &mut data, q)?;
+        for k in 0..nframes {
+            let id = FrameId(k);
+            let pose = data.frame_rotation(id).zip(data.frame_position(id));
+            poses.push(pose.unwrap_or((Matrix3::identity(), Vector3::zeros())));
+        }
+    }
+    Ok(poses)
+}
+
+/// The generalized forces at every frame (`[frame · nv + k]`): the external loads at the
+/// frame's time and placements, then the RNEA with gravity and those loads (RBDA §5.3, the
+/// engine's [`rnea_into`]). The frames are independent: with more than a few, the second half
+/// runs on a second thread. Nothing is allocated per frame.
+fn generalized_forces(
+    model: &Model,
+    states: &FrameStates,
+    poses: &[Placement],
+    loads: Option<&ExternalLoads>,
+) -> Result<Vec<f64>, IdToolError> {
+    let nv = model.nv();
+    let nf = states.times.len();
+    let mut forces = vec![0.0; nf * nv];
+    let half = if nf >= 16 { nf / 2 } else { nf };
+    let (first, second) = forces.split_at_mut(half * nv);
+    std::thread::scope(|scope| {
+        let later = (half < nf)
+            .then(|| scope.spawn(move || solve_frames(model, states, poses, loads, half, second)));
+        let r = solve_frames(model, states, poses, loads, 0, first);
+        let later = later.map_or(Ok(()), |h| {
+            h.join().unwrap_or_else(|_| {
+                Err(IdToolError::Invalid(
+                    "the inverse dynamics failed (thread panicked)".into(),
+                ))
+            })
+        });
+        r.and(later)
+    })?;
+    Ok(forces)
+}
+
+/// [`generalized_forces`] for the frames from `from` on, as many as `out` holds.
+fn solve_frames(
+    model: &Model,
+    states: &FrameStates,
+    poses: &[Placement],
+    loads: Option<&ExternalLoads>,
+    from: usize,
+    out: &mut [f64],
+) -> Result<(), IdToolError> {
+    let nv = model.nv();
+    let nframes = model.frames().len();
+    let mut data = model.data();
+    let nloads = loads.map_or(0, ExternalLoads::len);
+    let mut fext = vec![ExternalForce::new(FrameId(0), Vector3::zeros(), Vector3::zeros()); nloads];
+    for (k, out) in out.chunks_exact_mut(nv.max(1)).enumerate() {
+        let i = from + k;
+        let at = i * nv..(i + 1) * nv;
+        if let Some(l) = loads {
+            let placed = &poses[i * nframes..(i + 1) * nframes];
+            l.forces_at(states.times[i], |id| placed.get(id.0).copied(), &mut fext)?;
+        }
+        rnea_into(
+            model,
+            &mut data,
+            &states.q[at.clone()],
+            &states.v[at.clone()],
+            &states.a[at],
+            &fext,
+            out,
+        )?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -828,7 +939,7 @@ mod tests {
             -5e-324,
             0.5,
             1.5,
-            123456789.123456789,
+            123_456_789.123_456_78,
             9_999_999_999.999_998,
             1e10,
             -1e10,
