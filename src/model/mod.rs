@@ -23,6 +23,7 @@ pub mod custom_joint;
 mod data;
 pub mod function;
 mod reduce;
+mod simbody_hdot;
 
 pub use custom_joint::{CustomAxis, CustomCoordinate, CustomJoint, MAX_CUSTOM_COORDINATES};
 pub use data::{Data, DEFAULT_PIVOT_TOLERANCE};

@@ -1,0 +1,129 @@
+//! Custom joints whose velocity terms OpenSim 4.6 gets wrong (docs/opensim.md): gait_dyn gives
+//! the physics there, not OpenSim's numbers.
+//!
+//! References by `tests/reference/opensim/custom_hdot.py`, shipped in `tests/data/opensim/hdot/`:
+//! per state, OpenSim's `InverseDynamicsSolver` forces, the Lagrangian `M·u̇ + Ṁu − ∂T/∂q +
+//! ∂V/∂q` from Simbody's own mass matrix and potential energy by differences (with its
+//! difference accuracy), and the generalized force of the spurious acceleration Simbody's
+//! `FunctionBased` mobilizer adds (`Jᵀ·I·Δa`). On Rajagopal 2016 and a one-body model with three
+//! polynomial rotations of one coordinate, gait_dyn's RNEA must equal OpenSim's forces minus that
+//! error, and the Lagrangian; and the data must show OpenSim differing (else the test would
+//! prove nothing).
+
+use gait_dyn::algorithms::rnea;
+use gait_dyn::model::Model;
+use serde_json::Value;
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Worst (gait_dyn vs physics via Simbody, gait_dyn vs Lagrangian in units of its accuracy,
+/// OpenSim vs gait_dyn), each relative to the state's largest |τ|.
+fn check(file: &str) -> (f64, f64, f64) {
+    let text = std::fs::read_to_string(format!("tests/data/opensim/hdot/{file}")).unwrap();
+    let r: Value = serde_json::from_str(&text).unwrap();
+    let model = Model::from_osim(r["model"].as_str().unwrap()).unwrap();
+    let names: Vec<&str> = r["coordinates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap())
+        .collect();
+    assert_eq!(model.joint_names(), &names[..], "{file}: coordinate order");
+    let mut data = model.data();
+    let mut worst = (0.0f64, 0.0f64, f64::INFINITY);
+    for st in r["states"].as_array().unwrap() {
+        let (q, u, udot) = (floats(&st["q"]), floats(&st["u"]), floats(&st["udot"]));
+        let tau = rnea(&model, &mut data, &q, &u, &udot).unwrap().to_vec();
+        let opensim = floats(&st["tau_opensim"]);
+        let physics: Vec<f64> = opensim
+            .iter()
+            .zip(floats(&st["tau_simbody_error"]))
+            .map(|(o, e)| o - e)
+            .collect();
+        let lagrange = floats(&st["tau_lagrange"]);
+        let fd = st["fd_error"].as_f64().unwrap();
+        let scale = opensim.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        worst.0 = worst.0.max(max_abs_diff(&tau, &physics) / scale);
+        // The Lagrangian is as good as its differences: allow ten times their spread.
+        worst.1 = worst
+            .1
+            .max(max_abs_diff(&tau, &lagrange) / (10.0 * fd + 1e-12 * scale));
+        worst.2 = worst.2.min(max_abs_diff(&tau, &opensim) / scale);
+    }
+    eprintln!(
+        "{file}: gait_dyn vs physics {:.2e}, vs Lagrangian {:.2} of its tolerance; \
+         OpenSim differs by at least {:.2e}",
+        worst.0, worst.1, worst.2
+    );
+    worst
+}
+
+#[test]
+fn rajagopal2016_gives_the_physics() {
+    let (physics, lagrange, opensim) = check("rajagopal2016_hdot.json");
+    assert!(physics < 1e-11, "vs OpenSim corrected: {physics:e}");
+    assert!(
+        lagrange < 1.0,
+        "vs the Lagrangian: {lagrange} of its tolerance"
+    );
+    assert!(opensim > 1e-5, "OpenSim's defect should show: {opensim:e}");
+}
+
+#[test]
+fn synthetic_custom_joint_gives_the_physics() {
+    let (physics, lagrange, opensim) = check("synthetic_custom_hdot.json");
+    assert!(physics < 1e-11, "vs OpenSim corrected: {physics:e}");
+    assert!(
+        lagrange < 1.0,
+        "vs the Lagrangian: {lagrange} of its tolerance"
+    );
+    assert!(opensim > 1e-2, "OpenSim's defect should show: {opensim:e}");
+}
+
+/// The joints flagged are exactly where OpenSim differs: Rajagopal's walker knees and the
+/// synthetic joint, and none of the models whose inverse dynamics equals OpenSim's
+/// (`tests/opensim_id.rs`, `tests/opensim_pointwise.rs`).
+#[test]
+fn flagged_joints_are_where_opensim_differs() {
+    let flagged = |path: &str| -> Vec<String> {
+        let m = Model::from_osim(path).unwrap();
+        m.joints_with_opensim_velocity_defect()
+            .into_iter()
+            .map(String::from)
+            .collect()
+    };
+    let knees = vec!["walker_knee_r".to_string(), "walker_knee_l".to_string()];
+    for f in ["Rajagopal2016", "Rajagopal2015_opensense"] {
+        assert_eq!(
+            flagged(&format!("tests/data/opensim/models/{f}.osim")),
+            knees,
+            "{f}"
+        );
+    }
+    assert_eq!(
+        flagged("tests/data/opensim/hdot/synthetic_custom.osim"),
+        vec!["knee".to_string()]
+    );
+    for f in [
+        "tests/data/opensim/models/gait2392_thelen2003muscle.osim",
+        "tests/data/opensim/models/FullBodyModel_Hamner2010_v2_0.osim",
+        "tests/data/opensim/models/gait10dof18musc.osim",
+        "tests/data/opensim/arm26.osim",
+        "data/opensim_gait2354/subject01_simbody.osim",
+    ] {
+        assert!(flagged(f).is_empty(), "{f}: {:?}", flagged(f));
+    }
+}
