@@ -3,7 +3,10 @@
 
 use crate::args::*;
 use gait_dyn::signal::SignalError;
-use gait_dyn::tools::inverse_dynamics::{output_format, run_setup, IdSetup, IdToolError};
+use gait_dyn::model::Model;
+use gait_dyn::tools::inverse_dynamics::{
+    inverse_dynamics, output_format, IdModel, IdSetup, IdToolError,
+};
 use std::path::{Path, PathBuf};
 
 /// Whether the arguments ask for the OpenSim tool: `--setup`, or a first file ending in `.osim`.
@@ -15,6 +18,21 @@ pub(crate) fn wants_osim(args: &[String]) -> bool {
             .iter()
             .find(|a| !a.starts_with('-'))
             .is_some_and(|a| a.to_ascii_lowercase().ends_with(".osim"))
+}
+
+/// One line for a model with custom joints whose velocity terms OpenSim 4.6 computes
+/// differently from the physics (`Model::joints_with_opensim_velocity_defect`).
+pub(crate) fn opensim_velocity_note(model: &Model) -> Option<String> {
+    let joints = model.joints_with_opensim_velocity_defect();
+    (!joints.is_empty()).then(|| {
+        format!(
+            "OpenSim 4.6's inverse dynamics is expected to differ from these results where {} \
+             move(s): its Simbody FunctionBased mobilizer gets the velocity terms of a custom \
+             joint with several coordinate-driven rotations wrong (they break the power \
+             balance; gait_dyn's keep it); see docs/opensim.md",
+            joints.join(", ")
+        )
+    })
 }
 
 fn tool_error(e: IdToolError) -> CliError {
@@ -127,7 +145,11 @@ pub(crate) fn inverse_osim(args: &[String]) -> Result<(), CliError> {
         // A setup's output_gen_force_file can have any extension.
         output_format(o).map_err(|e| input(e.to_string()))?;
     }
-    let result = run_setup(&setup).map_err(tool_error)?;
+    let model = IdModel::from_osim(&setup.model_file).map_err(tool_error)?;
+    if let Some(note) = opensim_velocity_note(&model.model) {
+        eprintln!("gait-dyn: note: {note}");
+    }
+    let result = inverse_dynamics(&model, &setup).map_err(tool_error)?;
     if let Some((k, v)) = result
         .forces
         .iter()
