@@ -4,10 +4,10 @@
 
 use gait_dyn::model::STANDARD_GRAVITY;
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-const BIN: &str = env!("CARGO_BIN_EXE_gait-dyn");
+mod common;
+use common::cli::{code, run, stderr, stdout, Dir};
 
 /// A pendulum: 2 kg at 0.5 m below a y-axis hinge 1 m up, Iyy about the COM 0.01 kg·m², a
 /// fixed `tip` frame 0.5 m below the hinge (at the COM). Its equation: τ = I_o q̈ + m g l sin q,
@@ -72,48 +72,6 @@ const SINGULAR: &str = r#"<robot name="singular">
     <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
 </robot>
 "#;
-
-/// A scratch directory unique to one test.
-struct Dir(PathBuf);
-
-impl Dir {
-    fn new(name: &str) -> Dir {
-        let d = std::env::temp_dir().join(format!("gait-dyn-cli-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).expect("temp dir");
-        Dir(d)
-    }
-    fn file(&self, name: &str, text: &str) -> String {
-        let p = self.0.join(name);
-        std::fs::write(&p, text).expect("write test file");
-        p.to_string_lossy().into_owned()
-    }
-    fn path(&self, name: &str) -> String {
-        self.0.join(name).to_string_lossy().into_owned()
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("run gait-dyn")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exit code")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// Parses our CSV output: header names, then rows.
 fn parse_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {

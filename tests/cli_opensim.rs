@@ -2,45 +2,10 @@
 //! the same from arguments, outputs and exit codes. The numbers are compared with OpenSim 4.6's
 //! own `data/opensim_gait2354/inverse_dynamics_opensim46.sto` (1e-6 of each column's peak).
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+use common::cli::{code, run, stderr, Dir};
 
-const BIN: &str = env!("CARGO_BIN_EXE_gait-dyn");
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/opensim_gait2354");
-
-/// A scratch directory unique to one test.
-struct Dir(PathBuf);
-
-impl Dir {
-    fn new(name: &str) -> Dir {
-        let d =
-            std::env::temp_dir().join(format!("gait-dyn-cli-osim-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).expect("temp dir");
-        Dir(d)
-    }
-    fn path(&self, name: &str) -> String {
-        self.0.join(name).to_string_lossy().into_owned()
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("run gait-dyn")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exit code")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// Labels and rows of an OpenSim storage text (after `endheader`).
 fn storage(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {

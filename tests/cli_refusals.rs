@@ -5,10 +5,11 @@
 //! No timing is asserted: a case that ran for minutes before now finishes, and its output is
 //! checked.
 
-use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 
-const BIN: &str = env!("CARGO_BIN_EXE_gait-dyn");
+mod common;
+use common::cli::{code, run, stderr, stdout, Dir, BIN};
+
 const SKELETON: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/gait_skeleton.urdf");
 
 /// A pendulum: 2 kg at 0.5 m below a y-axis hinge.
@@ -24,46 +25,6 @@ const PENDULUM: &str = r#"<robot name="pendulum">
   </link>
 </robot>
 "#;
-
-/// A scratch directory unique to one test.
-struct Dir(PathBuf);
-
-impl Dir {
-    fn new(name: &str) -> Dir {
-        let d =
-            std::env::temp_dir().join(format!("gait-dyn-refusals-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).expect("temp dir");
-        Dir(d)
-    }
-    fn file(&self, name: &str, text: &str) -> String {
-        let p = self.0.join(name);
-        std::fs::write(&p, text).expect("write test file");
-        p.to_string_lossy().into_owned()
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("run gait-dyn")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exit code (not killed by a signal)")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
 
 /// `n` rows of q(t) = 0.5 sin(2πt/T) at step `dt` for the column `swing`.
 fn motion(n: usize, dt: f64) -> String {

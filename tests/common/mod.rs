@@ -2,6 +2,8 @@
 //! trees, dual numbers for exact derivatives.
 #![allow(dead_code)]
 
+pub mod cli;
+
 use std::fmt::Write;
 
 /// The source of every random choice the generators below make: either a tape of numbers in
