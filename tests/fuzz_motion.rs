@@ -10,7 +10,7 @@
 
 mod common;
 
-use common::Rng;
+use common::{mutate, Rng};
 use gait_dyn::io::{self, MotionTable, OutputColumn, ReadOptions};
 use proptest::prelude::*;
 
@@ -117,52 +117,15 @@ const SNIPPETS: &[&str] = &[
 /// One random mutation of `s`, driven by `r`.
 fn mutate(s: &str, op: u8, r: &mut Rng) -> String {
     let b = s.as_bytes();
-    let n = b.len().max(1);
-    let mut out: Vec<u8>;
+    let out: Vec<u8>;
     match op % 7 {
-        0 | 1 => {
-            // Replace a number by hostile text.
-            let starts: Vec<usize> = (0..b.len())
-                .filter(|&i| {
-                    (b[i].is_ascii_digit() || b[i] == b'-')
-                        && (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'.'))
-                })
-                .collect();
-            if starts.is_empty() {
-                return s.to_string();
-            }
-            let i = starts[r.below(starts.len())];
-            let mut j = i + 1;
-            while j < b.len() && (b[j].is_ascii_digit() || b"-.eE+".contains(&b[j])) {
-                j += 1;
-            }
-            out = b[..i].to_vec();
-            out.extend_from_slice(HOSTILE_NUMBERS[r.below(HOSTILE_NUMBERS.len())].as_bytes());
-            out.extend_from_slice(&b[j..]);
-        }
-        2 => {
-            // Delete a range.
-            let i = r.below(n).min(b.len());
-            let len = 1 + r.below(40);
-            out = b[..i].to_vec();
-            out.extend_from_slice(&b[(i + len).min(b.len())..]);
-        }
-        3 => {
-            // Duplicate a range in place (repeated rows, columns, header keys).
-            let i = r.below(n).min(b.len());
-            let len = 1 + r.below(120);
-            let end = (i + len).min(b.len());
-            out = b[..end].to_vec();
-            out.extend_from_slice(&b[i..end]);
-            out.extend_from_slice(&b[end..]);
-        }
-        4 => {
-            // Insert a snippet.
-            let i = r.below(n).min(b.len());
-            out = b[..i].to_vec();
-            out.extend_from_slice(SNIPPETS[r.below(SNIPPETS.len())].as_bytes());
-            out.extend_from_slice(&b[i..]);
-        }
+        0 | 1 => match mutate::replace_number(b, HOSTILE_NUMBERS, r) {
+            Some(v) => out = v,
+            None => return s.to_string(),
+        },
+        2 => out = mutate::delete_range(b, 40, r),
+        3 => out = mutate::duplicate_range(b, 120, r),
+        4 => out = mutate::insert_snippet(b, SNIPPETS, r),
         5 => {
             // Swap two lines (rows out of order, the header after data).
             let mut lines: Vec<&str> = s.split('\n').collect();
@@ -173,15 +136,7 @@ fn mutate(s: &str, op: u8, r: &mut Rng) -> String {
             lines.swap(i, j);
             return lines.join("\n");
         }
-        _ => {
-            // Overwrite a byte with a structural byte.
-            let i = r.below(n).min(b.len().saturating_sub(1));
-            out = b.to_vec();
-            if let Some(x) = out.get_mut(i) {
-                const BYTES: &[u8] = b",\t\n\r \"=#[]()_-+.e0123456789abcdxyz";
-                *x = BYTES[r.below(BYTES.len())];
-            }
-        }
+        _ => out = mutate::overwrite_byte(b, b",\t\n\r \"=#[]()_-+.e0123456789abcdxyz", r),
     }
     String::from_utf8_lossy(&out).into_owned()
 }

@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::Rng;
+use common::{mutate, Rng};
 use gait_dyn::algorithms::{aba, crba, rnea};
 use gait_dyn::error::Error;
 use gait_dyn::io::LoadError;
@@ -158,55 +158,18 @@ const SNIPPETS: &[&str] = &[
 /// One random mutation of `s`, driven by `r`.
 fn mutate(s: &str, op: u8, r: &mut Rng) -> String {
     let b = s.as_bytes();
-    let n = b.len().max(1);
     let mut out: Vec<u8>;
     if op % 10 >= 8 {
         return spell(s, r.below(3), r).unwrap_or_else(|| s.to_string());
     }
     match op % 8 {
-        0 | 1 => {
-            // Replace a number (a token of digits, '.', '-', 'e') by hostile text.
-            let starts: Vec<usize> = (0..b.len())
-                .filter(|&i| {
-                    (b[i].is_ascii_digit() || b[i] == b'-')
-                        && (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'.'))
-                })
-                .collect();
-            if starts.is_empty() {
-                return s.to_string();
-            }
-            let i = starts[r.below(starts.len())];
-            let mut j = i + 1;
-            while j < b.len() && (b[j].is_ascii_digit() || b"-.eE+".contains(&b[j])) {
-                j += 1;
-            }
-            out = b[..i].to_vec();
-            out.extend_from_slice(HOSTILE_NUMBERS[r.below(HOSTILE_NUMBERS.len())].as_bytes());
-            out.extend_from_slice(&b[j..]);
-        }
-        2 => {
-            // Delete a range.
-            let i = r.below(n).min(b.len());
-            let len = 1 + r.below(64);
-            out = b[..i].to_vec();
-            out.extend_from_slice(&b[(i + len).min(b.len())..]);
-        }
-        3 => {
-            // Duplicate a range in place (duplicates elements, names, attributes).
-            let i = r.below(n).min(b.len());
-            let len = 1 + r.below(200);
-            let end = (i + len).min(b.len());
-            out = b[..end].to_vec();
-            out.extend_from_slice(&b[i..end]);
-            out.extend_from_slice(&b[end..]);
-        }
-        4 => {
-            // Insert a snippet.
-            let i = r.below(n).min(b.len());
-            out = b[..i].to_vec();
-            out.extend_from_slice(SNIPPETS[r.below(SNIPPETS.len())].as_bytes());
-            out.extend_from_slice(&b[i..]);
-        }
+        0 | 1 => match mutate::replace_number(b, HOSTILE_NUMBERS, r) {
+            Some(v) => out = v,
+            None => return s.to_string(),
+        },
+        2 => out = mutate::delete_range(b, 64, r),
+        3 => out = mutate::duplicate_range(b, 200, r),
+        4 => out = mutate::insert_snippet(b, SNIPPETS, r),
         5 => {
             // Drop a whole element `<…/>` or `<x …>…</x>` (missing axis, parent, mass, …).
             let opens: Vec<usize> = (0..b.len())
@@ -248,15 +211,7 @@ fn mutate(s: &str, op: u8, r: &mut Rng) -> String {
             out.extend_from_slice(&b[c0..c1]);
             out.extend_from_slice(&b[a1..]);
         }
-        _ => {
-            // Overwrite a byte with a random printable or structural byte.
-            let i = r.below(n).min(b.len().saturating_sub(1));
-            out = b.to_vec();
-            if let Some(x) = out.get_mut(i) {
-                const BYTES: &[u8] = b"<>/=\"' \n\t&;!?-0123456789.eabcxyz";
-                *x = BYTES[r.below(BYTES.len())];
-            }
-        }
+        _ => out = mutate::overwrite_byte(b, b"<>/=\"' \n\t&;!?-0123456789.eabcxyz", r),
     }
     String::from_utf8_lossy(&out).into_owned()
 }
