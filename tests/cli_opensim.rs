@@ -159,3 +159,34 @@ fn bad_arguments_and_files_have_their_exit_codes() {
     let o = run(&["id", &model, &motion, "-o", "/proc/gait-dyn/id.sto"]);
     assert_eq!(code(&o), 5, "{}", stderr(&o));
 }
+
+/// A model with custom joints whose velocity terms OpenSim 4.6 gets wrong (Rajagopal's walker
+/// knees, docs/opensim.md) gets one note naming them; the gait2354 trial none.
+#[test]
+fn rajagopal_run_notes_where_opensim_differs() {
+    let d = Dir::new("rajagopal_note");
+    let setup = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/opensim/id/models/Rajagopal2016_setup.xml"
+    );
+    let o = run(&["id", "--setup", setup, "-o", &d.path("id.sto")]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let err = stderr(&o);
+    let notes: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains("expected to differ"))
+        .collect();
+    assert_eq!(notes.len(), 1, "{err}");
+    assert!(
+        notes[0].contains("walker_knee_r, walker_knee_l") && notes[0].contains("docs/opensim.md")
+    );
+    let o = run(&[
+        "id",
+        "--setup",
+        &format!("{DATA}/subject01_Setup_InverseDynamics.xml"),
+        "-o",
+        &d.path("gait2354.sto"),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(!stderr(&o).contains("expected to differ"), "{}", stderr(&o));
+}

@@ -2,8 +2,8 @@
 //! arguments (`gait_dyn::tools::inverse_dynamics`).
 
 use crate::args::*;
-use gait_dyn::signal::SignalError;
 use gait_dyn::model::Model;
+use gait_dyn::signal::SignalError;
 use gait_dyn::tools::inverse_dynamics::{
     inverse_dynamics, output_format, IdModel, IdSetup, IdToolError,
 };
