@@ -35,8 +35,8 @@ Per state (q, u, u̇) each file holds, in OpenSim's multibody-tree (u) order:
   fd_error       the largest change of tau_lagrange between difference steps h and h/2
                  (its accuracy).
 So tau_opensim − tau_simbody_error must equal tau_lagrange (printed: it does, to the differences'
-accuracy, a few 1e-9 N·m on Rajagopal), and a correct inverse dynamics must give tau_lagrange. The printout also compares Simbody's own
-Jacobian bias (calcBiasForSystemJacobian, J̇u as Simbody computes it) with the time derivative of
+accuracy, a few 1e-9 N·m on Rajagopal), and a correct inverse dynamics must give tau_lagrange.
+The printout also compares Simbody's own Jacobian bias (calcBiasForSystemJacobian, J̇u as Simbody computes it) with the time derivative of
 its own Jacobian J(q(t))·u by differences: they differ on the bodies below the knee by exactly the
 predicted Δa.
 """
