@@ -127,3 +127,48 @@ fn flagged_joints_are_where_opensim_differs() {
         assert!(flagged(f).is_empty(), "{f}: {:?}", flagged(f));
     }
 }
+
+/// Worst |ours − reference| / peak |reference| over the columns of a storage file.
+fn worst_vs(result: &gait_dyn::tools::inverse_dynamics::IdResult, path: &str) -> f64 {
+    let text = std::fs::read_to_string(path).unwrap();
+    let r = gait_dyn::io::parse_storage(&text, path).unwrap();
+    assert_eq!(result.labels, r.table.names, "{path}: labels");
+    assert_eq!(result.times.len(), r.table.time.len(), "{path}: frames");
+    (0..result.ncols())
+        .map(|k| {
+            let theirs = &r.table.columns[k];
+            let peak = theirs.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            let d = result
+                .column(k)
+                .iter()
+                .zip(theirs)
+                .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+            d / peak.max(1e-300)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The whole tool on the public models' synthetic motions (`id_models.py`): on Rajagopal,
+/// gait_dyn's columns equal OpenSim 4.6's file minus Simbody's error at each frame to the
+/// tolerance `tests/opensim_id.rs` holds every other model to (1e-6 of a column's peak), so
+/// that error is the whole of the 4.5e-3 / 4.9e-3 difference.
+#[test]
+fn rajagopal_trials_equal_opensim_minus_simbodys_error() {
+    use gait_dyn::tools::inverse_dynamics::{run_setup, IdSetup};
+    for stem in ["Rajagopal2016", "Rajagopal2015_opensense"] {
+        let dir = "tests/data/opensim/id/models";
+        let setup = IdSetup::from_file(format!("{dir}/{stem}_setup.xml")).unwrap();
+        let result = run_setup(&setup).unwrap();
+        let physics = worst_vs(
+            &result,
+            &format!("tests/data/opensim/hdot/{stem}_physics.sto"),
+        );
+        let opensim = worst_vs(&result, &format!("{dir}/{stem}_opensim46.sto"));
+        eprintln!("{stem}: vs OpenSim minus its error {physics:.2e}; vs OpenSim {opensim:.2e}");
+        assert!(physics <= 1e-6, "{stem}: {physics:e}");
+        assert!(
+            opensim > 1e-3,
+            "{stem}: OpenSim's defect should show: {opensim:e}"
+        );
+    }
+}

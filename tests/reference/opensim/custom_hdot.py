@@ -9,6 +9,9 @@ Writes, in tests/data/opensim/hdot/:
                                  (polynomial) functions of it;
   synthetic_custom_hdot.json     the states and forces below for that model;
   rajagopal2016_hdot.json        the same for tests/data/opensim/models/Rajagopal2016.osim;
+  Rajagopal2016_physics.sto, Rajagopal2015_opensense_physics.sto
+                                 OpenSim's tool results of tests/data/opensim/id/models/ (by
+                                 id_models.py) minus Simbody's error at each frame;
 and prints the comparisons (the numbers docs/opensim.md quotes).
 
 Simbody's `MobilizedBody::FunctionBasedImpl::CacheInfo::buildHdot` (Simbody/src/
@@ -333,6 +336,54 @@ def synthetic():
     return osim.Model(path)
 
 
+def trial(stem):
+    """OpenSim's tool result on tests/data/opensim/id/models/<stem>_setup.xml (id_models.py: no
+    filter, no loads) minus Simbody's error at each frame, written as <stem>_physics.sto here.
+
+    The tool's states are rebuilt as it builds them (InverseDynamicsTool::run without a filter:
+    GCVSplineSet(5, coordinates) and its first two derivatives at the file's row times); the
+    solver's forces at them are checked against the tool's file before the correction.
+    """
+    base = os.path.join(OUT, "id", "models")
+    su = Setup(osim.Model(os.path.join(OUT, "models", f"{stem}.osim")))
+    splines = osim.GCVSplineSet(5, osim.Storage(os.path.join(base, f"{stem}_motion.mot")))
+    result = osim.Storage(os.path.join(base, f"{stem}_opensim46.sto"))
+    labels = [result.getColumnLabels().get(i) for i in range(result.getColumnLabels().getSize())]
+    cols = labels[1:]
+    label = {c: c.rsplit("_", 1)[0] for c in cols}
+    index = {nm: i for i, nm in enumerate(su.names)}
+    rows, worst_state, worst_fix = [], 0.0, 0.0
+    for r in range(result.getSize()):
+        sv = result.getStateVector(r)
+        t = sv.getTime()
+        x = osim.Vector(1, t)
+        q, u, udot = (np.zeros(su.n) for _ in range(3))
+        for nm, i in index.items():
+            f = splines.get(nm)
+            q[i] = f.calcValue(x)
+            u[i] = f.calcDerivative(osim.StdVectorInt([0]), x)
+            udot[i] = f.calcDerivative(osim.StdVectorInt([0, 0]), x)
+        tool = np.array([sv.getData().get(k) for k in range(len(cols))])
+        solver = su.tau(q, u, udot)
+        delta, _ = simbody_error(su, q, u)
+        order = [index[label[c]] for c in cols]
+        worst_state = max(worst_state, float(np.max(np.abs(tool - solver[order]))))
+        worst_fix = max(worst_fix, float(np.max(np.abs(delta[order]) / np.maximum(
+            np.max(np.abs(tool)), 1e-300))))
+        rows.append([t] + list(tool - delta[order]))
+    path = os.path.join(DIR, f"{stem}_physics.sto")
+    with open(path, "w") as f:
+        f.write("Inverse Dynamics Generalized Forces minus Simbody's FunctionBased Hdot error\n")
+        f.write(f"version=1\nnRows={len(rows)}\nnColumns={len(labels)}\ninDegrees=no\n")
+        f.write(f"made by tests/reference/opensim/{SCRIPT} ({OPENSIM_VERSION}, {today()}): "
+                f"{stem}_opensim46.sto minus tau_simbody_error at the tool's states\n")
+        f.write("endheader\n" + "\t".join(labels) + "\n")
+        for row in rows:
+            f.write("\t".join(repr(float(v)) for v in row) + "\n")
+    print(f"{stem}: tool vs solver at the rebuilt states {worst_state:.1e} (print floor 5e-9);"
+          f" largest correction {worst_fix:.2e} of the frame's largest |tau|; wrote {path}")
+
+
 def main():
     quiet()
     os.makedirs(DIR, exist_ok=True)
@@ -377,6 +428,8 @@ def main():
     write("rajagopal2016_hdot.json", su,
           "Rajagopal2016.osim: InverseDynamicsSolver forces, the Lagrangian reference from "
           "Simbody's calcM and potential energy, and Simbody's Hdot error", out, file)
+    for stem in ["Rajagopal2016", "Rajagopal2015_opensense"]:
+        trial(stem)
     log = "opensim.log"
     if os.path.exists(log):
         os.remove(log)
