@@ -3,7 +3,7 @@
 //! own `data/opensim_gait2354/inverse_dynamics_opensim46.sto` (1e-6 of each column's peak).
 
 mod common;
-use common::cli::{code, run, stderr, Dir};
+use common::cli::{code, run, stderr, stdout, Dir};
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/opensim_gait2354");
 
@@ -189,4 +189,40 @@ fn rajagopal_run_notes_where_opensim_differs() {
     ]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     assert!(!stderr(&o).contains("expected to differ"), "{}", stderr(&o));
+}
+
+/// `inspect` on an .osim file: the model, what the dynamics skips (counted by type), the
+/// constraints, and the note where OpenSim 4.6 is expected to differ; none for gait2392.
+#[test]
+fn inspect_lists_what_an_osim_file_skips_and_where_opensim_differs() {
+    let models = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/opensim/models");
+    let o = run(&["inspect", &format!("{models}/Rajagopal2016.osim")]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("dof:        39"), "{out}");
+    assert!(
+        out.contains("skipped (not used by the dynamics): 284 (")
+            && out.contains("80 Millard2012EquilibriumMuscle"),
+        "{out}"
+    );
+    assert!(out.contains("2 (2 CoordinateCouplerConstraint)"), "{out}");
+    let notes: Vec<&str> = out.lines().filter(|l| l.starts_with("note:")).collect();
+    assert_eq!(notes.len(), 1, "{out}");
+    assert!(
+        notes[0].contains("walker_knee_r, walker_knee_l") && notes[0].contains("docs/opensim.md")
+    );
+    let o = run(&[
+        "inspect",
+        &format!("{models}/gait2392_thelen2003muscle.osim"),
+        "--json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(doc["nv"], 23);
+    assert_eq!(doc["notes"].as_array().unwrap().len(), 0);
+    assert!(doc["skipped"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|c| c["type"] == "Thelen2003Muscle"));
 }

@@ -26,9 +26,9 @@ pub(crate) fn opensim_velocity_note(model: &Model) -> Option<String> {
     let joints = model.joints_with_opensim_velocity_defect();
     (!joints.is_empty()).then(|| {
         format!(
-            "OpenSim 4.6's inverse dynamics is expected to differ from these results where {} \
-             move(s): its Simbody FunctionBased mobilizer gets the velocity terms of a custom \
-             joint with several coordinate-driven rotations wrong (they break the power \
+            "OpenSim 4.6's inverse dynamics is expected to differ from gait_dyn's wherever {} \
+             move: Simbody's FunctionBased mobilizer computes the velocity terms of a custom \
+             joint with several coordinate-driven rotations wrongly (they break the power \
              balance; gait_dyn's keep it); see docs/opensim.md",
             joints.join(", ")
         )

@@ -1,20 +1,24 @@
-//! `gait-dyn inspect`: what a URDF model contains.
+//! `gait-dyn inspect`: what a URDF or OpenSim model contains.
 
 use crate::args::*;
 use crate::files::*;
 use gait_dyn::algorithms::forward_kinematics;
+use gait_dyn::io::osim::{Component, OsimModel};
+use gait_dyn::model::Model;
 use nalgebra::Vector3;
 
 pub(crate) const INSPECT_HELP: &str = "\
-gait-dyn inspect: describe a URDF model
+gait-dyn inspect: describe a URDF or OpenSim model
 
 USAGE:
-    gait-dyn inspect MODEL.urdf [--json]
+    gait-dyn inspect MODEL.urdf|MODEL.osim [--json]
 
 Prints the model name, fixed base, degrees of freedom, total moving mass, the joints in
 coordinate order (type, axis, limits, parent body), the bodies (mass, centre of mass,
 inertia about it, in the body frame) and every frame (its body, its position in the body
-frame and in the world at q = 0).
+frame and in the world at q = 0). For an .osim file also the components the dynamics does
+not use (muscles, other forces, markers, ...), the constraints (listed, not enforced), and
+a note where OpenSim 4.6's results are expected to differ (docs/opensim.md).
 
 OPTIONS:
     --json      machine-readable output (infinite limits are null)
@@ -29,10 +33,19 @@ pub(crate) fn inspect(args: &[String]) -> Result<(), CliError> {
     let a = parse("inspect", args, &[], &["json"])?;
     let path = match a.positional.as_slice() {
         [p] => p,
-        [] => return Err(usage("inspect: needs MODEL.urdf")),
-        _ => return Err(usage("inspect: takes one MODEL.urdf")),
+        [] => return Err(usage("inspect: needs MODEL.urdf or MODEL.osim")),
+        _ => return Err(usage("inspect: takes one MODEL.urdf or MODEL.osim")),
     };
-    let model = load_model(path)?;
+    let osim = path.to_ascii_lowercase().ends_with(".osim");
+    let (model, extra) = if osim {
+        let file = OsimModel::from_file(path).map_err(|e| input(e.to_string()))?;
+        let model = Model::from_osim_model(&file, path).map_err(|e| input(e.to_string()))?;
+        (model, Some(file))
+    } else {
+        (load_model(path)?, None)
+    };
+    let note = crate::id_osim::opensim_velocity_note(&model);
+    let component = |c: &Component| serde_json::json!({"owner": c.owner, "type": c.kind, "name": c.name, "line": c.at.line});
     let mut data = model.data();
     let q0 = model.neutral();
     forward_kinematics(&model, &mut data, &q0).map_err(|e| numeric(e.to_string()))?;
@@ -103,7 +116,7 @@ pub(crate) fn inspect(args: &[String]) -> Result<(), CliError> {
                 })
             })
             .collect();
-        let doc = serde_json::json!({
+        let mut doc = serde_json::json!({
             "name": model.name(),
             "base": model.base_name(),
             "nq": model.nq(),
@@ -114,6 +127,11 @@ pub(crate) fn inspect(args: &[String]) -> Result<(), CliError> {
             "bodies": bodies,
             "frames": frames,
         });
+        if let Some(f) = &extra {
+            doc["skipped"] = f.skipped.iter().map(component).collect();
+            doc["constraints"] = f.constraints.iter().map(component).collect();
+            doc["notes"] = note.iter().cloned().collect();
+        }
         let text = serde_json::to_string_pretty(&doc).map_err(|e| CliError {
             code: EXIT_OUTPUT,
             message: e.to_string(),
@@ -190,6 +208,35 @@ pub(crate) fn inspect(args: &[String]) -> Result<(), CliError> {
     );
     for (n, b, p, w) in &frames {
         let _ = writeln!(s, "  {:<24} {:<20} {:<30} {}", n, b, fmt3(p), fmt3(w));
+    }
+    if let Some(f) = &extra {
+        for (title, list) in [
+            ("skipped (not used by the dynamics)", &f.skipped),
+            (
+                "constraints (listed; inverse dynamics ignores them)",
+                &f.constraints,
+            ),
+        ] {
+            let mut kinds: Vec<(&str, usize)> = Vec::new();
+            for c in list.iter() {
+                match kinds.iter_mut().find(|(k, _)| *k == c.kind) {
+                    Some(k) => k.1 += 1,
+                    None => kinds.push((&c.kind, 1)),
+                }
+            }
+            let counts: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
+            let _ = writeln!(s, "\n{title}: {} ({})", list.len(), counts.join(", "));
+            for c in list {
+                let _ = writeln!(
+                    s,
+                    "  {:<28} {:<28} {} (line {})",
+                    c.kind, c.name, c.owner, c.at.line
+                );
+            }
+        }
+    }
+    if let Some(n) = note {
+        let _ = writeln!(s, "\nnote: {n}");
     }
     emit(&s)
 }

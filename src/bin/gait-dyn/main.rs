@@ -22,14 +22,15 @@ const MAIN_HELP: &str = "\
 gait-dyn: rigid-body dynamics of URDF models for gait biomechanics
 
 USAGE:
-    gait-dyn inspect MODEL.urdf [--json]
+    gait-dyn inspect MODEL.urdf|MODEL.osim [--json]
     gait-dyn id MODEL.urdf MOTION [OPTIONS]
     gait-dyn id --setup SETUP.xml | MODEL.osim MOTION.mot [OPTIONS]
     gait-dyn fd MODEL.urdf TORQUES.csv --t-end T [OPTIONS]
     gait-dyn help COMMAND | COMMAND --help
 
 COMMANDS:
-    inspect   bodies, joints, masses, degrees of freedom, frames, total mass
+    inspect   bodies, joints, masses, degrees of freedom, frames, total mass; for .osim
+              also what is skipped, the constraints, where OpenSim is expected to differ
     id        inverse dynamics: joint torques along a recorded motion
     fd        forward dynamics: integrate the motion produced by joint torques
 
