@@ -306,7 +306,8 @@ fn public_models_equal_opensim_46_or_are_refused() {
                 // Its walker_knee rotates about axes that are SimmSplines of the knee angle:
                 // there OpenSim 4.6's velocity terms break the power identity that ours keep
                 // (`tests/reference/opensim/power_check.py`, docs/opensim.md), and the
-                // columns differ by up to 4.9e-3 of their peak.
+                // columns differ by up to 4.9e-3 of their peak; OpenSim's file minus
+                // Simbody's error equals ours to 1e-6 (`tests/opensim_hdot.rs`).
                 let r = read(&dir.join(format!("{name}_opensim46.sto")));
                 let mut worst = 0.0_f64;
                 for k in 0..result.ncols() {
