@@ -1,5 +1,5 @@
-//! Custom joints whose velocity terms OpenSim 4.6 gets wrong (docs/opensim.md): gait_dyn gives
-//! the physics there, not OpenSim's numbers.
+//! Custom joints whose dynamics OpenSim 4.6 gets wrong (docs/opensim.md): gait_dyn gives the
+//! physics there, not OpenSim's numbers.
 //!
 //! References by `tests/reference/opensim/custom_hdot.py`, shipped in `tests/data/opensim/hdot/`:
 //! per state, OpenSim's `InverseDynamicsSolver` forces, the Lagrangian `M·u̇ + Ṁu − ∂T/∂q +
@@ -100,7 +100,7 @@ fn synthetic_custom_joint_gives_the_physics() {
 fn flagged_joints_are_where_opensim_differs() {
     let flagged = |path: &str| -> Vec<String> {
         let m = Model::from_osim(path).unwrap();
-        m.joints_with_opensim_velocity_defect()
+        m.joints_opensim_gets_wrong()
             .into_iter()
             .map(String::from)
             .collect()
@@ -171,4 +171,47 @@ fn rajagopal_trials_equal_opensim_minus_simbodys_error() {
             "{stem}: OpenSim's defect should show: {opensim:e}"
         );
     }
+}
+
+/// One-body models whose rotations are driven by different coordinates or are constants
+/// (`custom_hdot.py`'s MAPPINGS): gait_dyn equals the physics (a Newton–Euler in numpy with the
+/// true H and Ḣ) on every one, and the joints flagged are exactly those where OpenSim 4.6
+/// differs from it (where the script's port of Simbody's H and Ḣ reproduces OpenSim to
+/// rounding).
+#[test]
+fn joint_mappings_are_flagged_exactly_where_opensim_differs() {
+    let dir = "tests/data/opensim/hdot";
+    let mut files: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|n| n.starts_with("mapping_") && n.ends_with("_hdot.json"))
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 13, "{files:?}");
+    let mut differing = 0;
+    for file in &files {
+        let r: Value =
+            serde_json::from_str(&std::fs::read_to_string(format!("{dir}/{file}")).unwrap())
+                .unwrap();
+        let model = Model::from_osim(r["model"].as_str().unwrap()).unwrap();
+        let differs = r["opensim_differs"].as_bool().unwrap();
+        let flagged = !model.joints_opensim_gets_wrong().is_empty();
+        assert_eq!(
+            flagged, differs,
+            "{file}: flagged {flagged}, OpenSim differs {differs}"
+        );
+        differing += usize::from(differs);
+        let mut data = model.data();
+        for st in r["states"].as_array().unwrap() {
+            let (q, u, udot) = (floats(&st["q"]), floats(&st["u"]), floats(&st["udot"]));
+            let tau = rnea(&model, &mut data, &q, &u, &udot).unwrap().to_vec();
+            let physics = floats(&st["tau_physics"]);
+            let scale = physics.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            let e = max_abs_diff(&tau, &physics) / scale;
+            assert!(e < 1e-12, "{file}: gait_dyn vs physics {e:e}");
+            let o = max_abs_diff(&tau, &floats(&st["tau_opensim"])) / scale;
+            assert!(differs || o < 1e-12, "{file}: OpenSim {o:e}");
+        }
+    }
+    assert_eq!(differing, 7);
 }

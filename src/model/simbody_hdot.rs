@@ -1,5 +1,5 @@
-//! Where OpenSim's velocity terms for a custom joint are not the physics (docs/opensim.md,
-//! "Custom joints whose velocity terms OpenSim gets wrong").
+//! Where OpenSim's dynamics of a custom joint is not the physics (docs/opensim.md, "Custom
+//! joints whose dynamics OpenSim gets wrong").
 //!
 //! Simbody's `MobilizedBody::FunctionBased` (the mobilizer behind every OpenSim `CustomJoint`;
 //! `FunctionBasedImpl::CacheInfo::buildHdot` in Simbody's `MobilizedBodyImpl.h`) forms the
@@ -22,6 +22,13 @@
 //! pelvis, gait2392's knee); Rajagopal's `walker_knee`, one coordinate driving all three
 //! rotations, has `c₁₂ = −1`. `tests/reference/opensim/custom_hdot.py` checks the formula
 //! against OpenSim 4.6 (its generalized forces, and Simbody's own Jacobian bias).
+//!
+//! A second defect is in `buildH` itself: it evaluates the angles only of axes that have
+//! coordinates, so a *constant* rotation enters `W` as 0. Its motion map H (hence its
+//! velocities, mass matrix, and the projection of every force, gravity included) is wrong when
+//! rotation 1 or 2 is a nonzero constant and a later rotation is driven
+//! ([`CustomJoint::simbody_h_drops_constant_rotation`]); `calcMobilizerTransformFromQ` uses
+//! the constant, so the poses stay right. No public model has such a joint.
 //!
 //! gait_dyn computes the physics (`CustomJoint::subspace_and_bias`); this file only says where
 //! OpenSim's results are expected to differ.
@@ -51,21 +58,34 @@ impl CustomJoint {
         c
     }
 
-    /// Whether OpenSim 4.6 (Simbody) computes this joint's velocity terms differently from
-    /// the physics: [`CustomJoint::simbody_hdot_defect`] is not all zero.
-    pub fn velocity_terms_differ_from_opensim(&self) -> bool {
-        self.simbody_hdot_defect() != [0; 3]
+    /// Whether Simbody's `buildH` builds this joint's motion map with a wrong rotation axis:
+    /// rotation 1 or 2 is a nonzero constant (which it takes as 0) and a later rotation is
+    /// driven by a coordinate (see the module docs).
+    pub fn simbody_h_drops_constant_rotation(&self) -> bool {
+        (0..2).any(|i| {
+            let a = &self.axes[i];
+            a.coordinate.is_none()
+                && a.function.value(0.0) != 0.0
+                && self.axes[i + 1..3].iter().any(|b| b.coordinate.is_some())
+        })
+    }
+
+    /// Whether OpenSim 4.6 (Simbody) computes this joint's dynamics differently from the
+    /// physics: [`CustomJoint::simbody_hdot_defect`] is not all zero, or
+    /// [`CustomJoint::simbody_h_drops_constant_rotation`].
+    pub fn differs_from_opensim(&self) -> bool {
+        self.simbody_hdot_defect() != [0; 3] || self.simbody_h_drops_constant_rotation()
     }
 }
 
 impl Model {
-    /// The custom joints (by name) whose velocity terms OpenSim 4.6 computes differently from
-    /// the physics ([`CustomJoint::velocity_terms_differ_from_opensim`]): on a model with any,
-    /// OpenSim's inverse dynamics differs from gait_dyn's wherever those joints move.
-    pub fn joints_with_opensim_velocity_defect(&self) -> Vec<&str> {
+    /// The custom joints (by name) whose dynamics OpenSim 4.6 computes differently from the
+    /// physics ([`CustomJoint::differs_from_opensim`]): on a model with any, OpenSim's inverse
+    /// dynamics differs from gait_dyn's wherever those joints move.
+    pub fn joints_opensim_gets_wrong(&self) -> Vec<&str> {
         self.customs
             .iter()
-            .filter(|c| c.joint.velocity_terms_differ_from_opensim())
+            .filter(|c| c.joint.differs_from_opensim())
             .map(|c| c.name.as_str())
             .collect()
     }

@@ -20,16 +20,16 @@ pub(crate) fn wants_osim(args: &[String]) -> bool {
             .is_some_and(|a| a.to_ascii_lowercase().ends_with(".osim"))
 }
 
-/// One line for a model with custom joints whose velocity terms OpenSim 4.6 computes
-/// differently from the physics (`Model::joints_with_opensim_velocity_defect`).
+/// One line for a model with custom joints whose dynamics OpenSim 4.6 computes differently
+/// from the physics (`Model::joints_opensim_gets_wrong`).
 pub(crate) fn opensim_velocity_note(model: &Model) -> Option<String> {
-    let joints = model.joints_with_opensim_velocity_defect();
+    let joints = model.joints_opensim_gets_wrong();
     (!joints.is_empty()).then(|| {
         format!(
             "OpenSim 4.6's inverse dynamics is expected to differ from gait_dyn's wherever {} \
-             move: Simbody's FunctionBased mobilizer computes the velocity terms of a custom \
-             joint with several coordinate-driven rotations wrongly (they break the power \
-             balance; gait_dyn's keep it); see docs/opensim.md",
+             move: Simbody's FunctionBased mobilizer computes the dynamics of custom joints \
+             whose rotations are driven this way wrongly (gait_dyn keeps the power balance \
+             OpenSim breaks there); see docs/opensim.md",
             joints.join(", ")
         )
     })

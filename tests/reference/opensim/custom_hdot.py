@@ -8,6 +8,11 @@ Writes, in tests/data/opensim/hdot/:
                                  of one coordinate whose three rotations are nonlinear
                                  (polynomial) functions of it;
   synthetic_custom_hdot.json     the states and forces below for that model;
+  mapping_<tag>.osim, mapping_<tag>_hdot.json
+                                 one-body models whose rotations are driven by different
+                                 coordinates or are constants (MAPPINGS below): OpenSim's
+                                 forces, the physics and Simbody's formula by Newton–Euler in
+                                 numpy, and whether OpenSim differs (`opensim_differs`);
   rajagopal2016_hdot.json        the same for tests/data/opensim/models/Rajagopal2016.osim;
   Rajagopal2016_physics.sto, Rajagopal2015_opensense_physics.sto
                                  OpenSim's tool results of tests/data/opensim/id/models/ (by
@@ -277,13 +282,13 @@ def study(su, states, label):
     return out
 
 
-def write(name, su, what, states, model_file):
+def write(name, su, what, states, model_file, extra=None):
     path = os.path.join(DIR, name)
     import json
     doc = {
         "opensim": OPENSIM_VERSION, "simbody_commit": SIMBODY_COMMIT,
         "script": f"tests/reference/opensim/{SCRIPT}", "date": today(), "what": what,
-        "model": model_file, "coordinates": su.names, "states": states,
+        "model": model_file, "coordinates": su.names, **(extra or {}), "states": states,
     }
     with open(path, "w") as f:
         f.write("{\n")
@@ -300,40 +305,183 @@ def write(name, su, what, states, model_file):
     print(f"wrote {path}")
 
 
-def synthetic():
-    """One 3 kg body under a CustomJoint of one coordinate `q`: rotations q about x,
-    0.3·q − 0.2·q² about z and 0.5·q + 0.1·q³ about y (polynomials), no translation."""
+def one_joint_model(name, spec, joint_name="knee", body_name="shank"):
+    """One 3 kg body under a CustomJoint; `spec` gives the six axes (rotations about x, z, y,
+    then translations along x, y, z) as (coordinate or None, polynomial coefficients from the
+    highest power down, or a constant)."""
     m = osim.Model()
-    m.setName("synthetic_custom")
+    m.setName(name)
     m.setGravity(osim.Vec3(0, -9.80665, 0))
-    body = osim.Body("shank", 3.0, osim.Vec3(0.02, -0.25, 0.01), osim.Inertia(0.04, 0.005, 0.035))
+    body = osim.Body(body_name, 3.0, osim.Vec3(0.02, -0.25, 0.01),
+                     osim.Inertia(0.04, 0.005, 0.035))
     m.addBody(body)
     st = osim.SpatialTransform()
-    polys = [[1.0, 0.0], [-0.2, 0.3, 0.0], [0.1, 0.0, 0.5, 0.0]]
     axes = [(1, 0, 0), (0, 0, 1), (0, 1, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
-    for i in range(6):
+    for i, (coord, f) in enumerate(spec):
         ta = st.updTransformAxis(i)
         ta.setAxis(osim.Vec3(*axes[i]))
-        if i < 3:
-            names = osim.ArrayStr()
-            names.append("q")
-            ta.setCoordinateNames(names)
-            ta.set_function(osim.PolynomialFunction(osim.Vector(polys[i])))
+        if coord is None:
+            ta.set_function(osim.Constant(f))
         else:
-            ta.set_function(osim.Constant(0.0))
+            names = osim.ArrayStr()
+            names.append(coord)
+            ta.setCoordinateNames(names)
+            ta.set_function(osim.PolynomialFunction(osim.Vector(f)))
     # (The constructor taking a SpatialTransform crashes in the 4.6 Python wrapper; the
     # default one with set_SpatialTransform and the sockets does the same.)
     joint = osim.CustomJoint()
-    joint.setName("knee")
+    joint.setName(joint_name)
     joint.set_SpatialTransform(st)
     joint.connectSocket_parent_frame(m.getGround())
     joint.connectSocket_child_frame(body)
     m.addJoint(joint)
     m.finalizeConnections()
-    path = os.path.join(DIR, "synthetic_custom.osim")
+    path = os.path.join(DIR, f"{name}.osim")
     m.printToXML(path)
     print(f"wrote {path}")
     return osim.Model(path)
+
+
+def synthetic():
+    """One 3 kg body under a CustomJoint of one coordinate `q`: rotations q about x,
+    0.3·q − 0.2·q² about z and 0.5·q + 0.1·q³ about y (polynomials), no translation."""
+    polys = [[1.0, 0.0], [-0.2, 0.3, 0.0], [0.1, 0.0, 0.5, 0.0]]
+    return one_joint_model("synthetic_custom",
+                           [("q", p) for p in polys] + [(None, 0.0)] * 3)
+
+
+# Which coordinate drives each rotation (x, z, y; '-' a constant 0, '=' a constant 0.3 rad),
+# and the translation along y if any: the mappings `CustomJoint::simbody_hdot_defect` and
+# `CustomJoint::simbody_h_drops_constant_rotation` tell apart. OpenSim numbers a joint's
+# coordinates in order of first appearance, so 'a' is always coordinate 0.
+MAPPINGS = ["abc", "aba", "aab", "-aa", "=aa", "abb+c", "aba+c", "a-a", "a=a", "ab-", "ab=",
+            "=ab", "a=b"]
+
+
+def axis_values(cj, s, u_of):
+    """Per axis of CustomJoint `cj` at state `s`: value, and the rows Fq, Ḟq (over the joint's
+    coordinates) of buildH / buildHdot; plus whether the axis has coordinates."""
+    st = cj.getSpatialTransform()
+    jc = [cj.get_coordinates(k) for k in range(cj.numCoordinates())]
+    names = [c.getName() for c in jc]
+    q = np.array([c.getValue(s) for c in jc])
+    u = np.array([u_of(c) for c in jc])
+    n = len(jc)
+    theta, driven = np.zeros(6), np.zeros(6, dtype=bool)
+    fq, fqdot = np.zeros((6, n)), np.zeros((6, n))
+    axes = []
+    for i in range(6):
+        ta = st.getTransformAxis(i)
+        axes.append(vec3(ta.getAxis()) / np.linalg.norm(vec3(ta.getAxis())))
+        arr = ta.getCoordinateNamesInArray()
+        idx = [names.index(arr.get(k)) for k in range(arr.getSize())]
+        x = osim.Vector([float(q[k]) for k in idx]) if idx else osim.Vector()
+        f = ta.getFunction()
+        theta[i] = f.calcValue(x)
+        driven[i] = bool(idx)
+        for jj, k in enumerate(idx):
+            fq[i, k] = f.calcDerivative(osim.StdVectorInt([jj]), x)
+            for kk, l in enumerate(idx):
+                fqdot[i, k] += f.calcDerivative(osim.StdVectorInt([jj, kk]), x) * u[l]
+    return np.array(axes), theta, driven, fq, fqdot, u
+
+
+def one_body_id(su, q, u, udot, simbody):
+    """Newton–Euler inverse dynamics of a one-body model (ground → CustomJoint → body, no
+    offset frames), with the joint's H and Ḣ either as Simbody's FunctionBasedImpl builds them
+    (`simbody`: buildH skips constant axes when it computes the angles, so W uses 0 for them;
+    buildHdot's V₁, V₂ of masked mobilities) or as the physics needs them."""
+    su.set(q, u)
+    s = su.s
+    cj, body = su.custom[0], su.bodies[0]
+    speed = {c.getName(): c.getSpeedValue(s) for c in su.coords}
+    axes, theta, driven, fq, fqdot, uj = axis_values(cj, s, lambda c: speed[c.getName()])
+    n = len(uj)
+
+    def w_of(th):
+        r1 = rot(axes[0], th[0])
+        r2 = r1 @ rot(axes[1], th[1])
+        return np.column_stack([axes[0], r1 @ axes[1], r2 @ axes[2]])
+
+    w = w_of(theta)
+    w_h = w_of(np.where(driven, theta, 0.0)) if simbody else w
+    h_ang, h_lin = w_h @ fq[:3], axes[3:].T @ fq[3:]
+    if simbody:
+        uv1 = uj.copy()
+        uv1[1:] = 0.0
+        uv2 = uj.copy()
+        if n > 2:
+            uv2[2] = 0.0
+        v1, v2 = h_ang @ uv1, h_ang @ uv2
+    else:
+        rate = fq[:3] @ uj
+        v1 = w[:, 0] * rate[0]
+        v2 = v1 + w[:, 1] * rate[1]
+    wdot = np.column_stack([np.zeros(3), np.cross(v1, w[:, 1]), np.cross(v2, w[:, 2])])
+    hdot_ang = wdot @ fq[:3] + w @ fqdot[:3]
+    hdot_lin = axes[3:].T @ fqdot[3:]
+    omega, v_o = h_ang @ uj, h_lin @ uj
+    alpha = h_ang @ udot + hdot_ang @ uj
+    a_o = h_lin @ udot + hdot_lin @ uj
+    r = mat33(body.getTransformInGround(s).R())
+    c = r @ vec3(body.getMassCenter())
+    inertia = body.getInertia()
+    mo, pr = vec3(inertia.getMoments()), vec3(inertia.getProducts())
+    i_g = r @ np.array([[mo[0], pr[0], pr[1]], [pr[0], mo[1], pr[2]], [pr[1], pr[2], mo[2]]]) @ r.T
+    g = vec3(su.m.getGravity())
+    mass = body.getMass()
+    f = mass * (a_o + np.cross(alpha, c) + np.cross(omega, np.cross(omega, c)) - g)
+    tau_o = i_g @ alpha + np.cross(omega, i_g @ omega) + np.cross(c, f)
+    del v_o
+    return h_ang.T @ tau_o + h_lin.T @ f
+
+
+def mapping_models(rng):
+    """For each mapping, a one-body model (tests/data/opensim/hdot/mapping_<tag>.osim, each
+    rotation a cubic of its coordinate) at two states: OpenSim's forces, the physics (numpy
+    Newton–Euler with the true H, Ḣ) and Simbody's formula (the same with buildH/buildHdot's)."""
+    out = {}
+    for tag in MAPPINGS:
+        rot, _, trans = tag.partition("+")
+        spec = []
+        for i, c in enumerate(rot):
+            if c in "-=":
+                spec.append((None, 0.0 if c == "-" else 0.3))
+            else:
+                spec.append((c, [0.1 * (i + 1), -0.2 + 0.1 * i, 0.8 - 0.2 * i, 0.05 * i]))
+        spec.append((None, 0.0))
+        spec.append((trans, [0.05, -0.1, 0.0]) if trans else (None, 0.0))
+        spec.append((None, 0.0))
+        name = "mapping_" + tag.replace("-", "0").replace("=", "k").replace("+", "_")
+        su = Setup(one_joint_model(name, spec, joint_name="joint", body_name="body"))
+        res = []
+        worst = {"port": 0.0, "lagrange": 0.0, "gap": 0.0}
+        for _ in range(2):
+            q, u, udot = (rng.uniform(-0.8, 0.8, su.n), rng.uniform(-4, 4, su.n),
+                          rng.uniform(-10, 10, su.n))
+            t_os = su.tau(q, u, udot)
+            t_phys = one_body_id(su, q, u, udot, False)
+            t_sb = one_body_id(su, q, u, udot, True)
+            t_lag = lagrange(su, q, u, udot, 1e-4)
+            scale = max(1.0, float(np.max(np.abs(t_os))))
+            worst["port"] = max(worst["port"], float(np.max(np.abs(t_sb - t_os))) / scale)
+            worst["lagrange"] = max(worst["lagrange"], float(np.max(np.abs(t_lag - t_phys))) / scale)
+            worst["gap"] = max(worst["gap"], float(np.max(np.abs(t_os - t_phys))) / scale)
+            res.append({"q": list(map(float, q)), "u": list(map(float, u)),
+                        "udot": list(map(float, udot)), "tau_opensim": list(map(float, t_os)),
+                        "tau_physics": list(map(float, t_phys)),
+                        "tau_simbody_formula": list(map(float, t_sb))})
+        differs = worst["gap"] > 1e-6
+        print(f"{name}: OpenSim vs physics {worst['gap']:.2e} ({'differs' if differs else 'same'});"
+              f" Simbody's formula vs OpenSim {worst['port']:.1e};"
+              f" physics vs the Lagrangian of Simbody's calcM {worst['lagrange']:.1e}")
+        write(f"{name}_hdot.json", su,
+              f"{name}.osim (built by the script; rotations x, z, y driven by '{rot}' ('-' 0, "
+              f"'=' 0.3 rad), translation along y by '{trans or '-'}'): OpenSim's forces, the "
+              "physics and Simbody's formula (numpy Newton-Euler), relative gap > 1e-6 = differs",
+              res, f"tests/data/opensim/hdot/{name}.osim", {"opensim_differs": differs})
+        out[name] = differs
+    return out
 
 
 def trial(stem):
@@ -397,6 +545,8 @@ def main():
           "synthetic_custom.osim (built by the script): InverseDynamicsSolver forces, the "
           "Lagrangian reference from Simbody's calcM and potential energy, and Simbody's Hdot error",
           out, "tests/data/opensim/hdot/synthetic_custom.osim")
+
+    mapping_models(np.random.default_rng(12))
 
     file = "tests/data/opensim/models/Rajagopal2016.osim"
     su = Setup(osim.Model(os.path.join(OUT, "models", "Rajagopal2016.osim")))
