@@ -1,7 +1,10 @@
 """Why OpenSim 4.6's inverse dynamics differs from the physics on a CustomJoint with several
 coordinate-driven rotations (Rajagopal's walker_knee), measured with OpenSim's own classes.
 
+    cd tests/reference/opensim
     /path/to/venv/bin/python custom_hdot.py        (the venv of README.md: opensim==4.6, numpy)
+
+It takes about ten seconds; rerun it only to regenerate or extend the files below.
 
 Writes, in tests/data/opensim/hdot/:
   synthetic_custom.osim          a one-body model built here with the opensim API: a CustomJoint
