@@ -158,6 +158,35 @@ pub(crate) fn segments(m: &Model, collapse: bool) -> (Vec<DynBody>, Vec<usize>) 
             }
             seg_of[i] = segs.len();
             let body = i + n - 1;
+            // With `collapse`, a custom joint that is exactly revolute joints about fixed axes
+            // (ankle, subtalar, mtp, hip, lumbar; a PinJoint) runs on the revolute kernels; the
+            // uncollapsed model keeps the general kernels (tests/custom_joints.rs compares).
+            if let Some(rf) = collapse.then(|| mc.joint.revolute_form()).flatten() {
+                let tree = rf.pre.compose(xt);
+                let tree_rot_identity = tree.rot == Matrix3::identity();
+                let kinds = rf.axes.map(|a| axis_kind(&a));
+                segs.push(DynBody {
+                    parent: m.parent[i].map(|p| seg_of[p]),
+                    n,
+                    coords,
+                    kind: JointKind::Revolute,
+                    custom: None,
+                    axes: rf.axes,
+                    axis_kinds: kinds,
+                    inner_rot: rf.inner_rot,
+                    tree,
+                    tree_rot_identity,
+                    elem: if n == 1 && tree_rot_identity {
+                        kinds[0]
+                    } else {
+                        AxisKind::General
+                    },
+                    body,
+                    inertia: m.inertia[body],
+                    custom_frame: (n > 1).then_some(*xt),
+                });
+                continue;
+            }
             segs.push(DynBody {
                 parent: m.parent[i].map(|p| seg_of[p]),
                 n,
@@ -172,6 +201,7 @@ pub(crate) fn segments(m: &Model, collapse: bool) -> (Vec<DynBody>, Vec<usize>) 
                 elem: AxisKind::General,
                 body,
                 inertia: m.inertia[body],
+                custom_frame: None,
             });
             continue;
         }
@@ -224,6 +254,7 @@ pub(crate) fn segments(m: &Model, collapse: bool) -> (Vec<DynBody>, Vec<usize>) 
             },
             body: i,
             inertia: m.inertia[i],
+            custom_frame: None,
         });
     }
     (segs, seg_of)

@@ -382,6 +382,117 @@ impl CustomJoint {
     }
 }
 
+/// A custom joint that is exactly a chain of 1–3 revolute joints about fixed axes through
+/// one point (see [`CustomJoint::revolute_form`]), in the form of a collapsed revolute segment
+/// of the dynamics passes: `E(q) = Rot(b_n, q_n)ᵀ · inner_n ⋯ inner_2 · Rot(b_1, q_1)ᵀ · E_pre`.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct RevoluteForm {
+    /// Number of coordinates (1 to 3), the joint's coordinates in order.
+    pub n: usize,
+    /// Each revolute's unit axis in its own child frame.
+    pub axes: [Vector3<f64>; 3],
+    /// The constant rotation `E` before revolutes 2 and 3 (`None` for the identity; entry 0
+    /// unused).
+    pub inner_rot: [Option<Matrix3<f64>>; 3],
+    /// The constant transform from F to the first revolute's frame, `(E_pre, p)`: the constant
+    /// rotations before it and the constant translation `p_FM` (to be composed onto `F_X_P`).
+    pub pre: Transform,
+}
+
+impl CustomJoint {
+    /// The joint as revolute joints, when it is exactly one: every translation axis constant,
+    /// each coordinate k driving one rotation axis by `θ = ±q_k + b` (a `LinearFunction` of
+    /// slope ±1: any other slope scales the coordinate) and nothing else, the driven axes in
+    /// coordinate order, constant angles elsewhere, and a child offset `B_X_M` without
+    /// translation (else B's origin is off the axes). `None` otherwise.
+    ///
+    /// With `R_FM = K₀ Rot(b₁, q₁) K₁ ⋯ Rot(b_n, q_n) K_n` (constant `Kⱼ` gathering the constant
+    /// angles and intercepts, `Rot(a, ±q + c) = Rot(a, c) Rot(±a, q)`) and `B_X_M = (E_o, 0)`,
+    /// `B_X_F = rot(E_o R_FMᵀ) xlt(p)`; the trailing `P = E_o K_nᵀ` moves in front of the last
+    /// revolute as `P Rot(b, q)ᵀ = Rot(P b, q)ᵀ P`. OpenSim's pin-like joints (ankle, subtalar,
+    /// mtp, a PinJoint) and three-rotation joints (hip, lumbar) are of this kind.
+    pub(crate) fn revolute_form(&self) -> Option<RevoluteForm> {
+        let n = self.coordinates.len();
+        if n > 3 || self.child_offset.trans != Vector3::zeros() {
+            return None;
+        }
+        // Constant angle of an axis, or `(coordinate, sign, intercept)` of a driven one.
+        enum Kind {
+            Constant(f64),
+            Driven(usize, f64, f64),
+        }
+        let kind = |a: &CustomAxis| match (a.coordinate, &a.function) {
+            (None, f) => Some(Kind::Constant(f.value(0.0))),
+            (Some(_), Function::Constant(v)) => Some(Kind::Constant(*v)),
+            (Some(c), Function::Linear { slope, intercept }) if slope.abs() == 1.0 => {
+                Some(Kind::Driven(c, *slope, *intercept))
+            }
+            _ => None,
+        };
+        let mut theta = [0.0; 3];
+        for (j, a) in self.axes[3..].iter().enumerate() {
+            match kind(a)? {
+                Kind::Constant(v) => theta[j] = v,
+                Kind::Driven(..) => return None,
+            }
+        }
+        let p = self.axes[3].axis * theta[0]
+            + self.axes[4].axis * theta[1]
+            + self.axes[5].axis * theta[2];
+        // k[j] = Kⱼ (None: identity), b[j] = the j-th revolute's axis.
+        let mut k: [Option<Matrix3<f64>>; 4] = [None; 4];
+        let mut b = [Vector3::zeros(); 3];
+        let mut driven = 0;
+        let times = |x: Option<Matrix3<f64>>, y: Option<Matrix3<f64>>| match (x, y) {
+            (Some(x), Some(y)) => Some(x * y),
+            (x, None) => x,
+            (None, y) => y,
+        };
+        for a in &self.axes[..3] {
+            match kind(a)? {
+                Kind::Constant(v) => k[driven] = times(k[driven], rotation(&a.axis, v)),
+                Kind::Driven(c, sign, intercept) => {
+                    if c != driven {
+                        return None;
+                    }
+                    k[driven] = times(k[driven], rotation(&a.axis, intercept));
+                    b[driven] = a.axis * sign;
+                    driven += 1;
+                }
+            }
+        }
+        if driven != n {
+            return None;
+        }
+        let t = |m: Option<Matrix3<f64>>| m.map(|m| m.transpose());
+        // P = E_o K_nᵀ, moved in front of the last revolute.
+        let e_o = self.child_offset.rot;
+        let p_rot = times(
+            (e_o != Matrix3::identity()).then_some(e_o),
+            t(k[n]),
+        );
+        let mut inner_rot = [None, t(k[1]), t(k[2])];
+        let mut e_pre = t(k[0]);
+        if let Some(pm) = p_rot {
+            b[n - 1] = (pm * b[n - 1]).normalize();
+            if n == 1 {
+                e_pre = times(Some(pm), e_pre);
+            } else {
+                inner_rot[n - 1] = times(Some(pm), inner_rot[n - 1]);
+            }
+        }
+        for r in inner_rot.iter_mut().skip(n) {
+            *r = None;
+        }
+        Some(RevoluteForm {
+            n,
+            axes: b,
+            inner_rot,
+            pre: Transform::new(e_pre.unwrap_or_else(Matrix3::identity), p),
+        })
+    }
+}
+
 /// `Rot(axis, θ)` (unit axis), `None` for θ = 0; a rotation about x, y or z built from the
 /// sine and cosine alone (nalgebra's axis–angle form is Rodrigues' formula in full).
 #[inline]

@@ -138,6 +138,10 @@ pub(crate) struct DynBody {
     pub body: usize,
     /// Spatial inertia in the segment frame (the intermediate links carry none).
     pub inertia: Inertia,
+    /// For a custom joint of 2 or 3 coordinates run as a collapsed revolute segment
+    /// ([`CustomJoint::revolute_form`]): the tree transform `F_X_P` of its parent frame F,
+    /// where its massless bodies sit (their velocities are F's).
+    pub custom_frame: Option<Transform>,
 }
 
 /// How [`Model::from_urdf_with`] builds a model.
