@@ -152,6 +152,159 @@ fn body_strategy(index: usize) -> impl Strategy<Value = BodySpec> {
         )
 }
 
+/// A custom joint that is revolute joints about fixed axes: each of its 1–3 coordinates drives
+/// one rotation axis by `±q + b`, the other axes constant (zero or not), the child frame
+/// rotated but (most of the time) not translated; as an OpenSim ankle, hip or PinJoint.
+fn revolute_body_strategy(index: usize) -> impl Strategy<Value = BodySpec> {
+    (
+        body_strategy(index),
+        1..=3usize,
+        0..3usize,
+        [any::<bool>(), any::<bool>(), any::<bool>()],
+        [-0.3..0.3f64, -0.3..0.3f64, -0.3..0.3f64],
+        [-0.4..0.4f64, -0.4..0.4f64, -0.4..0.4f64],
+        0..4usize,
+    )
+        .prop_map(|(mut s, n, skip, signs, intercepts, constants, pick)| {
+            // Rotation slots: with fewer than 3 coordinates, slot `skip` (n = 2) or all but
+            // slot `skip` (n = 1) stay constant.
+            let driven: Vec<usize> = match n {
+                3 => vec![0, 1, 2],
+                2 => (0..3).filter(|&k| k != skip).collect(),
+                _ => vec![skip],
+            };
+            for k in 0..6 {
+                let a = &mut s.axes[k];
+                match driven.iter().position(|&d| d == k) {
+                    Some(c) => {
+                        a.coord = Some(c);
+                        let slope = if signs[k] { 1.0 } else { -1.0 };
+                        let b = if pick == 0 { 0.0 } else { intercepts[k] };
+                        a.fun = Fun::Linear(slope, b);
+                    }
+                    None => {
+                        a.coord = None;
+                        let c = constants[k % 3];
+                        a.fun = Fun::Constant(if pick < 2 { 0.0 } else { c });
+                    }
+                }
+            }
+            s.ncoords = n;
+            if pick != 3 {
+                s.child_offset.0 = [0.0; 3];
+            }
+            if pick == 1 {
+                s.child_offset.1 = [0.0; 3];
+            }
+            s
+        })
+}
+
+/// Trees mixing revolute-like custom joints and general ones.
+fn revolute_tree_strategy() -> impl Strategy<Value = Vec<BodySpec>> {
+    (1..=4usize).prop_flat_map(|n| {
+        (0..n)
+            .map(|i| prop_oneof![3 => revolute_body_strategy(i), 1 => body_strategy(i)].boxed())
+            .collect::<Vec<_>>()
+    })
+}
+
+/// The collapsed model (revolute-like custom joints on the revolute kernels) against the
+/// uncollapsed one (every custom joint on the general kernels): torques, body velocities, mass
+/// matrix, bias and gravity torques, accelerations, external forces, Jacobians, energy.
+fn same_as_general(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), TestCaseError> {
+    let general = model.uncollapsed();
+    let n = model.nv();
+    let (q, v, a) = (&q[..n], &v[..n], &a[..n]);
+    let (mut d, mut g) = (model.data(), general.data());
+    let mut eq = |what: &str, x: &[f64], y: &[f64], tol: f64| {
+        prop_assert!(
+            rel_err(x, y) < tol,
+            "{what}: {x:?} vs {y:?} ({:e})",
+            rel_err(x, y)
+        );
+        Ok(())
+    };
+    let m = crba(model, &mut d, q).unwrap().clone_owned();
+    let mg = crba(&general, &mut g, q).unwrap().clone_owned();
+    eq("crba", m.as_slice(), mg.as_slice(), 1e-12)?;
+    let eig = m.symmetric_eigen().eigenvalues;
+    let cond = eig.max() / eig.min();
+    prop_assume!(eig.min() > 0.0 && cond < 1e9, "near-singular M");
+    let tau = rnea(model, &mut d, q, v, a).unwrap().to_vec();
+    eq(
+        "rnea",
+        &tau,
+        rnea(&general, &mut g, q, v, a).unwrap(),
+        1e-12,
+    )?;
+    for (k, (x, y)) in d
+        .body_velocities()
+        .iter()
+        .zip(g.body_velocities())
+        .enumerate()
+    {
+        let (x, y) = (x.to_vector(), y.to_vector());
+        prop_assert!(
+            rel_err(x.as_slice(), y.as_slice()) < 1e-12,
+            "body {k}: {x} vs {y}"
+        );
+    }
+    let x = nonlinear_effects(model, &mut d, q, v).unwrap().to_vec();
+    eq(
+        "nle",
+        &x,
+        nonlinear_effects(&general, &mut g, q, v).unwrap(),
+        1e-12,
+    )?;
+    let x = gravity_torques(model, &mut d, q).unwrap().to_vec();
+    eq(
+        "gravity",
+        &x,
+        gravity_torques(&general, &mut g, q).unwrap(),
+        1e-12,
+    )?;
+    let tol = 1e-12 * cond.max(1.0);
+    let x = aba(model, &mut d, q, v, &tau).unwrap().to_vec();
+    eq("aba", &x, aba(&general, &mut g, q, v, &tau).unwrap(), tol)?;
+    let point = Vector3::new(0.1, -0.2, 0.05);
+    let forces: Vec<ExternalForce> = (0..model.frames().len())
+        .map(|k| {
+            let f = Vector3::new(12.0, -30.0 + k as f64, 7.0);
+            ExternalForce::new(FrameId(k), point, f).with_couple(Vector3::new(0.5, 1.5, -2.0))
+        })
+        .collect();
+    let x = rnea_ext(model, &mut d, q, v, a, &forces).unwrap().to_vec();
+    eq(
+        "rnea_ext",
+        &x,
+        rnea_ext(&general, &mut g, q, v, a, &forces).unwrap(),
+        1e-12,
+    )?;
+    let x = aba_ext(model, &mut d, q, v, &tau, &forces)
+        .unwrap()
+        .to_vec();
+    eq(
+        "aba_ext",
+        &x,
+        aba_ext(&general, &mut g, q, v, &tau, &forces).unwrap(),
+        tol,
+    )?;
+    let frame = FrameId(model.frames().len() - 1);
+    let j = frame_jacobian(model, &mut d, q, frame, &point)
+        .unwrap()
+        .clone_owned();
+    let jg = frame_jacobian(&general, &mut g, q, frame, &point)
+        .unwrap()
+        .clone_owned();
+    eq("jacobian", j.as_slice(), jg.as_slice(), 1e-12)?;
+    let (k, kg) = (
+        kinetic_energy(model, &mut d, q, v).unwrap(),
+        kinetic_energy(&general, &mut g, q, v).unwrap(),
+    );
+    eq("kinetic energy", &[k], &[kg], 1e-12)
+}
+
 fn tree_strategy() -> impl Strategy<Value = Vec<BodySpec>> {
     (1..=4usize).prop_flat_map(|n| (0..n).map(body_strategy).collect::<Vec<_>>())
 }
@@ -392,6 +545,23 @@ proptest! {
     ) {
         let model = Model::from_urdf_str(&xml).unwrap();
         identities(&model, &q, &v, &a)?;
+    }
+
+    #[test]
+    fn revolute_like_custom_joints_equal_the_general_kernels(
+        tree in revolute_tree_strategy(), (q, v, a) in state()
+    ) {
+        let model = Model::from_osim_str(&osim_xml(&tree)).unwrap();
+        same_as_general(&model, &q, &v, &a)?;
+        identities(&model, &q, &v, &a)?;
+    }
+
+    #[test]
+    fn locking_a_revolute_like_coordinate_restricts_the_dynamics(
+        tree in revolute_tree_strategy(), c in any::<prop::sample::Index>(), (q, v, a) in state()
+    ) {
+        let model = Model::from_osim_str(&osim_xml(&tree)).unwrap();
+        locking(&model, c.index(model.nv()), &q, &v, &a)?;
     }
 
     #[test]

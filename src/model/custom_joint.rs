@@ -467,10 +467,7 @@ impl CustomJoint {
         let t = |m: Option<Matrix3<f64>>| m.map(|m| m.transpose());
         // P = E_o K_nᵀ, moved in front of the last revolute.
         let e_o = self.child_offset.rot;
-        let p_rot = times(
-            (e_o != Matrix3::identity()).then_some(e_o),
-            t(k[n]),
-        );
+        let p_rot = times((e_o != Matrix3::identity()).then_some(e_o), t(k[n]));
         let mut inner_rot = [None, t(k[1]), t(k[2])];
         let mut e_pre = t(k[0]);
         if let Some(pm) = p_rot {
@@ -628,6 +625,103 @@ mod tests {
             }
             assert!(rotation(&axis, 0.0).is_none());
         }
+    }
+
+    /// gait2354's pin-like and three-rotation joints run on the revolute kernels (the pelvis
+    /// and the knees, whose translations follow splines, stay general), and not uncollapsed.
+    #[test]
+    fn gait2354_revolute_like_joints_become_revolute_segments() {
+        use crate::model::{JointKind, Model};
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/data/opensim_gait2354/subject01_simbody.osim"
+        );
+        let m = Model::from_osim(path).unwrap();
+        let kinds = |m: &Model| {
+            let mut names = (Vec::new(), Vec::new());
+            for seg in &m.segs {
+                let name = m.joint_names[seg.coords[0]].clone();
+                match seg.kind {
+                    JointKind::Revolute => names.0.push(name),
+                    _ => names.1.push(name),
+                }
+            }
+            names
+        };
+        let (rev, general) = kinds(&m);
+        assert_eq!(general, ["pelvis_tilt", "knee_angle_r", "knee_angle_l"]);
+        assert_eq!(rev.len(), 9, "{rev:?}");
+        assert!(rev.contains(&"hip_flexion_r".to_string()));
+        assert!(rev.contains(&"lumbar_extension".to_string()));
+        assert!(rev.contains(&"mtp_angle_l".to_string()));
+        assert!(kinds(&m.uncollapsed()).0.is_empty());
+    }
+
+    /// The revolute form's transform is the joint's: a rotated child frame, an intercept, a
+    /// negative slope and constant angles before and after the driven axes.
+    #[test]
+    fn revolute_form_has_the_joints_transform() {
+        use crate::model::CoordinateMotion;
+        let co = |name: &str| CustomCoordinate {
+            name: name.into(),
+            lower: -2.0,
+            upper: 2.0,
+            motion: CoordinateMotion::Rotational,
+        };
+        let axis = |v: [f64; 3], coordinate: Option<usize>, function: Function| CustomAxis {
+            axis: Vector3::from(v).normalize(),
+            coordinate,
+            function,
+        };
+        let c = |v: f64| Function::Constant(v);
+        for n in 1..=2 {
+            let (d1, d2) = if n == 2 {
+                (Some(1), Function::linear(1.0, 0.0).unwrap())
+            } else {
+                (None, c(0.25))
+            };
+            let j = CustomJoint {
+                coordinates: (0..n).map(|k| co(&format!("q{k}"))).collect(),
+                axes: [
+                    axis([0.2, 0.1, 1.0], None, c(0.3)),
+                    axis(
+                        [-0.1, 1.0, 0.2],
+                        Some(0),
+                        Function::linear(-1.0, 0.4).unwrap(),
+                    ),
+                    axis([1.0, 0.0, 0.1], d1, d2),
+                    axis([1.0, 0.0, 0.0], None, c(0.01)),
+                    axis([0.0, 1.0, 0.0], None, c(-0.4)),
+                    axis([0.0, 0.0, 1.0], None, c(0.0)),
+                ],
+                child_offset: Transform::from_placement(
+                    Rotation3::from_euler_angles(0.2, -0.1, 0.4).matrix(),
+                    &Vector3::zeros(),
+                )
+                .inverse(),
+            }
+            .validated()
+            .unwrap();
+            let rf = j.revolute_form().unwrap();
+            assert_eq!(rf.n, n);
+            let q = [0.7, -1.1];
+            // E = Rot(b_n, q_n)ᵀ inner_n ⋯ Rot(b_1, q_1)ᵀ E_pre, trans p.
+            let mut e = rf.pre.rot;
+            for k in 0..n {
+                if let Some(r) = rf.inner_rot[k] {
+                    e = r * e;
+                }
+                let r = Rotation3::from_axis_angle(&Unit::new_normalize(rf.axes[k]), q[k]);
+                e = r.matrix().transpose() * e;
+            }
+            let x = j.transform(&q[..n]);
+            assert!((x.rot - e).norm() < 1e-15, "{n}: {} vs {e}", x.rot);
+            assert!((x.trans - rf.pre.trans).norm() < 1e-15);
+        }
+        // A scaled coordinate or a translated child frame is not revolute.
+        let mut j = knee();
+        j.axes[3].function = Function::Constant(0.0);
+        assert!(j.revolute_form().is_none());
     }
 
     /// Locking a coordinate keeps the transform.
