@@ -2,45 +2,10 @@
 //! the same from arguments, outputs and exit codes. The numbers are compared with OpenSim 4.6's
 //! own `data/opensim_gait2354/inverse_dynamics_opensim46.sto` (1e-6 of each column's peak).
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
+use common::cli::{code, run, stderr, stdout, Dir};
 
-const BIN: &str = env!("CARGO_BIN_EXE_gait-dyn");
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/opensim_gait2354");
-
-/// A scratch directory unique to one test.
-struct Dir(PathBuf);
-
-impl Dir {
-    fn new(name: &str) -> Dir {
-        let d =
-            std::env::temp_dir().join(format!("gait-dyn-cli-osim-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).expect("temp dir");
-        Dir(d)
-    }
-    fn path(&self, name: &str) -> String {
-        self.0.join(name).to_string_lossy().into_owned()
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("run gait-dyn")
-}
-
-fn code(o: &Output) -> i32 {
-    o.status.code().expect("exit code")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// Labels and rows of an OpenSim storage text (after `endheader`).
 fn storage(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
@@ -193,4 +158,71 @@ fn bad_arguments_and_files_have_their_exit_codes() {
     // Output (5): a directory that cannot be made.
     let o = run(&["id", &model, &motion, "-o", "/proc/gait-dyn/id.sto"]);
     assert_eq!(code(&o), 5, "{}", stderr(&o));
+}
+
+/// A model with custom joints whose velocity terms OpenSim 4.6 gets wrong (Rajagopal's walker
+/// knees, docs/opensim.md) gets one note naming them; the gait2354 trial none.
+#[test]
+fn rajagopal_run_notes_where_opensim_differs() {
+    let d = Dir::new("rajagopal_note");
+    let setup = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/opensim/id/models/Rajagopal2016_setup.xml"
+    );
+    let o = run(&["id", "--setup", setup, "-o", &d.path("id.sto")]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let err = stderr(&o);
+    let notes: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains("expected to differ"))
+        .collect();
+    assert_eq!(notes.len(), 1, "{err}");
+    assert!(
+        notes[0].contains("walker_knee_r, walker_knee_l") && notes[0].contains("docs/opensim.md")
+    );
+    let o = run(&[
+        "id",
+        "--setup",
+        &format!("{DATA}/subject01_Setup_InverseDynamics.xml"),
+        "-o",
+        &d.path("gait2354.sto"),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(!stderr(&o).contains("expected to differ"), "{}", stderr(&o));
+}
+
+/// `inspect` on an .osim file: the model, what the dynamics skips (counted by type), the
+/// constraints, and the note where OpenSim 4.6 is expected to differ; none for gait2392.
+#[test]
+fn inspect_lists_what_an_osim_file_skips_and_where_opensim_differs() {
+    let models = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/opensim/models");
+    let o = run(&["inspect", &format!("{models}/Rajagopal2016.osim")]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("dof:        39"), "{out}");
+    assert!(
+        out.contains("skipped (not used by the dynamics): 284 (")
+            && out.contains("80 Millard2012EquilibriumMuscle"),
+        "{out}"
+    );
+    assert!(out.contains("2 (2 CoordinateCouplerConstraint)"), "{out}");
+    let notes: Vec<&str> = out.lines().filter(|l| l.starts_with("note:")).collect();
+    assert_eq!(notes.len(), 1, "{out}");
+    assert!(
+        notes[0].contains("walker_knee_r, walker_knee_l") && notes[0].contains("docs/opensim.md")
+    );
+    let o = run(&[
+        "inspect",
+        &format!("{models}/gait2392_thelen2003muscle.osim"),
+        "--json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(doc["nv"], 23);
+    assert_eq!(doc["notes"].as_array().unwrap().len(), 0);
+    assert!(doc["skipped"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|c| c["type"] == "Thelen2003Muscle"));
 }
