@@ -529,6 +529,8 @@ struct TableSpec<'a> {
     /// Per column: multiply by this (π/180 for degrees, else 1).
     scale: Vec<f64>,
     time_col: usize,
+    /// Rows to reserve room for (a storage file's `nRows`, bounded by the text's size).
+    rows_hint: usize,
 }
 
 /// How the fields of a data row are separated.
@@ -735,8 +737,10 @@ fn parse_rows(
 ) -> Result<MotionTable, IoError> {
     let path = spec.path;
     let ncol = spec.labels.len();
-    let mut time: Vec<f64> = Vec::new();
-    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); ncol];
+    let mut time: Vec<f64> = Vec::with_capacity(spec.rows_hint);
+    let mut columns: Vec<Vec<f64>> = (0..ncol)
+        .map(|_| Vec::with_capacity(spec.rows_hint))
+        .collect();
     number_rows(
         path,
         spec.header_line,
@@ -942,6 +946,7 @@ pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
         labels,
         scale,
         time_col,
+        rows_hint: 0,
     };
     parse_rows(spec, lines, Separator::Comma)
 }
@@ -1103,12 +1108,16 @@ fn parse_storage_with(
             }
         })
         .collect();
+    // A row holds at least two bytes per field, so a false `nRows` cannot reserve more than
+    // the text could fill.
+    let rows_hint = declared_rows.map_or(0, |(n, _)| n.min(text.len() / (2 * labels.len())));
     let spec = TableSpec {
         path,
         header_line,
         labels,
         scale,
         time_col,
+        rows_hint,
     };
     let table = parse_rows(spec, lines, Separator::Whitespace)?;
     if let Some((n, line)) = declared_rows {

@@ -36,7 +36,6 @@ use crate::io::{LoadError, Position};
 use crate::model::{FrameId, Model};
 use crate::signal::{id_coordinates, IdCoordinates, IdSignalOptions, SignalError, SplineFit};
 use nalgebra::{Matrix3, Vector3};
-use std::fmt::Write as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -391,7 +390,9 @@ impl IdResult {
     /// # Errors
     /// [`IoError`] when writing to `out` fails.
     pub fn write_sto<W: Write>(&self, mut out: W) -> Result<(), IoError> {
-        let mut s = String::with_capacity(32 + 17 * (self.ncols() + 1) * (self.times.len() + 1));
+        // One buffer, handed to `out` in one write.
+        let mut s: Vec<u8> =
+            Vec::with_capacity(64 + 17 * (self.ncols() + 1) * (self.times.len() + 1));
         let _ = write!(
             s,
             "Inverse Dynamics Generalized Forces\nversion=1\nnRows={}\nnColumns={}\n\
@@ -400,23 +401,23 @@ impl IdResult {
             self.ncols() + 1
         );
         for l in &self.labels {
-            s.push('\t');
-            s.push_str(l);
+            s.push(b'\t');
+            s.extend_from_slice(l.as_bytes());
         }
-        s.push('\n');
+        s.push(b'\n');
         for (i, &t) in self.times.iter().enumerate() {
             push_fixed8(&mut s, t);
             for &v in self.frame(i) {
-                s.push('\t');
+                s.push(b'\t');
                 push_fixed8(&mut s, v);
             }
-            s.push('\n');
+            s.push(b'\n');
         }
         let io = |source| IoError::Io {
             path: "<output>".into(),
             source,
         };
-        out.write_all(s.as_bytes()).map_err(io)?;
+        out.write_all(&s).map_err(io)?;
         out.flush().map_err(io)
     }
 
@@ -477,7 +478,7 @@ impl IdResult {
 /// remainder compared to half; larger or non-finite values go through `core::fmt`, which gives
 /// the same digits at ~10× the cost (the 1 700 fields of the gait2354 result were a tenth of
 /// the tool's run).
-fn push_fixed8(s: &mut String, v: f64) {
+fn push_fixed8(s: &mut Vec<u8>, v: f64) {
     // (NaN fails the comparison too.)
     if v.is_nan() || v.abs() >= 1e10 {
         let _ = write!(s, "{v:16.8}");
@@ -529,11 +530,9 @@ fn push_fixed8(s: &mut String, v: f64) {
         at -= 1;
         digits[at] = b'-';
     }
-    for _ in digits.len() - at..16 {
-        s.push(' ');
-    }
-    // Digits, a point and a sign: ASCII.
-    s.push_str(std::str::from_utf8(&digits[at..]).unwrap_or_default());
+    let width = digits.len() - at;
+    s.resize(s.len() + 16_usize.saturating_sub(width), b' ');
+    s.extend_from_slice(&digits[at..]);
 }
 
 /// `true` for `.sto`, `false` for `.csv`, else an error naming the path.
@@ -831,10 +830,7 @@ impl FrameStates {
 /// The world placement (rotation, origin) of every frame of the model at every frame's q
 /// (`[frame · nframes + id]`), by [`forward_kinematics`]: what the external loads need to carry
 /// their points into the bodies. Computed while the loads are still being read.
-fn frame_placements(
-    model: &Model,
-    states: &FrameStates,
-) -> Result<Vec<Placement>, IdToolError> {
+fn frame_placements(model: &Model, states: &FrameStates) -> Result<Vec<Placement>, IdToolError> {
     let (nv, nframes) = (model.nv(), model.frames().len());
     let mut data = model.data();
     let mut poses = Vec::with_capacity(states.times.len() * nframes);
@@ -963,9 +959,9 @@ mod tests {
             values.push(((x % 100_000) as f64 * 2.0 + 1.0) / 512.0);
         }
         for v in values {
-            let mut s = String::new();
+            let mut s = Vec::new();
             push_fixed8(&mut s, v);
-            assert_eq!(s, format!("{v:16.8}"), "{v:e}");
+            assert_eq!(String::from_utf8(s).unwrap(), format!("{v:16.8}"), "{v:e}");
         }
     }
 }
