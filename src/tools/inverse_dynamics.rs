@@ -9,7 +9,10 @@
 //! `time_range`; the ExternalLoads are evaluated at each frame time
 //! ([`crate::io::ExternalLoads`]); the generalized forces are the engine's RNEA with gravity and
 //! those loads ([`crate::algorithms::rnea_into`]), constraints ignored as OpenSim's solver
-//! ignores them. Per frame nothing is allocated: one [`Data`](crate::model::Data) and fixed buffers serve all frames.
+//! ignores them. Per frame nothing is allocated: one [`Data`](crate::model::Data) and fixed buffers
+//! serve all the frames of a thread. The loads are read and fitted on a second thread while the
+//! coordinates are processed and the frames' kinematics computed; the frames' RNEA runs in two
+//! halves on two threads (results equal to one thread's, bit for bit).
 //!
 //! **Setup elements** (`<InverseDynamicsTool>`): `model_file`, `coordinates_file`,
 //! `external_loads_file`, `time_range`, `lowpass_cutoff_frequency_for_coordinates` (negative:
