@@ -147,9 +147,8 @@ pub(crate) fn fill_body_velocities(seg: &DynBody, data: &mut Data, vi: &Motion, 
     if n == 1 {
         return;
     }
-    if seg.custom.is_some() || seg.custom_frame.is_some() {
+    if let Some(x_f) = &seg.custom_frame {
         // The massless bodies of a custom joint sit at its parent frame F.
-        let x_f = seg.custom_frame.as_ref().unwrap_or(&seg.tree);
         let vf = match seg.parent {
             Some(p) => x_f.apply_motion(&data.seg_v[p]),
             None => Motion::ZERO,

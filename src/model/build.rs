@@ -183,7 +183,7 @@ pub(crate) fn segments(m: &Model, collapse: bool) -> (Vec<DynBody>, Vec<usize>) 
                     },
                     body,
                     inertia: m.inertia[body],
-                    custom_frame: (n > 1).then_some(*xt),
+                    custom_frame: (n > 1).then(|| Box::new(*xt)),
                 });
                 continue;
             }
@@ -201,7 +201,7 @@ pub(crate) fn segments(m: &Model, collapse: bool) -> (Vec<DynBody>, Vec<usize>) 
                 elem: AxisKind::General,
                 body,
                 inertia: m.inertia[body],
-                custom_frame: None,
+                custom_frame: (n > 1).then(|| Box::new(*xt)),
             });
             continue;
         }

@@ -138,10 +138,11 @@ pub(crate) struct DynBody {
     pub body: usize,
     /// Spatial inertia in the segment frame (the intermediate links carry none).
     pub inertia: Inertia,
-    /// For a custom joint of 2 or 3 coordinates run as a collapsed revolute segment
-    /// ([`CustomJoint::revolute_form`]): the tree transform `F_X_P` of its parent frame F,
-    /// where its massless bodies sit (their velocities are F's).
-    pub custom_frame: Option<Transform>,
+    /// For a custom joint of 2 or more coordinates (on the general kernels, or as a collapsed
+    /// revolute segment, [`CustomJoint::revolute_form`]): the tree transform `F_X_P` of its
+    /// parent frame F, where its massless bodies sit (their velocities are F's). Boxed: the
+    /// URDF segments do not carry it.
+    pub custom_frame: Option<Box<Transform>>,
 }
 
 /// How [`Model::from_urdf_with`] builds a model.
