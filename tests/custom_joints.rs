@@ -217,7 +217,7 @@ fn same_as_general(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<(),
     let n = model.nv();
     let (q, v, a) = (&q[..n], &v[..n], &a[..n]);
     let (mut d, mut g) = (model.data(), general.data());
-    let mut eq = |what: &str, x: &[f64], y: &[f64], tol: f64| {
+    let eq = |what: &str, x: &[f64], y: &[f64], tol: f64| {
         prop_assert!(
             rel_err(x, y) < tol,
             "{what}: {x:?} vs {y:?} ({:e})",
