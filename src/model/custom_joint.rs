@@ -707,11 +707,11 @@ mod tests {
             let q = [0.7, -1.1];
             // E = Rot(b_n, q_n)ᵀ inner_n ⋯ Rot(b_1, q_1)ᵀ E_pre, trans p.
             let mut e = rf.pre.rot;
-            for k in 0..n {
-                if let Some(r) = rf.inner_rot[k] {
+            for ((inner, axis), qk) in rf.inner_rot.iter().zip(&rf.axes).zip(&q[..n]) {
+                if let Some(r) = inner {
                     e = r * e;
                 }
-                let r = Rotation3::from_axis_angle(&Unit::new_normalize(rf.axes[k]), q[k]);
+                let r = Rotation3::from_axis_angle(&Unit::new_normalize(*axis), *qk);
                 e = r.matrix().transpose() * e;
             }
             let x = j.transform(&q[..n]);
