@@ -38,7 +38,7 @@ pub struct Resampled {
     pub dt: f64,
 }
 
-/// `Storage::resample(dt, degree)`: fits each column with [`GcvSpline::interpolating`] of
+/// `Storage::resample(dt, degree)`: fits each column with [`super::GcvSpline::interpolating`] of
 /// `degree` and evaluates it from the first time in steps of `dt`, accumulated by repeated
 /// addition, while the time is ≤ the last time (so the grid may stop short of the last time by
 /// up to one step, and its points differ from `t₀ + i·dt` by rounding).
