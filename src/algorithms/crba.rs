@@ -2,12 +2,24 @@
 //! in world coordinates: composite inertias add without transforms and every entry
 //! `M_ij = S_iᵀ I^c_j S_j` is a 6-term dot product (no force carried up the tree).
 
-use super::kinematics::update_segment_transforms;
+use super::kinematics::{sin_cos, update_segment_transforms};
 use crate::error::Result;
 use crate::model::{check_shape, Data, JointKind, Model};
-use crate::spatial::rotation::Rot;
-use crate::spatial::{inertia_to_parent, Inertia, Motion};
+use crate::spatial::packed::{ElemRot, ElemTransform, PackedInertia, SubspaceCol};
+use crate::spatial::rotation::{rot_t_mat, Rot};
+use crate::spatial::{inertia_to_parent, AxisKind, Inertia, Motion};
 use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
+
+/// Largest model (coordinates) the body-frame variant runs on; larger ones run in world
+/// coordinates (see [`fill_mass_matrix`] and docs/performance.md).
+const BODY_FRAME_MAX_NV: usize = usize::MAX;
+
+/// Which variant runs: the body-frame one for models without custom joints up to
+/// [`BODY_FRAME_MAX_NV`] coordinates, else world coordinates.
+#[inline]
+fn body_frame(model: &Model) -> bool {
+    model.customs.is_empty() && model.nv() <= BODY_FRAME_MAX_NV
+}
 
 /// The joint-space mass matrix `M(q)` (nv × nv, symmetric, both triangles filled), borrowed
 /// from the workspace (also [`Data::mass_matrix`]). Every entry is written on every call
@@ -20,15 +32,21 @@ use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 /// [`Error::Overflow`](crate::error::Error::Overflow) when an entry of `M` overflows (a
 /// prismatic coordinate of 1e200), naming the largest input.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixView<'a, f64>> {
-    crba_prepare(model, data, q)?;
-    fill_mass_matrix(
-        model,
-        &data.coord_os,
-        &data.seg_ic,
-        &mut data.mass_matrix,
-        model.nv(),
-    );
     let nv = model.nv();
+    if body_frame(model) {
+        body_frame_prepare(model, data, q)?;
+        let Data {
+            coord_xe,
+            coord_col,
+            coord_pic,
+            mass_matrix,
+            ..
+        } = data;
+        fill_body_frame(model, coord_xe, coord_col, coord_pic, mass_matrix, nv);
+    } else {
+        crba_prepare(model, data, q)?;
+        fill_mass_matrix(model, &data.coord_os, &data.seg_ic, &mut data.mass_matrix, nv);
+    }
     super::check_matrix_slice("crba", "M", nv, &data.mass_matrix, model, &[("q", q)])?;
     Ok(data.mass_matrix())
 }
@@ -47,20 +65,34 @@ pub fn crba_into(
     let nv = model.nv();
     data.check(model)?;
     check_shape("out", out.shape(), (nv, nv))?;
-    crba_prepare(model, data, q)?;
+    let local = body_frame(model);
+    if local {
+        body_frame_prepare(model, data, q)?;
+    } else {
+        crba_prepare(model, data, q)?;
+    }
+    let fill = |data: &mut Data, m: &mut [f64]| {
+        if local {
+            fill_body_frame(model, &data.coord_xe, &data.coord_col, &data.coord_pic, m, nv);
+        } else {
+            fill_mass_matrix(model, &data.coord_os, &data.seg_ic, m, nv);
+        }
+    };
     let (_, cs) = out.strides();
     if cs == nv || nv <= 1 {
         // SAFETY: row stride 1 (the view type's) and column stride nv: the view's nv·nv
         // entries are exactly the contiguous run from its first, borrowed mutably here.
         let m = unsafe { std::slice::from_raw_parts_mut(out.as_mut_ptr(), nv * nv) };
-        fill_mass_matrix(model, &data.coord_os, &data.seg_ic, m, nv);
+        fill(data, m);
         super::check_matrix_slice("crba", "M", nv, m, model, &[("q", q)])
     } else {
         // A view with gaps between its columns: fill the workspace's matrix and copy.
-        let m = &mut data.mass_matrix;
-        fill_mass_matrix(model, &data.coord_os, &data.seg_ic, m, nv);
-        out.copy_from(&DMatrixView::from_slice(m, nv, nv));
-        super::check_matrix_slice("crba", "M", nv, m, model, &[("q", q)])
+        let mut m = std::mem::take(&mut data.mass_matrix);
+        fill(data, &mut m);
+        out.copy_from(&DMatrixView::from_slice(&m, nv, nv));
+        let checked = super::check_matrix_slice("crba", "M", nv, &m, model, &[("q", q)]);
+        data.mass_matrix = m;
+        checked
     }
 }
 
@@ -159,6 +191,132 @@ fn fill_mass_matrix(
     }
     // The upper-triangle entries of coordinates on different branches (M_ac = 0), listed at
     // build time: written here so that every entry is written on every call.
+    for &i in &model.mass_zero {
+        // SAFETY: every listed offset is a + c·nv with a < c < nv (build::mass_zero_entries).
+        unsafe { *m.get_unchecked_mut(i as usize) = 0.0 };
+    }
+    mirror_upper(m, nv);
+}
+
+/// The checks, and per coordinate (a collapsed joint's massless links included) the transform
+/// from the frame before it, its subspace column and its composite inertia, in its own frame
+/// (RBDA table 6.2: `I^c_λ(i) += λX_iᵀ I^c_i λX_i`). A coordinate about a coordinate axis with
+/// an unrotated origin (the URDF models here) has an elementary transform and a unit column.
+fn body_frame_prepare(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    data.check(model)?;
+    model.check_q("q", q)?;
+    let nv = model.nv();
+    let Data {
+        coord_xe,
+        coord_col,
+        coord_pic,
+        sincos,
+        ..
+    } = data;
+    assert!(coord_xe.len() == nv && coord_col.len() == nv && coord_pic.len() == nv);
+    for seg in &model.segs {
+        let n = seg.n;
+        for j in 0..n {
+            let c = seg.coords[j];
+            // X_c = X_J(q_c) X_T(c): X_T the tree transform for the first joint, the inner
+            // rotation (no translation) for the later ones of a collapsed joint.
+            let (e_t, r) = if j == 0 {
+                let e = (!seg.tree_rot_identity).then_some(&seg.tree.rot);
+                (e, seg.tree.trans)
+            } else {
+                (seg.inner_rot[j].as_ref(), Vector3::zeros())
+            };
+            let (kind, axis) = (seg.axis_kinds[j], &seg.axes[j]);
+            let x = &mut coord_xe[c];
+            if seg.kind == JointKind::Prismatic {
+                // X_J = (1, a q): E = E_T, r = r_T + E_Tᵀ a q.
+                let d = axis * q[c];
+                match e_t {
+                    Some(e) => {
+                        x.kind = ElemRot::Dense;
+                        x.rot = *e;
+                        x.trans = r + e.tr_mul(&d);
+                    }
+                    None => {
+                        x.kind = ElemRot::Identity;
+                        x.trans = r + d;
+                    }
+                }
+                coord_col[c] = SubspaceCol::new(kind, axis, true);
+            } else {
+                let sc = sin_cos(q[c]);
+                sincos[c] = sc;
+                x.kind = match (kind, e_t) {
+                    (AxisKind::X, None) => ElemRot::X,
+                    (AxisKind::Y, None) => ElemRot::Y,
+                    (AxisKind::Z, None) => ElemRot::Z,
+                    (_, e) => {
+                        x.rot = rot_t_mat(kind, axis, sc, e.unwrap_or(&Matrix3::identity()));
+                        ElemRot::Dense
+                    }
+                };
+                (x.s, x.c) = sc;
+                x.trans = r;
+                coord_col[c] = SubspaceCol::new(kind, axis, false);
+            }
+            x.finish();
+            coord_pic[c] = if j + 1 == n {
+                PackedInertia::from_inertia(&seg.inertia)
+            } else {
+                PackedInertia::ZERO
+            };
+        }
+    }
+    for c in (0..nv).rev() {
+        let p = model.coord_parent[c];
+        if p != usize::MAX {
+            let up = coord_xe[c].inertia_to_parent(&coord_pic[c]);
+            coord_pic[p].add_assign(&up);
+        }
+    }
+    Ok(())
+}
+
+/// Fills the column-major nv × nv `m` (every entry) from [`body_frame_prepare`]'s transforms,
+/// columns and composite inertias: column c starts as `F = I^c_c S_c` and is carried to each
+/// coordinate before it on the way to the base (`F ← Xᵀ F`), where `M_ac = S_aᵀ F` (RBDA table
+/// 6.2). The upper triangle is written down each column as in [`fill_mass_matrix`], the
+/// other-branch zeros from the build-time list, the lower triangle mirrored.
+fn fill_body_frame(
+    model: &Model,
+    xs: &[ElemTransform],
+    cols: &[SubspaceCol],
+    ics: &[PackedInertia],
+    m: &mut [f64],
+    nv: usize,
+) {
+    assert!(
+        m.len() == nv * nv
+            && xs.len() == nv
+            && cols.len() == nv
+            && ics.len() == nv
+            && model.coord_parent.len() == nv
+    );
+    let parent = &model.coord_parent;
+    for c in 0..nv {
+        let col = c * nv;
+        let mut f = cols[c].of6(&ics[c]);
+        // SAFETY: c < nv, every coordinate before c is smaller than c (λ(i) < i), and m has
+        // nv·nv entries, the per-coordinate slices nv (asserted above).
+        unsafe {
+            *m.get_unchecked_mut(c + col) = cols[c].dot6(&f);
+            let mut a = c;
+            loop {
+                let p = *parent.get_unchecked(a);
+                if p == usize::MAX {
+                    break;
+                }
+                f = xs.get_unchecked(a).inv_apply_force6(&f);
+                *m.get_unchecked_mut(p + col) = cols.get_unchecked(p).dot6(&f);
+                a = p;
+            }
+        }
+    }
     for &i in &model.mass_zero {
         // SAFETY: every listed offset is a + c·nv with a < c < nv (build::mass_zero_entries).
         unsafe { *m.get_unchecked_mut(i as usize) = 0.0 };

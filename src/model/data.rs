@@ -91,6 +91,14 @@ pub struct Data {
     pub(crate) coord_os: Vec<Motion>,
     /// Composite inertias, world coordinates about the world origin (CRBA).
     pub(crate) seg_ic: Vec<Inertia>,
+    /// Per coordinate, the transform from the frame of the coordinate before it to its own,
+    /// elementary where it can be (body-frame CRBA; a collapsed joint's massless links have
+    /// frames here).
+    pub(crate) coord_xe: Vec<crate::spatial::packed::ElemTransform>,
+    /// Per coordinate, its motion-subspace column in its own frame (body-frame CRBA).
+    pub(crate) coord_col: Vec<crate::spatial::packed::SubspaceCol>,
+    /// Per coordinate, the composite inertia in its own frame (body-frame CRBA).
+    pub(crate) coord_pic: Vec<crate::spatial::packed::PackedInertia>,
     /// World placement of each frame after forward kinematics.
     pub(crate) frame_rot: Vec<Matrix3<f64>>,
     pub(crate) frame_pos: Vec<Vector3<f64>>,
@@ -145,6 +153,9 @@ impl Data {
             seg_opos: vec![Vector3::zeros(); ns],
             coord_os: vec![Motion::ZERO; nv],
             seg_ic: vec![Inertia::zero(); ns],
+            coord_xe: vec![Default::default(); nv],
+            coord_col: vec![Default::default(); nv],
+            coord_pic: vec![Default::default(); nv],
             frame_rot: vec![Matrix3::identity(); nf],
             frame_pos: vec![Vector3::zeros(); nf],
             custom: vec![Default::default(); model.customs.len()],

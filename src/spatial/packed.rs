@@ -1,0 +1,538 @@
+//! Kernels of the body-frame composite-rigid-body pass (CRBA, RBDA table 6.2): a rigid-body
+//! inertia packed as its ten parameters, a Plücker transform whose rotation is elementary
+//! (about a coordinate axis, from `(sin q, cos q)`), the identity or dense, and a
+//! motion-subspace column that is a unit column when its joint axis is a coordinate axis.
+//! With those, the congruence `Xᵀ I X` of a joint about a coordinate axis costs a handful of
+//! multiplications, `I S` is a column of `I` and `Sᵀ F` one component of `F`.
+
+use super::rotation::AxisKind;
+use super::{Force, Inertia, Motion};
+use nalgebra::{Matrix3, Vector3};
+
+/// Index of entry `(i, j)` of a symmetric 3 × 3 matrix packed as `xx, yy, zz, xy, xz, yz`.
+#[inline(always)]
+const fn sym(i: usize, j: usize) -> usize {
+    if i == j {
+        i
+    } else {
+        2 + i + j
+    }
+}
+
+/// A rigid-body inertia by its ten parameters (RBDA eq. 2.63): mass `m`, first moment `h`
+/// and the rotational inertia `Ī` about the frame origin, packed `xx, yy, zz, xy, xz, yz`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct PackedInertia {
+    /// Mass.
+    pub m: f64,
+    /// First moment `h = m c`.
+    pub h: [f64; 3],
+    /// `Ī` packed (see [`PackedInertia`]).
+    pub i: [f64; 6],
+}
+
+impl PackedInertia {
+    /// No mass.
+    pub const ZERO: PackedInertia = PackedInertia {
+        m: 0.0,
+        h: [0.0; 3],
+        i: [0.0; 6],
+    };
+
+    /// From an [`Inertia`] (its rotational inertia's upper triangle).
+    #[inline]
+    pub fn from_inertia(x: &Inertia) -> Self {
+        let a = &x.inertia;
+        PackedInertia {
+            m: x.mass,
+            h: [x.h.x, x.h.y, x.h.z],
+            i: [
+                a[(0, 0)],
+                a[(1, 1)],
+                a[(2, 2)],
+                a[(0, 1)],
+                a[(0, 2)],
+                a[(1, 2)],
+            ],
+        }
+    }
+
+    /// As an [`Inertia`].
+    #[cfg(test)]
+    pub fn to_inertia(&self) -> Inertia {
+        let i = &self.i;
+        Inertia {
+            mass: self.m,
+            h: Vector3::new(self.h[0], self.h[1], self.h[2]),
+            inertia: Matrix3::new(i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2]),
+        }
+    }
+
+    /// `self += o`.
+    #[inline(always)]
+    pub fn add_assign(&mut self, o: &PackedInertia) {
+        self.m += o.m;
+        for k in 0..3 {
+            self.h[k] += o.h[k];
+        }
+        for k in 0..6 {
+            self.i[k] += o.i[k];
+        }
+    }
+
+    /// `Ī` as a full matrix.
+    #[inline(always)]
+    fn rot_matrix(&self) -> Matrix3<f64> {
+        let i = &self.i;
+        Matrix3::new(i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2])
+    }
+
+    /// `I e_k`, column `k` of the 6 × 6 inertia (`k < 3`: a unit angular motion about axis
+    /// `k`; `k ≥ 3`: a unit linear motion along axis `k − 3`).
+    #[inline(always)]
+    pub fn column(&self, k: usize) -> Force {
+        match k {
+            0 => self.column_ang::<0>(),
+            1 => self.column_ang::<1>(),
+            2 => self.column_ang::<2>(),
+            3 => self.column_lin::<0>(),
+            4 => self.column_lin::<1>(),
+            _ => self.column_lin::<2>(),
+        }
+    }
+
+    /// `h × e_A` (zero at `A`, `h_w` at `u`, `−h_u` at `w` for the cyclic `(A, u, w)`).
+    #[inline(always)]
+    fn h_cross_unit<const A: usize>(&self) -> Vector3<f64> {
+        let (u, w) = ((A + 1) % 3, (A + 2) % 3);
+        let mut v = Vector3::zeros();
+        v[u] = self.h[w];
+        v[w] = -self.h[u];
+        v
+    }
+
+    #[inline(always)]
+    fn column_ang<const A: usize>(&self) -> Force {
+        let i = &self.i;
+        Force {
+            ang: Vector3::new(i[sym(0, A)], i[sym(1, A)], i[sym(2, A)]),
+            lin: -self.h_cross_unit::<A>(),
+        }
+    }
+
+    #[inline(always)]
+    fn column_lin<const A: usize>(&self) -> Force {
+        let mut lin = Vector3::zeros();
+        lin[A] = self.m;
+        Force {
+            ang: self.h_cross_unit::<A>(),
+            lin,
+        }
+    }
+
+    /// `I m` (RBDA eq. 2.63 applied).
+    #[inline(always)]
+    pub fn mul_motion(&self, s: &Motion) -> Force {
+        let h = Vector3::new(self.h[0], self.h[1], self.h[2]);
+        Force {
+            ang: self.rot_matrix() * s.ang + h.cross(&s.lin),
+            lin: s.lin * self.m - h.cross(&s.ang),
+        }
+    }
+}
+
+/// How an [`ElemTransform`] rotates.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) enum ElemRot {
+    /// `E = Rot(x, q)ᵀ` (from the stored sine and cosine).
+    X,
+    /// `E = Rot(y, q)ᵀ`.
+    Y,
+    /// `E = Rot(z, q)ᵀ`.
+    Z,
+    /// `E = 1`.
+    #[default]
+    Identity,
+    /// `E` the stored dense matrix.
+    Dense,
+}
+
+/// A Plücker transform `X = (E, r)` (the convention of [`super::Transform`]) whose rotation is
+/// elementary, the identity or dense ([`ElemRot`]), with the translation skipped when zero.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ElemTransform {
+    /// The kind of rotation.
+    pub kind: ElemRot,
+    /// `sin q` of an elementary rotation.
+    pub s: f64,
+    /// `cos q` of an elementary rotation.
+    pub c: f64,
+    /// `E` of a dense rotation (unused otherwise).
+    pub rot: Matrix3<f64>,
+    /// `r`.
+    pub trans: Vector3<f64>,
+    /// Whether `r` is nonzero.
+    pub translates: bool,
+    /// The kernel [`ElemTransform::inv_apply_force6`] runs, set by [`ElemTransform::finish`]:
+    /// `5 · rotation + translation` with rotation 0–2 elementary about x/y/z, 3 identity,
+    /// 4 dense, and translation 0 none, 1–3 along x/y/z only, 4 general.
+    pub code: u8,
+}
+
+impl Default for ElemTransform {
+    fn default() -> Self {
+        ElemTransform {
+            kind: ElemRot::Identity,
+            s: 0.0,
+            c: 1.0,
+            rot: Matrix3::identity(),
+            trans: Vector3::zeros(),
+            translates: false,
+            code: 15,
+        }
+    }
+}
+
+/// `Rot(A, q) v` on an array.
+#[inline(always)]
+fn rot_elem3<const A: usize>(s: f64, c: f64, v: [f64; 3]) -> [f64; 3] {
+    let (u, w) = ((A + 1) % 3, (A + 2) % 3);
+    let mut out = v;
+    out[u] = c * v[u] - s * v[w];
+    out[w] = s * v[u] + c * v[w];
+    out
+}
+
+/// `Eᵀ v` for a dense `E`.
+#[inline(always)]
+fn dense_t3(e: &Matrix3<f64>, v: [f64; 3]) -> [f64; 3] {
+    let col = |k: usize| e[(0, k)] * v[0] + e[(1, k)] * v[1] + e[(2, k)] * v[2];
+    [col(0), col(1), col(2)]
+}
+
+/// `Xᵀ f` on `f = (n; f)` as six numbers, for rotation `R` and translation `T` (see
+/// [`ElemTransform::code`]).
+#[inline(always)]
+fn inv_force6<const R: u8, const T: u8>(x: &ElemTransform, f: &[f64; 6]) -> [f64; 6] {
+    let (n, l) = ([f[0], f[1], f[2]], [f[3], f[4], f[5]]);
+    let (s, c) = (x.s, x.c);
+    let (mut n, l) = match R {
+        0 => (rot_elem3::<0>(s, c, n), rot_elem3::<0>(s, c, l)),
+        1 => (rot_elem3::<1>(s, c, n), rot_elem3::<1>(s, c, l)),
+        2 => (rot_elem3::<2>(s, c, n), rot_elem3::<2>(s, c, l)),
+        3 => (n, l),
+        _ => (dense_t3(&x.rot, n), dense_t3(&x.rot, l)),
+    };
+    let r = &x.trans;
+    match T {
+        0 => {}
+        1..=3 => {
+            // (r_k e_k) × l: −r_k l_w at u, r_k l_u at w, for the cyclic (k, u, w).
+            let k = (T - 1) as usize;
+            let (u, w) = ((k + 1) % 3, (k + 2) % 3);
+            n[u] -= r[k] * l[w];
+            n[w] += r[k] * l[u];
+        }
+        _ => {
+            n[0] += r[1] * l[2] - r[2] * l[1];
+            n[1] += r[2] * l[0] - r[0] * l[2];
+            n[2] += r[0] * l[1] - r[1] * l[0];
+        }
+    }
+    [n[0], n[1], n[2], l[0], l[1], l[2]]
+}
+
+/// `Rot(A, q) v` given `(s, c)`: the components `u, w` after `A` (cyclically) mix.
+#[inline(always)]
+fn rot_elem<const A: usize>(s: f64, c: f64, v: &Vector3<f64>) -> Vector3<f64> {
+    let (u, w) = ((A + 1) % 3, (A + 2) % 3);
+    let mut out = *v;
+    out[u] = c * v[u] - s * v[w];
+    out[w] = s * v[u] + c * v[w];
+    out
+}
+
+/// `Rot(A, q) Ī Rot(A, q)ᵀ` on the packed `Ī`, with the double angle `(S, C) = (sin 2q, cos 2q)`:
+/// the row of `A` rotates as a vector, the `u, w` block as a symmetric 2 × 2.
+#[inline(always)]
+fn congruence_elem<const A: usize>(s: f64, c: f64, i: &[f64; 6]) -> [f64; 6] {
+    let (u, w) = ((A + 1) % 3, (A + 2) % 3);
+    let (s2, c2) = (2.0 * s * c, c * c - s * s);
+    let (au, aw, uw) = (i[sym(A, u)], i[sym(A, w)], i[sym(u, w)]);
+    let mean = 0.5 * (i[sym(u, u)] + i[sym(w, w)]);
+    let d = 0.5 * (i[sym(u, u)] - i[sym(w, w)]);
+    let mut out = [0.0; 6];
+    out[sym(A, A)] = i[sym(A, A)];
+    out[sym(A, u)] = c * au - s * aw;
+    out[sym(A, w)] = s * au + c * aw;
+    let (cd, suw) = (c2 * d, s2 * uw);
+    out[sym(u, u)] = mean + cd - suw;
+    out[sym(w, w)] = mean - cd + suw;
+    out[sym(u, w)] = s2 * d + c2 * uw;
+    out
+}
+
+impl ElemTransform {
+    /// Sets [`ElemTransform::translates`] and [`ElemTransform::code`] from the kind and the
+    /// translation.
+    #[inline]
+    pub fn finish(&mut self) {
+        let r = &self.trans;
+        self.translates = *r != Vector3::zeros();
+        let t = match (r.x != 0.0, r.y != 0.0, r.z != 0.0) {
+            (false, false, false) => 0,
+            (true, false, false) => 1,
+            (false, true, false) => 2,
+            (false, false, true) => 3,
+            _ => 4,
+        };
+        let k = match self.kind {
+            ElemRot::X => 0,
+            ElemRot::Y => 1,
+            ElemRot::Z => 2,
+            ElemRot::Identity => 3,
+            ElemRot::Dense => 4,
+        };
+        self.code = 5 * k + t;
+    }
+
+    /// `Xᵀ f` on `f = (n; f)` as six numbers, one specialised kernel per
+    /// [`ElemTransform::code`] (CRBA's walk to the base).
+    #[inline(always)]
+    pub fn inv_apply_force6(&self, f: &[f64; 6]) -> [f64; 6] {
+        macro_rules! dispatch {
+            ($($code:literal => ($r:literal, $t:literal)),*) => {
+                match self.code {
+                    $($code => inv_force6::<$r, $t>(self, f),)*
+                    _ => inv_force6::<4, 4>(self, f),
+                }
+            };
+        }
+        dispatch!(
+            0 => (0, 0), 1 => (0, 1), 2 => (0, 2), 3 => (0, 3), 4 => (0, 4),
+            5 => (1, 0), 6 => (1, 1), 7 => (1, 2), 8 => (1, 3), 9 => (1, 4),
+            10 => (2, 0), 11 => (2, 1), 12 => (2, 2), 13 => (2, 3), 14 => (2, 4),
+            15 => (3, 0), 16 => (3, 1), 17 => (3, 2), 18 => (3, 3), 19 => (3, 4),
+            20 => (4, 0), 21 => (4, 1), 22 => (4, 2), 23 => (4, 3)
+        )
+    }
+
+    /// `Xᵀ I X`: a rigid-body inertia in the child frame expressed in the parent frame
+    /// (RBDA eq. 2.66), `h_A = Eᵀh + m r`, `Ī_A = EᵀĪE − m r×r× − r×h'× − h'×r×` with
+    /// `h' = Eᵀh`, written `Ī_A = EᵀĪE − (r wᵀ + h' rᵀ) + (r·(w + h')) 1`, `w = h_A`.
+    #[inline(always)]
+    pub fn inertia_to_parent(&self, x: &PackedInertia) -> PackedInertia {
+        let h = Vector3::new(x.h[0], x.h[1], x.h[2]);
+        let (h1, mut i) = match self.kind {
+            ElemRot::X => (
+                rot_elem::<0>(self.s, self.c, &h),
+                congruence_elem::<0>(self.s, self.c, &x.i),
+            ),
+            ElemRot::Y => (
+                rot_elem::<1>(self.s, self.c, &h),
+                congruence_elem::<1>(self.s, self.c, &x.i),
+            ),
+            ElemRot::Z => (
+                rot_elem::<2>(self.s, self.c, &h),
+                congruence_elem::<2>(self.s, self.c, &x.i),
+            ),
+            ElemRot::Identity => (h, x.i),
+            ElemRot::Dense => {
+                let e = &self.rot;
+                let b = x.rot_matrix() * e;
+                let d = |p: usize, q: usize| e.column(p).dot(&b.column(q));
+                (
+                    e.tr_mul(&h),
+                    [d(0, 0), d(1, 1), d(2, 2), d(0, 1), d(0, 2), d(1, 2)],
+                )
+            }
+        };
+        if !self.translates {
+            return PackedInertia {
+                m: x.m,
+                h: [h1.x, h1.y, h1.z],
+                i,
+            };
+        }
+        let r = &self.trans;
+        let w = h1 + r * x.m;
+        let diag = r.dot(&(w + h1));
+        for p in 0..3 {
+            i[p] += diag - (r[p] * w[p] + h1[p] * r[p]);
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            i[sym(p, q)] -= r[p] * w[q] + h1[p] * r[q];
+        }
+        PackedInertia {
+            m: x.m,
+            h: [w.x, w.y, w.z],
+            i,
+        }
+    }
+}
+
+/// A motion-subspace column `S` in its joint's child frame: a unit column (`unit < 6`: the
+/// index of its one nonzero component, angular first) or a general one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct SubspaceCol {
+    /// The unit column's index, or 6 for a general column.
+    pub unit: u8,
+    /// The column (also filled for a unit one).
+    pub s: Motion,
+}
+
+impl Default for SubspaceCol {
+    fn default() -> Self {
+        SubspaceCol {
+            unit: 6,
+            s: Motion::ZERO,
+        }
+    }
+}
+
+impl SubspaceCol {
+    /// The column `(a; 0)` of a revolute joint (`linear = false`) or `(0; a)` of a prismatic
+    /// one, unit when `kind` is a coordinate axis.
+    #[inline]
+    pub fn new(kind: AxisKind, axis: &Vector3<f64>, linear: bool) -> Self {
+        let k = match kind {
+            AxisKind::X => 0,
+            AxisKind::Y => 1,
+            AxisKind::Z => 2,
+            AxisKind::General => 6,
+        };
+        let (unit, s) = if linear {
+            (if k < 6 { k + 3 } else { 6 }, Motion::new(Vector3::zeros(), *axis))
+        } else {
+            (k, Motion::new(*axis, Vector3::zeros()))
+        };
+        SubspaceCol { unit, s }
+    }
+
+    /// `Sᵀ f` on `f = (n; f)` as six numbers.
+    #[inline(always)]
+    pub fn dot6(&self, f: &[f64; 6]) -> f64 {
+        if self.unit < 6 {
+            f[self.unit as usize]
+        } else {
+            let (a, l) = (&self.s.ang, &self.s.lin);
+            a.x * f[0] + a.y * f[1] + a.z * f[2] + l.x * f[3] + l.y * f[4] + l.z * f[5]
+        }
+    }
+
+    /// `I S` as six numbers.
+    #[inline(always)]
+    pub fn of6(&self, i: &PackedInertia) -> [f64; 6] {
+        let f = self.of(i);
+        [f.ang.x, f.ang.y, f.ang.z, f.lin.x, f.lin.y, f.lin.z]
+    }
+
+    /// `I S`.
+    #[inline(always)]
+    pub fn of(&self, i: &PackedInertia) -> Force {
+        if self.unit < 6 {
+            i.column(self.unit as usize)
+        } else {
+            i.mul_motion(&self.s)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::rotation::rot_t_matrix;
+    use crate::spatial::Transform;
+    use approx::assert_relative_eq;
+    use nalgebra::Rotation3;
+
+    fn sample_inertia() -> Inertia {
+        Inertia::from_com(
+            2.5,
+            Vector3::new(0.1, -0.2, 0.3),
+            Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.2, -0.03, 0.02, -0.03, 0.25),
+        )
+    }
+
+    /// Every kind of rotation, with and without translation, against the dense
+    /// [`Inertia::transform_to_parent`] and [`Transform::inv_apply_force`].
+    #[test]
+    fn elementary_transforms_match_dense_ones() {
+        let i = sample_inertia();
+        let p = PackedInertia::from_inertia(&i);
+        let f = Force::new(Vector3::new(0.4, -2.0, 1.0), Vector3::new(3.0, 0.2, -0.9));
+        let q: f64 = 0.7;
+        let (s, c) = q.sin_cos();
+        let dense = *Rotation3::from_euler_angles(0.3, -0.7, 1.1).matrix();
+        let cases = [
+            (ElemRot::X, rot_t_matrix(AxisKind::X, &Vector3::x(), (s, c))),
+            (ElemRot::Y, rot_t_matrix(AxisKind::Y, &Vector3::y(), (s, c))),
+            (ElemRot::Z, rot_t_matrix(AxisKind::Z, &Vector3::z(), (s, c))),
+            (ElemRot::Identity, Matrix3::identity()),
+            (ElemRot::Dense, dense),
+        ];
+        for (kind, e) in cases {
+            for r in [
+                Vector3::zeros(),
+                Vector3::new(0.2, -0.4, 0.9),
+                Vector3::new(0.3, 0.0, 0.0),
+                Vector3::new(0.0, -0.2, 0.0),
+                Vector3::new(0.0, 0.0, 0.4),
+            ] {
+                let x = ElemTransform {
+                    kind,
+                    s,
+                    c,
+                    rot: if kind == ElemRot::Dense {
+                        dense
+                    } else {
+                        Matrix3::identity()
+                    },
+                    trans: r,
+                    translates: r != Vector3::zeros(),
+                    code: 0,
+                };
+                let mut x = x;
+                x.finish();
+                let t = Transform::new(e, r);
+                let f6 = x.inv_apply_force6(&[f.ang.x, f.ang.y, f.ang.z, f.lin.x, f.lin.y, f.lin.z]);
+                let want6 = t.inv_apply_force(&f).to_vector();
+                for k in 0..6 {
+                    assert!((f6[k] - want6[k]).abs() < 1e-13, "{kind:?} {r:?} {k}");
+                }
+                let got = x.inertia_to_parent(&p).to_inertia().to_matrix();
+                let want = i.transform_to_parent(&t).to_matrix();
+                assert_relative_eq!(got, want, epsilon = 1e-13);
+            }
+        }
+    }
+
+    /// Unit and general columns give `I S` and `Sᵀ f` as the 6 × 6 products do.
+    #[test]
+    fn subspace_columns_match_matrix_products() {
+        let i = sample_inertia();
+        let p = PackedInertia::from_inertia(&i);
+        let f = Force::new(Vector3::new(0.4, -2.0, 1.0), Vector3::new(3.0, 0.2, -0.9));
+        let general = Vector3::new(0.3, -0.5, 0.8).normalize();
+        let axes = [
+            (AxisKind::X, Vector3::x()),
+            (AxisKind::Y, Vector3::y()),
+            (AxisKind::Z, Vector3::z()),
+            (AxisKind::General, general),
+        ];
+        for (kind, a) in axes {
+            for linear in [false, true] {
+                let col = SubspaceCol::new(kind, &a, linear);
+                assert_eq!(col.unit < 6, kind != AxisKind::General);
+                let s = col.s.to_vector();
+                assert_relative_eq!(
+                    col.of(&p).to_vector(),
+                    i.to_matrix() * s,
+                    epsilon = 1e-14
+                );
+                let f6 = [f.ang.x, f.ang.y, f.ang.z, f.lin.x, f.lin.y, f.lin.z];
+                assert_relative_eq!(col.dot6(&f6), s.dot(&f.to_vector()), epsilon = 1e-14);
+            }
+        }
+    }
+}
