@@ -12,7 +12,7 @@ use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 
 /// Largest model (coordinates) the body-frame variant runs on; larger ones run in world
 /// coordinates (see [`fill_mass_matrix`] and docs/performance.md).
-const BODY_FRAME_MAX_NV: usize = usize::MAX;
+const BODY_FRAME_MAX_NV: usize = 24;
 
 /// Which variant runs: the body-frame one for models without custom joints up to
 /// [`BODY_FRAME_MAX_NV`] coordinates, else world coordinates.
@@ -297,12 +297,46 @@ fn fill_body_frame(
             && ics.len() == nv
             && model.coord_parent.len() == nv
     );
+    // Small matrices (a few cache lines) take both triangles as they go; larger ones the upper
+    // triangle down each column and the mirror in tiles afterwards.
+    if nv <= 16 {
+        walk_columns::<true>(model, xs, cols, ics, m, nv);
+        for &i in &model.mass_zero {
+            let i = i as usize;
+            let (a, c) = (i % nv, i / nv);
+            // SAFETY: every listed offset is a + c·nv with a < c < nv
+            // (build::mass_zero_entries), so c + a·nv < nv·nv too.
+            unsafe {
+                *m.get_unchecked_mut(i) = 0.0;
+                *m.get_unchecked_mut(c + a * nv) = 0.0;
+            }
+        }
+    } else {
+        walk_columns::<false>(model, xs, cols, ics, m, nv);
+        for &i in &model.mass_zero {
+            // SAFETY: every listed offset is a + c·nv with a < c < nv (build::mass_zero_entries).
+            unsafe { *m.get_unchecked_mut(i as usize) = 0.0 };
+        }
+        mirror_upper(m, nv);
+    }
+}
+
+/// The walk of [`fill_body_frame`], writing the lower triangle too with `BOTH`.
+#[inline(always)]
+fn walk_columns<const BOTH: bool>(
+    model: &Model,
+    xs: &[ElemTransform],
+    cols: &[SubspaceCol],
+    ics: &[PackedInertia],
+    m: &mut [f64],
+    nv: usize,
+) {
     let parent = &model.coord_parent;
     for c in 0..nv {
         let col = c * nv;
         let mut f = cols[c].of6(&ics[c]);
         // SAFETY: c < nv, every coordinate before c is smaller than c (λ(i) < i), and m has
-        // nv·nv entries, the per-coordinate slices nv (asserted above).
+        // nv·nv entries, the per-coordinate slices nv (asserted by the caller).
         unsafe {
             *m.get_unchecked_mut(c + col) = cols[c].dot6(&f);
             let mut a = c;
@@ -312,16 +346,15 @@ fn fill_body_frame(
                     break;
                 }
                 f = xs.get_unchecked(a).inv_apply_force6(&f);
-                *m.get_unchecked_mut(p + col) = cols.get_unchecked(p).dot6(&f);
+                let v = cols.get_unchecked(p).dot6(&f);
+                *m.get_unchecked_mut(p + col) = v;
+                if BOTH {
+                    *m.get_unchecked_mut(c + p * nv) = v;
+                }
                 a = p;
             }
         }
     }
-    for &i in &model.mass_zero {
-        // SAFETY: every listed offset is a + c·nv with a < c < nv (build::mass_zero_entries).
-        unsafe { *m.get_unchecked_mut(i as usize) = 0.0 };
-    }
-    mirror_upper(m, nv);
 }
 
 /// Copies the strict upper triangle of a column-major nv × nv matrix onto the lower one, in
