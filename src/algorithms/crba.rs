@@ -45,7 +45,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixV
         fill_body_frame(model, coord_xe, coord_col, coord_pic, mass_matrix, nv);
     } else {
         crba_prepare(model, data, q)?;
-        fill_mass_matrix(model, &data.coord_os, &data.seg_ic, &mut data.mass_matrix, nv);
+        fill_world(model, data, None);
     }
     super::check_matrix_slice("crba", "M", nv, &data.mass_matrix, model, &[("q", q)])?;
     Ok(data.mass_matrix())
@@ -73,9 +73,16 @@ pub fn crba_into(
     }
     let fill = |data: &mut Data, m: &mut [f64]| {
         if local {
-            fill_body_frame(model, &data.coord_xe, &data.coord_col, &data.coord_pic, m, nv);
+            fill_body_frame(
+                model,
+                &data.coord_xe,
+                &data.coord_col,
+                &data.coord_pic,
+                m,
+                nv,
+            );
         } else {
-            fill_mass_matrix(model, &data.coord_os, &data.seg_ic, m, nv);
+            fill_world(model, data, Some(m));
         }
     };
     let (_, cs) = out.strides();
@@ -153,6 +160,75 @@ fn crba_prepare(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Whether every coordinate has all the earlier ones as ancestors (a serial chain): each has at
+/// most the ones before it, so the ancestor lists hold nv(nv − 1)/2 entries exactly then.
+#[inline]
+fn is_chain(model: &Model) -> bool {
+    let nv = model.nv();
+    model.coord_anc.len() == nv * nv.saturating_sub(1) / 2
+}
+
+/// The world-coordinate fill into `out` (the workspace's matrix when `None`): a serial chain by
+/// [`fill_chain`], any tree by [`fill_mass_matrix`].
+fn fill_world(model: &Model, data: &mut Data, out: Option<&mut [f64]>) {
+    let nv = model.nv();
+    let Data {
+        coord_os,
+        coord_os_soa,
+        seg_ic,
+        mass_matrix,
+        ..
+    } = data;
+    let m = match out {
+        Some(m) => m,
+        None => &mut mass_matrix[..],
+    };
+    if is_chain(model) {
+        fill_chain(model, coord_os, coord_os_soa, seg_ic, m, nv);
+    } else {
+        fill_mass_matrix(model, coord_os, seg_ic, m, nv);
+    }
+}
+
+/// [`fill_mass_matrix`] for a serial chain (coordinate c's ancestors are exactly 0..c): the
+/// columns `S_a` by component in `soa`, so that the entries `M_ac = S_aᵀ F` of a column are one
+/// contiguous loop over a that the compiler vectorises.
+fn fill_chain(
+    model: &Model,
+    coord_os: &[Motion],
+    soa: &mut [f64],
+    seg_ic: &[Inertia],
+    m: &mut [f64],
+    nv: usize,
+) {
+    assert!(m.len() == nv * nv && coord_os.len() == nv && soa.len() == 6 * nv);
+    for (a, s) in coord_os.iter().enumerate() {
+        soa[a] = s.ang.x;
+        soa[nv + a] = s.ang.y;
+        soa[2 * nv + a] = s.ang.z;
+        soa[3 * nv + a] = s.lin.x;
+        soa[4 * nv + a] = s.lin.y;
+        soa[5 * nv + a] = s.lin.z;
+    }
+    let (wx, rest) = soa.split_at(nv);
+    let (wy, rest) = rest.split_at(nv);
+    let (wz, rest) = rest.split_at(nv);
+    let (vx, rest) = rest.split_at(nv);
+    let (vy, vz) = rest.split_at(nv);
+    for c in 0..nv {
+        let f = seg_ic[model.seg_of[c]].mul_motion(&coord_os[c]);
+        let (n, l) = (f.ang, f.lin);
+        let k = c + 1;
+        let col = &mut m[c * nv..c * nv + k];
+        let (wx, wy, wz, vx, vy, vz) = (&wx[..k], &wy[..k], &wz[..k], &vx[..k], &vy[..k], &vz[..k]);
+        for a in 0..k {
+            col[a] =
+                wx[a] * n.x + wy[a] * n.y + wz[a] * n.z + vx[a] * l.x + vy[a] * l.y + vz[a] * l.z;
+        }
+    }
+    mirror_upper(m, nv);
 }
 
 /// Fills the column-major nv × nv `m` (every entry) from the composite inertias of
@@ -379,6 +455,187 @@ fn mirror_upper(m: &mut [f64], nv: usize) {
                 for i in ib.max(j + 1)..(ib + T).min(nv) {
                     // SAFETY: i, j < nv and m has nv·nv entries (asserted by the caller).
                     unsafe { *m.get_unchecked_mut(i + j * nv) = *m.get_unchecked(j + i * nv) };
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::fmt::Write;
+
+    /// M by the body-frame variant.
+    fn body(model: &Model, q: &[f64]) -> Vec<f64> {
+        let (mut data, nv) = (model.data(), model.nv());
+        body_frame_prepare(model, &mut data, q).unwrap();
+        let mut m = vec![f64::NAN; nv * nv];
+        fill_body_frame(
+            model,
+            &data.coord_xe,
+            &data.coord_col,
+            &data.coord_pic,
+            &mut m,
+            nv,
+        );
+        m
+    }
+
+    /// M by the world variant, the tree fill and (for a chain) the chain fill.
+    fn world(model: &Model, q: &[f64]) -> (Vec<f64>, Option<Vec<f64>>) {
+        let (mut data, nv) = (model.data(), model.nv());
+        crba_prepare(model, &mut data, q).unwrap();
+        let mut m = vec![f64::NAN; nv * nv];
+        fill_mass_matrix(model, &data.coord_os, &data.seg_ic, &mut m, nv);
+        let chain = is_chain(model).then(|| {
+            let mut c = vec![f64::NAN; nv * nv];
+            let Data {
+                coord_os,
+                coord_os_soa,
+                seg_ic,
+                ..
+            } = &mut data;
+            fill_chain(model, coord_os, coord_os_soa, seg_ic, &mut c, nv);
+            c
+        });
+        (m, chain)
+    }
+
+    /// A small deterministic generator (xorshift) for the trees below.
+    struct Lcg(u64);
+    impl Lcg {
+        fn unit(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.unit()
+        }
+        fn below(&mut self, n: usize) -> usize {
+            ((self.unit() * n as f64) as usize).min(n - 1)
+        }
+    }
+
+    /// A random tree of `n` massive bodies, each behind one to three joints (revolute about
+    /// coordinate, negative or general axes, or prismatic), later joints at the first's origin
+    /// with or without a rotation (collapsed joints), first origins rotated or not.
+    fn tree(rng: &mut Lcg, n: usize, chain: bool) -> String {
+        let mut s = String::from("<robot name=\"t\"><link name=\"base\"/>");
+        let mut bodies = vec!["base".to_string()];
+        for i in 0..n {
+            let parent = if chain {
+                bodies.last().unwrap().clone()
+            } else {
+                bodies[rng.below(bodies.len())].clone()
+            };
+            let k = 1 + rng.below(3);
+            let mut prev = parent;
+            for j in 0..k {
+                let child = format!("b{i}_{j}");
+                let rpy = if rng.below(2) == 0 {
+                    "0 0 0".to_string()
+                } else {
+                    format!("{} {} {}", rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 0.3)
+                };
+                let xyz = if j == 0 {
+                    match rng.below(3) {
+                        0 => "0 0 0.3".to_string(),
+                        1 => "0 0 0".to_string(),
+                        _ => format!("{} {} {}", rng.range(-0.3, 0.3), 0.1, rng.range(-0.3, 0.3)),
+                    }
+                } else {
+                    "0 0 0".to_string()
+                };
+                let axis = match rng.below(5) {
+                    0 => "1 0 0".to_string(),
+                    1 => "0 1 0".to_string(),
+                    2 => "0 0 1".to_string(),
+                    3 => "0 -1 0".to_string(),
+                    _ => format!("{} {} 0.5", rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)),
+                };
+                let kind = if k == 1 && rng.below(5) == 0 {
+                    "prismatic"
+                } else {
+                    "revolute"
+                };
+                let _ = write!(
+                    s,
+                    r#"<joint name="j{i}_{j}" type="{kind}"><parent link="{prev}"/><child link="{child}"/><origin xyz="{xyz}" rpy="{rpy}"/><axis xyz="{axis}"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>"#
+                );
+                if j + 1 < k {
+                    let _ = write!(s, r#"<link name="{child}"/>"#);
+                } else {
+                    let (m, a, b) = (
+                        rng.range(0.5, 3.0),
+                        rng.range(0.02, 0.1),
+                        rng.range(0.02, 0.1),
+                    );
+                    let _ = write!(
+                        s,
+                        r#"<link name="{child}"><inertial><origin xyz="{} {} {}" rpy="0.2 0 0.1"/><mass value="{m}"/><inertia ixx="{a}" ixy="0" ixz="0" iyy="{b}" iyz="0" izz="{}"/></inertial></link>"#,
+                        rng.range(-0.1, 0.1),
+                        rng.range(-0.1, 0.1),
+                        rng.range(-0.2, 0.2),
+                        (a + b) * 0.7
+                    );
+                    bodies.push(child);
+                }
+                prev = format!("b{i}_{j}");
+            }
+        }
+        s + "</robot>"
+    }
+
+    fn assert_close(a: &[f64], b: &[f64], what: &str) {
+        let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-12 * scale,
+                "{what}: entry {k}: {x} vs {y}"
+            );
+        }
+    }
+
+    /// The body-frame variant, the world tree fill and the world chain fill give the same
+    /// matrix (1e-12 of its largest entry), symmetric and with every entry written, on random
+    /// trees and chains (collapsed and not) and on the bench models, whatever size each would
+    /// run at.
+    #[test]
+    fn variants_agree() {
+        let root = env!("CARGO_MANIFEST_DIR");
+        let mut models = Vec::new();
+        for p in [
+            "urdf/gait_skeleton.urdf",
+            "urdf/bench/chain_6.urdf",
+            "urdf/bench/chain_24.urdf",
+        ] {
+            models.push(Model::from_urdf(format!("{root}/{p}")).unwrap());
+        }
+        let mut rng = Lcg(0x2545_f491_4f6c_dd1d);
+        for t in 0..60 {
+            let n = 1 + rng.below(if t % 10 == 0 { 14 } else { 6 });
+            models.push(Model::from_urdf_str(&tree(&mut rng, n, t % 3 == 0)).unwrap());
+        }
+        for model in models {
+            for model in [model.uncollapsed(), model] {
+                let nv = model.nv();
+                for _ in 0..3 {
+                    let q: Vec<f64> = (0..nv).map(|_| rng.range(-3.0, 3.0)).collect();
+                    let b = body(&model, &q);
+                    let (w, chain) = world(&model, &q);
+                    assert!(b.iter().all(|x| x.is_finite()), "an entry left unwritten");
+                    for i in 0..nv {
+                        for j in 0..nv {
+                            assert_eq!(b[i + j * nv], b[j + i * nv]);
+                        }
+                    }
+                    assert_close(&w, &b, "world vs body frame");
+                    if let Some(c) = chain {
+                        assert_close(&c, &b, "chain vs body frame");
+                    }
                 }
             }
         }

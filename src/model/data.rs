@@ -91,6 +91,9 @@ pub struct Data {
     pub(crate) coord_os: Vec<Motion>,
     /// Composite inertias, world coordinates about the world origin (CRBA).
     pub(crate) seg_ic: Vec<Inertia>,
+    /// `coord_os` by component (six runs of nv: ω_x, ω_y, ω_z, v_x, v_y, v_z), for CRBA's
+    /// fill of serial chains.
+    pub(crate) coord_os_soa: Vec<f64>,
     /// Per coordinate, the transform from the frame of the coordinate before it to its own,
     /// elementary where it can be (body-frame CRBA; a collapsed joint's massless links have
     /// frames here).
@@ -153,6 +156,7 @@ impl Data {
             seg_opos: vec![Vector3::zeros(); ns],
             coord_os: vec![Motion::ZERO; nv],
             seg_ic: vec![Inertia::zero(); ns],
+            coord_os_soa: vec![0.0; 6 * nv],
             coord_xe: vec![Default::default(); nv],
             coord_col: vec![Default::default(); nv],
             coord_pic: vec![Default::default(); nv],

@@ -59,7 +59,7 @@ impl PackedInertia {
 
     /// As an [`Inertia`].
     #[cfg(test)]
-    pub fn to_inertia(&self) -> Inertia {
+    pub fn to_inertia(self) -> Inertia {
         let i = &self.i;
         Inertia {
             mass: self.m,
@@ -402,7 +402,10 @@ impl SubspaceCol {
             AxisKind::General => 6,
         };
         let (unit, s) = if linear {
-            (if k < 6 { k + 3 } else { 6 }, Motion::new(Vector3::zeros(), *axis))
+            (
+                if k < 6 { k + 3 } else { 6 },
+                Motion::new(Vector3::zeros(), *axis),
+            )
         } else {
             (k, Motion::new(*axis, Vector3::zeros()))
         };
@@ -495,7 +498,8 @@ mod tests {
                 let mut x = x;
                 x.finish();
                 let t = Transform::new(e, r);
-                let f6 = x.inv_apply_force6(&[f.ang.x, f.ang.y, f.ang.z, f.lin.x, f.lin.y, f.lin.z]);
+                let f6 =
+                    x.inv_apply_force6(&[f.ang.x, f.ang.y, f.ang.z, f.lin.x, f.lin.y, f.lin.z]);
                 let want6 = t.inv_apply_force(&f).to_vector();
                 for k in 0..6 {
                     assert!((f6[k] - want6[k]).abs() < 1e-13, "{kind:?} {r:?} {k}");
@@ -525,11 +529,7 @@ mod tests {
                 let col = SubspaceCol::new(kind, &a, linear);
                 assert_eq!(col.unit < 6, kind != AxisKind::General);
                 let s = col.s.to_vector();
-                assert_relative_eq!(
-                    col.of(&p).to_vector(),
-                    i.to_matrix() * s,
-                    epsilon = 1e-14
-                );
+                assert_relative_eq!(col.of(&p).to_vector(), i.to_matrix() * s, epsilon = 1e-14);
                 let f6 = [f.ang.x, f.ang.y, f.ang.z, f.lin.x, f.lin.y, f.lin.z];
                 assert_relative_eq!(col.dot6(&f6), s.dot(&f.to_vector()), epsilon = 1e-14);
             }
