@@ -136,8 +136,15 @@ fn a_prismatic_coordinate_of_1e200_overflows_crba_and_aba_by_name() {
     let m = slider();
     let mut d = m.data();
     let q = [1e200, 0.2];
-    // The slider at 1e200 m: the pole's inertia about the world origin overflows.
-    assert_overflow(&crba(&m, &mut d, &q).unwrap_err(), "crba", "q[0]");
+    // The slider at 1e200 m: the pole's inertia about the world origin overflows there, so
+    // CRBA in world coordinates names the slide; in body coordinates (the small models') the
+    // slide never enters, and M is exactly what it is at the origin (M does not depend on a
+    // cart's position).
+    let m0 = crba(&m, &mut d, &[0.0, 0.2]).unwrap().into_owned();
+    match crba(&m, &mut d, &q) {
+        Ok(m1) => assert!((m1 - &m0).amax() <= 1e-12 * m0.amax(), "{m0}"),
+        Err(e) => assert_overflow(&e, "crba", "q[0]"),
+    }
     let e = aba(&m, &mut d, &q, &[0.0; 2], &[0.0; 2]);
     // ABA works in body coordinates, where the slide's position need not overflow; whatever
     // it returns is finite or named.

@@ -1,6 +1,14 @@
-//! Composite-rigid-body mass matrix, RBDA table 6.2 (with multi-DOF joints, §6.2), evaluated
-//! in world coordinates: composite inertias add without transforms and every entry
-//! `M_ij = S_iᵀ I^c_j S_j` is a 6-term dot product (no force carried up the tree).
+//! Composite-rigid-body mass matrix, RBDA table 6.2 (with multi-DOF joints, §6.2), in one of
+//! two variants chosen by model size (both give the same matrix to rounding, see the tests):
+//!
+//! - **body frame** (models of up to [`BODY_FRAME_MAX_NV`] coordinates without custom joints):
+//!   every coordinate's own frame, a collapsed joint's massless links included, so that a
+//!   joint about a coordinate axis has an elementary transform (two components mix) and a unit
+//!   subspace column: `I^c_λ += λXᵀ I^c λX` on packed 10-parameter inertias, `F = I^c S` a
+//!   column of `I^c`, carried to the base by `F ← Xᵀ F`, and `M_ac = S_aᵀ F` one component;
+//! - **world coordinates** (larger models, custom joints): composite inertias add without
+//!   transforms and every entry `M_ij = S_iᵀ I^c_j S_j` is a 6-term dot product (no force
+//!   carried up the tree), for a serial chain vectorised over each column.
 
 use super::kinematics::{sin_cos, update_segment_transforms};
 use crate::error::Result;
@@ -30,7 +38,8 @@ fn body_frame(model: &Model) -> bool {
 /// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model; [`Error::Dimension`](crate::error::Error::Dimension) or
 /// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q` of the wrong length or with a non-finite entry;
 /// [`Error::Overflow`](crate::error::Error::Overflow) when an entry of `M` overflows (a
-/// prismatic coordinate of 1e200), naming the largest input.
+/// prismatic coordinate of 1e200 in a model that runs in world coordinates), naming the largest
+/// input.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixView<'a, f64>> {
     let nv = model.nv();
     if body_frame(model) {
