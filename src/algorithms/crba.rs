@@ -1,13 +1,33 @@
-//! Composite-rigid-body mass matrix, RBDA table 6.2 (with multi-DOF joints, §6.2), evaluated
-//! in world coordinates: composite inertias add without transforms and every entry
-//! `M_ij = S_iᵀ I^c_j S_j` is a 6-term dot product (no force carried up the tree).
+//! Composite-rigid-body mass matrix, RBDA table 6.2 (with multi-DOF joints, §6.2), in one of
+//! two variants chosen by model size (both give the same matrix to rounding, see the tests):
+//!
+//! - **body frame** (models of up to [`BODY_FRAME_MAX_NV`] coordinates without custom joints):
+//!   every coordinate's own frame, a collapsed joint's massless links included, so that a
+//!   joint about a coordinate axis has an elementary transform (two components mix) and a unit
+//!   subspace column: `I^c_λ += λXᵀ I^c λX` on packed 10-parameter inertias, `F = I^c S` a
+//!   column of `I^c`, carried to the base by `F ← Xᵀ F`, and `M_ac = S_aᵀ F` one component;
+//! - **world coordinates** (larger models, custom joints): composite inertias add without
+//!   transforms and every entry `M_ij = S_iᵀ I^c_j S_j` is a 6-term dot product (no force
+//!   carried up the tree), for a serial chain vectorised over each column.
 
-use super::kinematics::update_segment_transforms;
+use super::kinematics::{sin_cos, update_segment_transforms};
 use crate::error::Result;
 use crate::model::{check_shape, Data, JointKind, Model};
-use crate::spatial::rotation::Rot;
-use crate::spatial::{inertia_to_parent, Inertia, Motion};
+use crate::spatial::packed::{ElemRot, ElemTransform, PackedInertia, SubspaceCol};
+use crate::spatial::rotation::{rot_t_mat, Rot};
+use crate::spatial::{inertia_to_parent, AxisKind, Inertia, Motion};
 use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
+
+/// Largest model (coordinates) the body-frame variant runs on; larger ones run in world
+/// coordinates (see [`fill_mass_matrix`] and docs/performance.md).
+const BODY_FRAME_MAX_NV: usize = 24;
+
+/// Which variant runs: the body-frame one for models without custom joints up to
+/// [`BODY_FRAME_MAX_NV`] coordinates, else world coordinates.
+#[inline]
+fn body_frame(model: &Model) -> bool {
+    model.customs.is_empty() && model.nv() <= BODY_FRAME_MAX_NV
+}
 
 /// The joint-space mass matrix `M(q)` (nv × nv, symmetric, both triangles filled), borrowed
 /// from the workspace (also [`Data::mass_matrix`]). Every entry is written on every call
@@ -18,17 +38,24 @@ use nalgebra::{DMatrixView, DMatrixViewMut, Matrix3, Vector3};
 /// [`Error::DataMismatch`](crate::error::Error::DataMismatch) for a workspace of another model; [`Error::Dimension`](crate::error::Error::Dimension) or
 /// [`Error::NonFiniteInput`](crate::error::Error::NonFiniteInput) for a `q` of the wrong length or with a non-finite entry;
 /// [`Error::Overflow`](crate::error::Error::Overflow) when an entry of `M` overflows (a
-/// prismatic coordinate of 1e200), naming the largest input.
+/// prismatic coordinate of 1e200 in a model that runs in world coordinates), naming the largest
+/// input.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<DMatrixView<'a, f64>> {
-    crba_prepare(model, data, q)?;
-    fill_mass_matrix(
-        model,
-        &data.coord_os,
-        &data.seg_ic,
-        &mut data.mass_matrix,
-        model.nv(),
-    );
     let nv = model.nv();
+    if body_frame(model) {
+        body_frame_prepare(model, data, q)?;
+        let Data {
+            coord_xe,
+            coord_col,
+            coord_pic,
+            mass_matrix,
+            ..
+        } = data;
+        fill_body_frame(model, coord_xe, coord_col, coord_pic, mass_matrix, nv);
+    } else {
+        crba_prepare(model, data, q)?;
+        fill_world(model, data, None);
+    }
     super::check_matrix_slice("crba", "M", nv, &data.mass_matrix, model, &[("q", q)])?;
     Ok(data.mass_matrix())
 }
@@ -47,20 +74,41 @@ pub fn crba_into(
     let nv = model.nv();
     data.check(model)?;
     check_shape("out", out.shape(), (nv, nv))?;
-    crba_prepare(model, data, q)?;
+    let local = body_frame(model);
+    if local {
+        body_frame_prepare(model, data, q)?;
+    } else {
+        crba_prepare(model, data, q)?;
+    }
+    let fill = |data: &mut Data, m: &mut [f64]| {
+        if local {
+            fill_body_frame(
+                model,
+                &data.coord_xe,
+                &data.coord_col,
+                &data.coord_pic,
+                m,
+                nv,
+            );
+        } else {
+            fill_world(model, data, Some(m));
+        }
+    };
     let (_, cs) = out.strides();
     if cs == nv || nv <= 1 {
         // SAFETY: row stride 1 (the view type's) and column stride nv: the view's nv·nv
         // entries are exactly the contiguous run from its first, borrowed mutably here.
         let m = unsafe { std::slice::from_raw_parts_mut(out.as_mut_ptr(), nv * nv) };
-        fill_mass_matrix(model, &data.coord_os, &data.seg_ic, m, nv);
+        fill(data, m);
         super::check_matrix_slice("crba", "M", nv, m, model, &[("q", q)])
     } else {
         // A view with gaps between its columns: fill the workspace's matrix and copy.
-        let m = &mut data.mass_matrix;
-        fill_mass_matrix(model, &data.coord_os, &data.seg_ic, m, nv);
-        out.copy_from(&DMatrixView::from_slice(m, nv, nv));
-        super::check_matrix_slice("crba", "M", nv, m, model, &[("q", q)])
+        let mut m = std::mem::take(&mut data.mass_matrix);
+        fill(data, &mut m);
+        out.copy_from(&DMatrixView::from_slice(&m, nv, nv));
+        let checked = super::check_matrix_slice("crba", "M", nv, &m, model, &[("q", q)]);
+        data.mass_matrix = m;
+        checked
     }
 }
 
@@ -123,6 +171,75 @@ fn crba_prepare(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
     Ok(())
 }
 
+/// Whether every coordinate has all the earlier ones as ancestors (a serial chain): each has at
+/// most the ones before it, so the ancestor lists hold nv(nv − 1)/2 entries exactly then.
+#[inline]
+fn is_chain(model: &Model) -> bool {
+    let nv = model.nv();
+    model.coord_anc.len() == nv * nv.saturating_sub(1) / 2
+}
+
+/// The world-coordinate fill into `out` (the workspace's matrix when `None`): a serial chain by
+/// [`fill_chain`], any tree by [`fill_mass_matrix`].
+fn fill_world(model: &Model, data: &mut Data, out: Option<&mut [f64]>) {
+    let nv = model.nv();
+    let Data {
+        coord_os,
+        coord_os_soa,
+        seg_ic,
+        mass_matrix,
+        ..
+    } = data;
+    let m = match out {
+        Some(m) => m,
+        None => &mut mass_matrix[..],
+    };
+    if is_chain(model) {
+        fill_chain(model, coord_os, coord_os_soa, seg_ic, m, nv);
+    } else {
+        fill_mass_matrix(model, coord_os, seg_ic, m, nv);
+    }
+}
+
+/// [`fill_mass_matrix`] for a serial chain (coordinate c's ancestors are exactly 0..c): the
+/// columns `S_a` by component in `soa`, so that the entries `M_ac = S_aᵀ F` of a column are one
+/// contiguous loop over a that the compiler vectorises.
+fn fill_chain(
+    model: &Model,
+    coord_os: &[Motion],
+    soa: &mut [f64],
+    seg_ic: &[Inertia],
+    m: &mut [f64],
+    nv: usize,
+) {
+    assert!(m.len() == nv * nv && coord_os.len() == nv && soa.len() == 6 * nv);
+    for (a, s) in coord_os.iter().enumerate() {
+        soa[a] = s.ang.x;
+        soa[nv + a] = s.ang.y;
+        soa[2 * nv + a] = s.ang.z;
+        soa[3 * nv + a] = s.lin.x;
+        soa[4 * nv + a] = s.lin.y;
+        soa[5 * nv + a] = s.lin.z;
+    }
+    let (wx, rest) = soa.split_at(nv);
+    let (wy, rest) = rest.split_at(nv);
+    let (wz, rest) = rest.split_at(nv);
+    let (vx, rest) = rest.split_at(nv);
+    let (vy, vz) = rest.split_at(nv);
+    for c in 0..nv {
+        let f = seg_ic[model.seg_of[c]].mul_motion(&coord_os[c]);
+        let (n, l) = (f.ang, f.lin);
+        let k = c + 1;
+        let col = &mut m[c * nv..c * nv + k];
+        let (wx, wy, wz, vx, vy, vz) = (&wx[..k], &wy[..k], &wz[..k], &vx[..k], &vy[..k], &vz[..k]);
+        for a in 0..k {
+            col[a] =
+                wx[a] * n.x + wy[a] * n.y + wz[a] * n.z + vx[a] * l.x + vy[a] * l.y + vz[a] * l.z;
+        }
+    }
+    mirror_upper(m, nv);
+}
+
 /// Fills the column-major nv × nv `m` (every entry) from the composite inertias of
 /// [`crba_prepare`].
 fn fill_mass_matrix(
@@ -166,6 +283,165 @@ fn fill_mass_matrix(
     mirror_upper(m, nv);
 }
 
+/// The checks, and per coordinate (a collapsed joint's massless links included) the transform
+/// from the frame before it, its subspace column and its composite inertia, in its own frame
+/// (RBDA table 6.2: `I^c_λ(i) += λX_iᵀ I^c_i λX_i`). A coordinate about a coordinate axis with
+/// an unrotated origin (the URDF models here) has an elementary transform and a unit column.
+fn body_frame_prepare(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    data.check(model)?;
+    model.check_q("q", q)?;
+    let nv = model.nv();
+    let Data {
+        coord_xe,
+        coord_col,
+        coord_pic,
+        sincos,
+        ..
+    } = data;
+    assert!(coord_xe.len() == nv && coord_col.len() == nv && coord_pic.len() == nv);
+    for seg in &model.segs {
+        let n = seg.n;
+        for j in 0..n {
+            let c = seg.coords[j];
+            // X_c = X_J(q_c) X_T(c): X_T the tree transform for the first joint, the inner
+            // rotation (no translation) for the later ones of a collapsed joint.
+            let (e_t, r) = if j == 0 {
+                let e = (!seg.tree_rot_identity).then_some(&seg.tree.rot);
+                (e, seg.tree.trans)
+            } else {
+                (seg.inner_rot[j].as_ref(), Vector3::zeros())
+            };
+            let (kind, axis) = (seg.axis_kinds[j], &seg.axes[j]);
+            let x = &mut coord_xe[c];
+            if seg.kind == JointKind::Prismatic {
+                // X_J = (1, a q): E = E_T, r = r_T + E_Tᵀ a q.
+                let d = axis * q[c];
+                match e_t {
+                    Some(e) => {
+                        x.kind = ElemRot::Dense;
+                        x.rot = *e;
+                        x.trans = r + e.tr_mul(&d);
+                    }
+                    None => {
+                        x.kind = ElemRot::Identity;
+                        x.trans = r + d;
+                    }
+                }
+                coord_col[c] = SubspaceCol::new(kind, axis, true);
+            } else {
+                let sc = sin_cos(q[c]);
+                sincos[c] = sc;
+                x.kind = match (kind, e_t) {
+                    (AxisKind::X, None) => ElemRot::X,
+                    (AxisKind::Y, None) => ElemRot::Y,
+                    (AxisKind::Z, None) => ElemRot::Z,
+                    (_, e) => {
+                        x.rot = rot_t_mat(kind, axis, sc, e.unwrap_or(&Matrix3::identity()));
+                        ElemRot::Dense
+                    }
+                };
+                (x.s, x.c) = sc;
+                x.trans = r;
+                coord_col[c] = SubspaceCol::new(kind, axis, false);
+            }
+            x.finish();
+            coord_pic[c] = if j + 1 == n {
+                PackedInertia::from_inertia(&seg.inertia)
+            } else {
+                PackedInertia::ZERO
+            };
+        }
+    }
+    for c in (0..nv).rev() {
+        let p = model.coord_parent[c];
+        if p != usize::MAX {
+            let up = coord_xe[c].inertia_to_parent(&coord_pic[c]);
+            coord_pic[p].add_assign(&up);
+        }
+    }
+    Ok(())
+}
+
+/// Fills the column-major nv × nv `m` (every entry) from [`body_frame_prepare`]'s transforms,
+/// columns and composite inertias: column c starts as `F = I^c_c S_c` and is carried to each
+/// coordinate before it on the way to the base (`F ← Xᵀ F`), where `M_ac = S_aᵀ F` (RBDA table
+/// 6.2). The upper triangle is written down each column as in [`fill_mass_matrix`], the
+/// other-branch zeros from the build-time list, the lower triangle mirrored.
+fn fill_body_frame(
+    model: &Model,
+    xs: &[ElemTransform],
+    cols: &[SubspaceCol],
+    ics: &[PackedInertia],
+    m: &mut [f64],
+    nv: usize,
+) {
+    assert!(
+        m.len() == nv * nv
+            && xs.len() == nv
+            && cols.len() == nv
+            && ics.len() == nv
+            && model.coord_parent.len() == nv
+    );
+    // Small matrices (a few cache lines) take both triangles as they go; larger ones the upper
+    // triangle down each column and the mirror in tiles afterwards.
+    if nv <= 16 {
+        walk_columns::<true>(model, xs, cols, ics, m, nv);
+        for &i in &model.mass_zero {
+            let i = i as usize;
+            let (a, c) = (i % nv, i / nv);
+            // SAFETY: every listed offset is a + c·nv with a < c < nv
+            // (build::mass_zero_entries), so c + a·nv < nv·nv too.
+            unsafe {
+                *m.get_unchecked_mut(i) = 0.0;
+                *m.get_unchecked_mut(c + a * nv) = 0.0;
+            }
+        }
+    } else {
+        walk_columns::<false>(model, xs, cols, ics, m, nv);
+        for &i in &model.mass_zero {
+            // SAFETY: every listed offset is a + c·nv with a < c < nv (build::mass_zero_entries).
+            unsafe { *m.get_unchecked_mut(i as usize) = 0.0 };
+        }
+        mirror_upper(m, nv);
+    }
+}
+
+/// The walk of [`fill_body_frame`], writing the lower triangle too with `BOTH`.
+#[inline(always)]
+fn walk_columns<const BOTH: bool>(
+    model: &Model,
+    xs: &[ElemTransform],
+    cols: &[SubspaceCol],
+    ics: &[PackedInertia],
+    m: &mut [f64],
+    nv: usize,
+) {
+    let parent = &model.coord_parent;
+    for c in 0..nv {
+        let col = c * nv;
+        let mut f = cols[c].of6(&ics[c]);
+        // SAFETY: c < nv, every coordinate before c is smaller than c (λ(i) < i), and m has
+        // nv·nv entries, the per-coordinate slices nv (asserted by the caller).
+        unsafe {
+            *m.get_unchecked_mut(c + col) = cols[c].dot6(&f);
+            let mut a = c;
+            loop {
+                let p = *parent.get_unchecked(a);
+                if p == usize::MAX {
+                    break;
+                }
+                f = xs.get_unchecked(a).inv_apply_force6(&f);
+                let v = cols.get_unchecked(p).dot6(&f);
+                *m.get_unchecked_mut(p + col) = v;
+                if BOTH {
+                    *m.get_unchecked_mut(c + p * nv) = v;
+                }
+                a = p;
+            }
+        }
+    }
+}
+
 /// Copies the strict upper triangle of a column-major nv × nv matrix onto the lower one, in
 /// 8 × 8 tiles so that both the reads and the writes stay within a few cache lines.
 fn mirror_upper(m: &mut [f64], nv: usize) {
@@ -188,6 +464,187 @@ fn mirror_upper(m: &mut [f64], nv: usize) {
                 for i in ib.max(j + 1)..(ib + T).min(nv) {
                     // SAFETY: i, j < nv and m has nv·nv entries (asserted by the caller).
                     unsafe { *m.get_unchecked_mut(i + j * nv) = *m.get_unchecked(j + i * nv) };
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::fmt::Write;
+
+    /// M by the body-frame variant.
+    fn body(model: &Model, q: &[f64]) -> Vec<f64> {
+        let (mut data, nv) = (model.data(), model.nv());
+        body_frame_prepare(model, &mut data, q).unwrap();
+        let mut m = vec![f64::NAN; nv * nv];
+        fill_body_frame(
+            model,
+            &data.coord_xe,
+            &data.coord_col,
+            &data.coord_pic,
+            &mut m,
+            nv,
+        );
+        m
+    }
+
+    /// M by the world variant, the tree fill and (for a chain) the chain fill.
+    fn world(model: &Model, q: &[f64]) -> (Vec<f64>, Option<Vec<f64>>) {
+        let (mut data, nv) = (model.data(), model.nv());
+        crba_prepare(model, &mut data, q).unwrap();
+        let mut m = vec![f64::NAN; nv * nv];
+        fill_mass_matrix(model, &data.coord_os, &data.seg_ic, &mut m, nv);
+        let chain = is_chain(model).then(|| {
+            let mut c = vec![f64::NAN; nv * nv];
+            let Data {
+                coord_os,
+                coord_os_soa,
+                seg_ic,
+                ..
+            } = &mut data;
+            fill_chain(model, coord_os, coord_os_soa, seg_ic, &mut c, nv);
+            c
+        });
+        (m, chain)
+    }
+
+    /// A small deterministic generator (xorshift) for the trees below.
+    struct Lcg(u64);
+    impl Lcg {
+        fn unit(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.unit()
+        }
+        fn below(&mut self, n: usize) -> usize {
+            ((self.unit() * n as f64) as usize).min(n - 1)
+        }
+    }
+
+    /// A random tree of `n` massive bodies, each behind one to three joints (revolute about
+    /// coordinate, negative or general axes, or prismatic), later joints at the first's origin
+    /// with or without a rotation (collapsed joints), first origins rotated or not.
+    fn tree(rng: &mut Lcg, n: usize, chain: bool) -> String {
+        let mut s = String::from("<robot name=\"t\"><link name=\"base\"/>");
+        let mut bodies = vec!["base".to_string()];
+        for i in 0..n {
+            let parent = if chain {
+                bodies.last().unwrap().clone()
+            } else {
+                bodies[rng.below(bodies.len())].clone()
+            };
+            let k = 1 + rng.below(3);
+            let mut prev = parent;
+            for j in 0..k {
+                let child = format!("b{i}_{j}");
+                let rpy = if rng.below(2) == 0 {
+                    "0 0 0".to_string()
+                } else {
+                    format!("{} {} {}", rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), 0.3)
+                };
+                let xyz = if j == 0 {
+                    match rng.below(3) {
+                        0 => "0 0 0.3".to_string(),
+                        1 => "0 0 0".to_string(),
+                        _ => format!("{} {} {}", rng.range(-0.3, 0.3), 0.1, rng.range(-0.3, 0.3)),
+                    }
+                } else {
+                    "0 0 0".to_string()
+                };
+                let axis = match rng.below(5) {
+                    0 => "1 0 0".to_string(),
+                    1 => "0 1 0".to_string(),
+                    2 => "0 0 1".to_string(),
+                    3 => "0 -1 0".to_string(),
+                    _ => format!("{} {} 0.5", rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)),
+                };
+                let kind = if k == 1 && rng.below(5) == 0 {
+                    "prismatic"
+                } else {
+                    "revolute"
+                };
+                let _ = write!(
+                    s,
+                    r#"<joint name="j{i}_{j}" type="{kind}"><parent link="{prev}"/><child link="{child}"/><origin xyz="{xyz}" rpy="{rpy}"/><axis xyz="{axis}"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>"#
+                );
+                if j + 1 < k {
+                    let _ = write!(s, r#"<link name="{child}"/>"#);
+                } else {
+                    let (m, a, b) = (
+                        rng.range(0.5, 3.0),
+                        rng.range(0.02, 0.1),
+                        rng.range(0.02, 0.1),
+                    );
+                    let _ = write!(
+                        s,
+                        r#"<link name="{child}"><inertial><origin xyz="{} {} {}" rpy="0.2 0 0.1"/><mass value="{m}"/><inertia ixx="{a}" ixy="0" ixz="0" iyy="{b}" iyz="0" izz="{}"/></inertial></link>"#,
+                        rng.range(-0.1, 0.1),
+                        rng.range(-0.1, 0.1),
+                        rng.range(-0.2, 0.2),
+                        (a + b) * 0.7
+                    );
+                    bodies.push(child);
+                }
+                prev = format!("b{i}_{j}");
+            }
+        }
+        s + "</robot>"
+    }
+
+    fn assert_close(a: &[f64], b: &[f64], what: &str) {
+        let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-12 * scale,
+                "{what}: entry {k}: {x} vs {y}"
+            );
+        }
+    }
+
+    /// The body-frame variant, the world tree fill and the world chain fill give the same
+    /// matrix (1e-12 of its largest entry), symmetric and with every entry written, on random
+    /// trees and chains (collapsed and not) and on the bench models, whatever size each would
+    /// run at.
+    #[test]
+    fn variants_agree() {
+        let root = env!("CARGO_MANIFEST_DIR");
+        let mut models = Vec::new();
+        for p in [
+            "urdf/gait_skeleton.urdf",
+            "urdf/bench/chain_6.urdf",
+            "urdf/bench/chain_24.urdf",
+        ] {
+            models.push(Model::from_urdf(format!("{root}/{p}")).unwrap());
+        }
+        let mut rng = Lcg(0x2545_f491_4f6c_dd1d);
+        for t in 0..60 {
+            let n = 1 + rng.below(if t % 10 == 0 { 14 } else { 6 });
+            models.push(Model::from_urdf_str(&tree(&mut rng, n, t % 3 == 0)).unwrap());
+        }
+        for model in models {
+            for model in [model.uncollapsed(), model] {
+                let nv = model.nv();
+                for _ in 0..3 {
+                    let q: Vec<f64> = (0..nv).map(|_| rng.range(-3.0, 3.0)).collect();
+                    let b = body(&model, &q);
+                    let (w, chain) = world(&model, &q);
+                    assert!(b.iter().all(|x| x.is_finite()), "an entry left unwritten");
+                    for i in 0..nv {
+                        for j in 0..nv {
+                            assert_eq!(b[i + j * nv], b[j + i * nv]);
+                        }
+                    }
+                    assert_close(&w, &b, "world vs body frame");
+                    if let Some(c) = chain {
+                        assert_close(&c, &b, "chain vs body frame");
+                    }
                 }
             }
         }
