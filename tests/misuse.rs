@@ -329,6 +329,17 @@ fn signal_fits_refuse_what_would_overflow() {
     assert!(CubicSpline::interpolate(&t, &big, SplineEnd::Natural).is_err());
     let e = FourierSeries::fit(&t, &big, 1.0, 3).unwrap_err();
     assert!(e.to_string().contains("rescale"), "{e}");
+    // Scaling or combining series whose coefficients would overflow, or by a weight that is
+    // not finite, is refused by name; a plain scaling is exact.
+    let f = FourierSeries::fit(&t, &y, 1.0, 3).unwrap();
+    let e = f.scaled(f64::MAX).unwrap_err();
+    assert!(e.to_string().contains("scaling a series by"), "{e}");
+    assert!(f.scaled(f64::NAN).is_err());
+    let e = f.combine(f64::MAX, &f, f64::MAX).unwrap_err();
+    assert!(e.to_string().contains("combining two series"), "{e}");
+    assert!(f.combine(1.0, &f, f64::INFINITY).is_err());
+    let g = f.scaled(-2.0).unwrap();
+    assert_eq!(g.value(0.3), -2.0 * f.value(0.3));
     // Negative, zero or non-finite cutoffs and steps.
     for (dt, fc) in [
         (0.01, -6.0),

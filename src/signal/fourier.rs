@@ -303,13 +303,19 @@ impl FourierSeries {
 
     /// The series `c·f(t)` (e.g. `c = −1` for the thesis's sign flips, or the body mass for
     /// moments given in N·m/kg).
-    pub fn scaled(&self, c: f64) -> Self {
+    ///
+    /// # Errors
+    ///
+    /// [`TrajectoryError::InvalidParameter`] when `c` is not finite, or a scaled coefficient or
+    /// the scaled series' derivatives overflow.
+    pub fn scaled(&self, c: f64) -> Result<Self, TrajectoryError> {
         Self {
             period: self.period,
             a0: c * self.a0,
             cos: self.cos.iter().map(|x| c * x).collect(),
             sin: self.sin.iter().map(|x| c * x).collect(),
         }
+        .finite_or(|| format!("scaling a series by {c:e}"))
     }
 
     /// The series `a·self + b·other` (e.g. the thesis's `KF − HF`). Both must have the same
@@ -317,7 +323,8 @@ impl FourierSeries {
     ///
     /// # Errors
     ///
-    /// [`TrajectoryError::InvalidParameter`] when the periods differ.
+    /// [`TrajectoryError::InvalidParameter`] when the periods differ, or when a coefficient of
+    /// the result or its derivatives are not finite (`a` or `b` not finite, or an overflow).
     pub fn combine(&self, a: f64, other: &Self, b: f64) -> Result<Self, TrajectoryError> {
         if (self.period - other.period).abs() > 1e-12 * self.period {
             return Err(TrajectoryError::InvalidParameter(format!(
@@ -327,7 +334,7 @@ impl FourierSeries {
         }
         let k = self.harmonics().max(other.harmonics());
         let get = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
-        Ok(Self {
+        Self {
             period: self.period,
             a0: a * self.a0 + b * other.a0,
             cos: (0..k)
@@ -336,7 +343,31 @@ impl FourierSeries {
             sin: (0..k)
                 .map(|i| a * get(&self.sin, i) + b * get(&other.sin, i))
                 .collect(),
-        })
+        }
+        .finite_or(|| format!("combining two series with weights {a:e} and {b:e}"))
+    }
+
+    /// `self` when its coefficients are finite and its value and derivatives stay within double
+    /// precision (as [`FourierSeries::new`] checks), else the error, prefixed by `what`.
+    fn finite_or(self, what: impl Fn() -> String) -> Result<Self, TrajectoryError> {
+        let bad = std::iter::once(&self.a0)
+            .chain(&self.cos)
+            .chain(&self.sin)
+            .find(|x| !x.is_finite())
+            .copied();
+        let checked = match bad {
+            Some(x) => Err(TrajectoryError::InvalidParameter(format!(
+                "a coefficient is {x:e}, outside double precision"
+            ))),
+            None => self.check_derivatives(),
+        };
+        match checked {
+            Ok(()) => Ok(self),
+            Err(TrajectoryError::InvalidParameter(m)) => Err(TrajectoryError::InvalidParameter(
+                format!("{}: {m}", what()),
+            )),
+            Err(e) => Err(e),
+        }
     }
 
     /// Root-mean-square of `value(tᵢ) − yᵢ` over the samples (lengths must match).
@@ -743,7 +774,7 @@ mod tests {
     #[test]
     fn fourier_set_matches_single_series() {
         let f = known();
-        let g = f.shifted(0.1).scaled(-2.0);
+        let g = f.shifted(0.1).scaled(-2.0).unwrap();
         let h = f.combine(1.0, &g, -1.0).unwrap();
         let mut set = FourierSet::new(&[f.clone(), g.clone(), h.clone()]).unwrap();
         let (mut q, mut qd, mut qdd) = ([0.0; 3], [0.0; 3], [0.0; 3]);

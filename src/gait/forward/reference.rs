@@ -137,7 +137,13 @@ impl NormalGaitReference {
                         } else {
                             "st_hip_flex"
                         };
-                        Some((fit(n, &tq[idx(src)])?.scaled(-1.0), true))
+                        let negated = fit(n, &tq[idx(src)])?.scaled(-1.0).map_err(|source| {
+                            ForwardError::Fit {
+                                what: n.to_string(),
+                                source,
+                            }
+                        })?;
+                        Some((negated, true))
                     } else {
                         Some((fit(n, &tq[idx(n)])?, false))
                     };
