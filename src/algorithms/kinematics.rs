@@ -67,7 +67,11 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     // to about 2⁻⁸⁵ since n has at most 20 bits and PIO2_1 33.
     // Round to nearest by adding and subtracting 1.5·2⁵² (no libm call without SSE4.1).
     const ROUND: f64 = 6_755_399_441_055_744.0;
-    let n = (x * INV_PIO2 + ROUND) - ROUND;
+    let t = x * INV_PIO2 + ROUND;
+    let n = t - ROUND;
+    // t's last mantissa bits are n's two's complement (its ulp is 1 and ROUND's low bits 0):
+    // the quadrant without a float-to-integer conversion.
+    let quadrant = t.to_bits();
     let y = (x - n * PIO2_1) - n * PIO2_1T;
     let z = y * y;
     let w = z * z;
@@ -77,12 +81,16 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     let hz = 0.5 * z;
     let one_m = 1.0 - hz;
     let cos = one_m + (((1.0 - one_m) - hz) + z * rc);
-    match (n as i64) & 3 {
-        0 => (sin, cos),
-        1 => (cos, -sin),
-        2 => (-sin, -cos),
-        _ => (-cos, sin),
-    }
+    // The quadrant n mod 4 without branches (random joint angles make a branch unpredictable):
+    // an odd n swaps sin and cos, bit 1 of n flips the sign of sin and bit 1 of n + 1 that of
+    // cos — (sin, cos), (cos, −sin), (−sin, −cos), (−cos, sin).
+    let swap = 0u64.wrapping_sub(quadrant & 1);
+    let (sb, cb) = (sin.to_bits(), cos.to_bits());
+    let s = (sb & !swap) | (cb & swap);
+    let c = (cb & !swap) | (sb & swap);
+    let s_sign = (quadrant & 2) << 62;
+    let c_sign = (quadrant.wrapping_add(1) & 2) << 62;
+    (f64::from_bits(s ^ s_sign), f64::from_bits(c ^ c_sign))
 }
 
 /// Dynamics-body transforms `s_X_λ(s)` and motion-subspace columns for configuration `q`, for the

@@ -135,6 +135,27 @@ pub(crate) fn largest_input(
     }
 }
 
+/// Whether every entry of every slice is finite, in one branch-free pass per slice (`0·x` is 0
+/// for a finite `x`, NaN otherwise; four running sums). The entry points' fast path: when it
+/// holds, the per-entry checks (which name the entry at fault) cannot fail and are skipped.
+#[inline]
+pub(crate) fn all_finite(slices: &[&[f64]]) -> bool {
+    let mut acc = [0.0; 4];
+    for s in slices {
+        let chunks = s.chunks_exact(4);
+        let rest = chunks.remainder();
+        for c in chunks {
+            for k in 0..4 {
+                acc[k] += c[k] * 0.0;
+            }
+        }
+        for (k, x) in rest.iter().enumerate() {
+            acc[k] += x * 0.0;
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) == 0.0
+}
+
 /// [`check_matrix`] for a contiguous column-major matrix: one branch-free pass (`0·x` is 0 for
 /// a finite `x`, NaN otherwise; eight sums, so it vectorises) and the locating pass only when it
 /// fails. On crba/chain_96 the per-entry test cost 37 % of the call (callgrind); this ~6 %.

@@ -2,12 +2,13 @@
 
 use super::external::{accumulate, ExternalForce};
 use super::kinematics::{
-    fill_body_velocities, seg_rot, update_body_placements, update_link_transforms,
+    fill_body_velocities, seg_rot, sin_cos, update_body_placements, update_link_transforms,
     update_segment_transforms, x_apply_motion, x_inv_apply_force,
 };
 use crate::error::Result;
-use crate::model::{check_out, check_vector, Data, JointKind, Model};
-use crate::spatial::{Force, Motion};
+use crate::model::{check_out, check_vector, Data, DynBody, JointKind, Model};
+use crate::spatial::elementary::{add_cross_axis, force_rot_axis, motion_rot_t_axis};
+use crate::spatial::{AxisKind, Force, Motion};
 use nalgebra::Vector3;
 
 /// Inverse dynamics: the joint torques `τ = M(q)·a + C(q, v)·v + g(q)` (length nv), borrowed
@@ -71,17 +72,32 @@ pub fn rnea_into(
     out: &mut [f64],
 ) -> Result<()> {
     data.check(model)?;
-    model.check_q("q", q)?;
-    check_vector("v", v, model.nv())?;
-    check_vector("a", a, model.nv())?;
-    check_out("out", out, model.nv())?;
-    update_segment_transforms(model, data, q);
-    if !fext.is_empty() {
+    let nv = model.nv();
+    // Fast path: right lengths and all finite (one branch-free pass); otherwise the checks in
+    // order, which name the argument and entry at fault.
+    if !(q.len() == model.nq()
+        && v.len() == nv
+        && a.len() == nv
+        && out.len() == nv
+        && super::all_finite(&[q, v, a]))
+    {
+        model.check_q("q", q)?;
+        check_vector("v", v, nv)?;
+        check_vector("a", a, nv)?;
+        check_out("out", out, nv)?;
+    }
+    if fext.is_empty() {
+        rnea_kernel(model, data, q, v, a, out);
+    } else {
+        update_segment_transforms(model, data, q);
         update_link_transforms(model, data, q);
         update_body_placements(model, data);
         accumulate(model, data, fext)?;
+        rnea_passes(model, data, v, a, true, out);
     }
-    rnea_passes(model, data, v, a, !fext.is_empty(), out);
+    if super::all_finite(&[out]) {
+        return Ok(());
+    }
     super::check_output(
         "rnea",
         "τ",
@@ -157,6 +173,134 @@ pub(crate) fn segment_subspace_motion(model: &Model, data: &Data, k: usize, qdd:
     match seg.kind {
         JointKind::Prismatic => Motion::new(Vector3::zeros(), w),
         _ => Motion::new(w, Vector3::zeros()),
+    }
+}
+
+/// Whether segment `seg` runs on RNEA's elementary kernel: revolute joints about coordinate
+/// axes (`+x`, `+y`, `+z`), the first origin unrotated and the later ones coincident with it
+/// and unrotated (a single such joint, or a collapsed chain of two or three, as every joint of
+/// the gait skeleton and the bench chains).
+#[inline(always)]
+fn elementary(seg: &DynBody) -> bool {
+    seg.custom.is_none()
+        && seg.kind == JointKind::Revolute
+        && seg.tree_rot_identity
+        && (0..seg.n).all(|j| {
+            seg.axis_kinds[j] != AxisKind::General && (j == 0 || seg.inner_rot[j].is_none())
+        })
+}
+
+/// Table 5.1 without external forces, transforms included (no checks). When every segment is
+/// [`elementary`] (the gait skeleton, the bench chains) each runs the uncollapsed recursion
+/// through its massless links, one elementary rotation per joint (RBDA eqs. 5.7–5.9 with
+/// `X_J` a rotation about a coordinate axis, `S = e_I`, `Ṡ = 0`): no 3×3 matrix, no subspace
+/// columns, cross products with the axis as component swaps, and the massless links'
+/// velocities on the way. Only `(sin q, cos q)` is written to the workspace then (`seg_x` and
+/// `seg_s` are left as they were). Any other model runs [`rnea_passes`] on the segment
+/// transforms (one path per model, so that the custom-joint kernels stay inlined there).
+fn rnea_kernel(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64], tau: &mut [f64]) {
+    if !model.segs.iter().all(elementary) {
+        update_segment_transforms(model, data, q);
+        rnea_passes(model, data, v, a, false, tau);
+        return;
+    }
+    for seg in &model.segs {
+        for &c in &seg.coords[..seg.n] {
+            data.sincos[c] = sin_cos(q[c]);
+        }
+    }
+    let a0 = Motion::new(Vector3::zeros(), -model.gravity);
+    let ns = model.segs.len();
+    for k in 0..ns {
+        elementary_forward(model, data, k, v, a, &a0);
+    }
+    for k in (0..ns).rev() {
+        elementary_backward(model, data, k, tau);
+    }
+}
+
+/// One joint of an elementary segment, forward: `v ← X_J v + e_I q̇`,
+/// `a ← X_J a + e_I q̈ + v ×ₘ e_I q̇` (RBDA eqs. 5.7, 5.8).
+#[inline(always)]
+fn joint_forward<const I: usize>(
+    sc: (f64, f64),
+    qd: f64,
+    qdd: f64,
+    v: &mut Motion,
+    a: &mut Motion,
+) {
+    *v = motion_rot_t_axis::<I>(sc.0, sc.1, v);
+    v.ang[I] += qd;
+    *a = motion_rot_t_axis::<I>(sc.0, sc.1, a);
+    a.ang[I] += qdd;
+    add_cross_axis::<I>(a, v, qd);
+}
+
+/// The forward pass of an [`elementary`] segment.
+#[inline(always)]
+fn elementary_forward(
+    model: &Model,
+    data: &mut Data,
+    k: usize,
+    qd: &[f64],
+    qdd: &[f64],
+    a0: &Motion,
+) {
+    let seg = &model.segs[k];
+    let r = &seg.tree.trans;
+    // X_T: a translation by r (E = 1).
+    let shift = |m: &Motion| Motion::new(m.ang, m.lin - r.cross(&m.ang));
+    let (mut vi, mut ai) = match seg.parent {
+        Some(p) => (shift(&data.seg_v[p]), shift(&data.seg_a[p])),
+        None => (Motion::ZERO, shift(a0)),
+    };
+    let n = seg.n;
+    for j in 0..n {
+        let c = seg.coords[j];
+        let (sc, w, dw) = (data.sincos[c], qd[c], qdd[c]);
+        match seg.axis_kinds[j] {
+            AxisKind::X => joint_forward::<0>(sc, w, dw, &mut vi, &mut ai),
+            AxisKind::Y => joint_forward::<1>(sc, w, dw, &mut vi, &mut ai),
+            _ => joint_forward::<2>(sc, w, dw, &mut vi, &mut ai),
+        }
+        // The massless links' velocities (the last is the segment's body, seg.body).
+        data.v[c] = vi;
+    }
+    let inertia = &seg.inertia;
+    let f = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
+    data.seg_v[k] = vi;
+    data.seg_a[k] = ai;
+    data.seg_f[k] = f;
+}
+
+/// The backward pass of an [`elementary`] segment: `τ_j = e_Iᵀ n_j`, the force carried back
+/// through each joint's rotation and the tree translation to the parent (RBDA eq. 5.10).
+#[inline(always)]
+fn elementary_backward(model: &Model, data: &mut Data, k: usize, tau: &mut [f64]) {
+    let seg = &model.segs[k];
+    let mut f = data.seg_f[k];
+    for j in (0..seg.n).rev() {
+        let c = seg.coords[j];
+        let (s, co) = data.sincos[c];
+        match seg.axis_kinds[j] {
+            AxisKind::X => {
+                tau[c] = f.ang[0];
+                f = force_rot_axis::<0>(s, co, &f);
+            }
+            AxisKind::Y => {
+                tau[c] = f.ang[1];
+                f = force_rot_axis::<1>(s, co, &f);
+            }
+            _ => {
+                tau[c] = f.ang[2];
+                f = force_rot_axis::<2>(s, co, &f);
+            }
+        }
+    }
+    if let Some(p) = seg.parent {
+        // X_Tᵀ f for a translation by r.
+        let fp = Force::new(f.ang + seg.tree.trans.cross(&f.lin), f.lin);
+        data.seg_f[p] += fp;
     }
 }
 
@@ -251,8 +395,7 @@ pub fn nonlinear_effects_into(
     model.check_q("q", q)?;
     check_vector("v", v, model.nv())?;
     check_out("out", out, model.nv())?;
-    update_segment_transforms(model, data, q);
-    zero_passes(model, data, Some(v), out);
+    zero_passes(model, data, q, Some(v), out);
     super::check_output(
         "nonlinear_effects",
         "τ",
@@ -289,17 +432,16 @@ pub fn gravity_torques_into(
     data.check(model)?;
     model.check_q("q", q)?;
     check_out("out", out, model.nv())?;
-    update_segment_transforms(model, data, q);
-    zero_passes(model, data, None, out);
+    zero_passes(model, data, q, None, out);
     super::check_output("gravity_torques", "τ", out, model, &[("q", q)], &[])
 }
 
-fn zero_passes(model: &Model, data: &mut Data, v: Option<&[f64]>, out: &mut [f64]) {
+fn zero_passes(model: &Model, data: &mut Data, q: &[f64], v: Option<&[f64]>, out: &mut [f64]) {
     // `data.zeros` stays all zero; taken out for the call so no allocation is needed.
     let zeros = std::mem::take(&mut data.zeros);
     match v {
-        Some(v) => rnea_passes(model, data, v, &zeros, false, out),
-        None => rnea_passes(model, data, &zeros, &zeros, false, out),
+        Some(v) => rnea_kernel(model, data, q, v, &zeros, out),
+        None => rnea_kernel(model, data, q, &zeros, &zeros, out),
     }
     data.zeros = zeros;
 }

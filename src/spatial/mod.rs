@@ -13,6 +13,7 @@
 //!   symmetric 6×6 matrices ([`Matrix6`]).
 
 pub mod distance;
+pub(crate) mod elementary;
 pub mod rotation;
 
 pub use rotation::AxisKind;
