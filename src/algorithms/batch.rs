@@ -24,7 +24,8 @@ const SERIAL_STATES: usize = 64;
 /// and `data` is a workspace of `model` reused across the states a worker runs (made with
 /// [`Model::data`], so with the default pivot tolerance; set another inside `f` if needed).
 /// With the `parallel` feature and more than a few dozen states the states run on rayon's pool
-/// in contiguous blocks, one workspace per block; without it, in order on the calling thread.
+/// in contiguous blocks of 64, a workspace per piece of work rayon splits off; without it, in
+/// order on the calling thread.
 ///
 /// # Errors
 /// [`Error::Dimension`] naming `out` when it is not `n · width` long;
@@ -46,22 +47,26 @@ where
     #[cfg(feature = "parallel")]
     if n > SERIAL_STATES {
         use rayon::prelude::*;
-        // A few blocks per thread balance the load; each block reuses one workspace.
-        let blocks = 4 * rayon::current_num_threads().max(1);
-        let block_rows = n.div_ceil(blocks).max(SERIAL_STATES / 2);
+        // Blocks of a few dozen states balance the load even when another process holds a
+        // core; a workspace is made per piece of work rayon splits off (`map_init`), not per
+        // block.
+        let block_rows = SERIAL_STATES;
         let first_error = out
             .par_chunks_mut(block_rows * width)
             .enumerate()
-            .filter_map(|(b, block)| {
-                let mut data = model.data();
-                for (j, o) in block.chunks_mut(width).enumerate() {
-                    let i = b * block_rows + j;
-                    if let Err(e) = f(&mut data, i, o) {
-                        return Some((i, e));
+            .map_init(
+                || model.data(),
+                |data, (b, block)| {
+                    for (j, o) in block.chunks_mut(width).enumerate() {
+                        let i = b * block_rows + j;
+                        if let Err(e) = f(data, i, o) {
+                            return Some((i, e));
+                        }
                     }
-                }
-                None
-            })
+                    None
+                },
+            )
+            .flatten()
             .min_by_key(|(i, _)| *i);
         return first_error.map_or(Ok(()), |(i, e)| Err(at(i, e)));
     }

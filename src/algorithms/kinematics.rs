@@ -43,8 +43,44 @@ pub(crate) fn x_inv_apply_force(e: &Rot, r: &Vector3<f64>, f: &Force) -> Force {
 /// (`__kernel_sin`, `__kernel_cos`, |error| < 1 ulp on [−π/4, π/4]). Outside |x| < 2¹⁹·π/2 it
 /// defers to the standard library.
 #[inline]
-#[allow(clippy::excessive_precision)] // the fdlibm constants, as published
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    if x.is_nan() || x.abs() >= 823_550.0 {
+        return x.sin_cos();
+    }
+    let (sin, cos, n, _) = sin_cos_reduced(x);
+    match (n as i64) & 3 {
+        0 => (sin, cos),
+        1 => (cos, -sin),
+        2 => (-sin, -cos),
+        _ => (-cos, sin),
+    }
+}
+
+/// [`sin_cos`], the same bits, with the quadrant applied without branches: for angles that
+/// change from call to call (a trajectory, random states) the four-way match of [`sin_cos`]
+/// is unpredictable; this costs ~10 instructions more at a fixed angle (RNEA's kernel).
+#[inline]
+pub(crate) fn sin_cos_branchless(x: f64) -> (f64, f64) {
+    if x.is_nan() || x.abs() >= 823_550.0 {
+        return x.sin_cos();
+    }
+    let (sin, cos, _, quadrant) = sin_cos_reduced(x);
+    // An odd quadrant swaps sin and cos, its bit 1 flips the sign of sin and bit 1 of
+    // quadrant + 1 that of cos: (sin, cos), (cos, −sin), (−sin, −cos), (−cos, sin).
+    let swap = 0u64.wrapping_sub(quadrant & 1);
+    let (sb, cb) = (sin.to_bits(), cos.to_bits());
+    let s = (sb & !swap) | (cb & swap);
+    let c = (cb & !swap) | (sb & swap);
+    let s_sign = (quadrant & 2) << 62;
+    let c_sign = (quadrant.wrapping_add(1) & 2) << 62;
+    (f64::from_bits(s ^ s_sign), f64::from_bits(c ^ c_sign))
+}
+
+/// The reduction and kernels of [`sin_cos`] for |x| < 2¹⁹·π/2: `(sin y, cos y, n, bits)` with
+/// `x = n·π/2 + y`, |y| ≤ π/4, and `bits` whose last two are `n mod 4`.
+#[inline(always)]
+#[allow(clippy::excessive_precision)] // the fdlibm constants, as published
+fn sin_cos_reduced(x: f64) -> (f64, f64, f64, u64) {
     const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
     const PIO2_1: f64 = 1.570_796_326_734_125_614_17; // first 33 bits of π/2
     const PIO2_1T: f64 = 6.077_100_506_506_192_249_32e-11; // π/2 − PIO2_1
@@ -60,18 +96,13 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     const C4: f64 = -2.755_731_435_139_066_330_35e-7;
     const C5: f64 = 2.087_572_321_298_174_827_90e-9;
     const C6: f64 = -1.135_964_755_778_819_482_65e-11;
-    if x.is_nan() || x.abs() >= 823_550.0 {
-        return x.sin_cos();
-    }
     // n = nearest integer of x·2/π (exact in f64 here); y = x − n·π/2 in two parts, exact
     // to about 2⁻⁸⁵ since n has at most 20 bits and PIO2_1 33.
-    // Round to nearest by adding and subtracting 1.5·2⁵² (no libm call without SSE4.1).
+    // Round to nearest by adding and subtracting 1.5·2⁵² (no libm call without SSE4.1); the
+    // sum's last mantissa bits are then n's two's complement (its ulp is 1).
     const ROUND: f64 = 6_755_399_441_055_744.0;
     let t = x * INV_PIO2 + ROUND;
     let n = t - ROUND;
-    // t's last mantissa bits are n's two's complement (its ulp is 1 and ROUND's low bits 0):
-    // the quadrant without a float-to-integer conversion.
-    let quadrant = t.to_bits();
     let y = (x - n * PIO2_1) - n * PIO2_1T;
     let z = y * y;
     let w = z * z;
@@ -81,16 +112,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     let hz = 0.5 * z;
     let one_m = 1.0 - hz;
     let cos = one_m + (((1.0 - one_m) - hz) + z * rc);
-    // The quadrant n mod 4 without branches (random joint angles make a branch unpredictable):
-    // an odd n swaps sin and cos, bit 1 of n flips the sign of sin and bit 1 of n + 1 that of
-    // cos — (sin, cos), (cos, −sin), (−sin, −cos), (−cos, sin).
-    let swap = 0u64.wrapping_sub(quadrant & 1);
-    let (sb, cb) = (sin.to_bits(), cos.to_bits());
-    let s = (sb & !swap) | (cb & swap);
-    let c = (cb & !swap) | (sb & swap);
-    let s_sign = (quadrant & 2) << 62;
-    let c_sign = (quadrant.wrapping_add(1) & 2) << 62;
-    (f64::from_bits(s ^ s_sign), f64::from_bits(c ^ c_sign))
+    (sin, cos, n, t.to_bits())
 }
 
 /// Dynamics-body transforms `s_X_λ(s)` and motion-subspace columns for configuration `q`, for the
@@ -260,7 +282,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 
 #[cfg(test)]
 mod tests {
-    use super::sin_cos;
+    use super::{sin_cos, sin_cos_branchless};
 
     /// The fast `sin_cos` is within 2 ulp (of the result, or of 1 near zeros) of libm's over
     /// the joint-angle range and beyond, and exact at 0.
@@ -283,6 +305,25 @@ mod tests {
         );
         for x in [1e6, -3e7, 1e300, f64::MAX] {
             assert_eq!(sin_cos(x), x.sin_cos());
+        }
+        // The branch-free quadrant gives the same bits, signed zeros and NaN included.
+        let mut x = -20.0;
+        while x < 20.0 {
+            for y in [x, -x] {
+                let (a, b) = (sin_cos(y), sin_cos_branchless(y));
+                assert_eq!(
+                    (a.0.to_bits(), a.1.to_bits()),
+                    (b.0.to_bits(), b.1.to_bits())
+                );
+            }
+            x += 0.000_913;
+        }
+        for x in [0.0, -0.0, 1e6, f64::NAN, f64::INFINITY] {
+            let (a, b) = (sin_cos(x), sin_cos_branchless(x));
+            assert_eq!(
+                (a.0.to_bits(), a.1.to_bits()),
+                (b.0.to_bits(), b.1.to_bits())
+            );
         }
     }
 }

@@ -2,8 +2,8 @@
 
 use super::external::{accumulate, ExternalForce};
 use super::kinematics::{
-    fill_body_velocities, seg_rot, sin_cos, update_body_placements, update_link_transforms,
-    update_segment_transforms, x_apply_motion, x_inv_apply_force,
+    fill_body_velocities, seg_rot, sin_cos_branchless, update_body_placements,
+    update_link_transforms, update_segment_transforms, x_apply_motion, x_inv_apply_force,
 };
 use crate::error::Result;
 use crate::model::{check_out, check_vector, Data, DynBody, JointKind, Model};
@@ -206,7 +206,7 @@ fn rnea_kernel(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64], 
     }
     for seg in &model.segs {
         for &c in &seg.coords[..seg.n] {
-            data.sincos[c] = sin_cos(q[c]);
+            data.sincos[c] = sin_cos_branchless(q[c]);
         }
     }
     let a0 = Motion::new(Vector3::zeros(), -model.gravity);
