@@ -14,6 +14,7 @@
 
 pub mod distance;
 pub(crate) mod elementary;
+pub(crate) mod packed;
 pub mod rotation;
 
 pub use rotation::AxisKind;
