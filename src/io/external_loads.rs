@@ -17,7 +17,7 @@
 //!   nothing). Each identifier selects the columns whose label starts with it, in file order;
 //!   there must be exactly three. Each column becomes the function `ExternalForce` builds:
 //!   a constant (1 row), piecewise linear (2–3 rows), else a cubic GCVSPL spline through all rows
-//!   ([`ColumnFunction`], fitted as [`SplineFit`] says); the data are never filtered. Body names must be bodies of the model or
+//!   ([`crate::signal::ColumnFunction`], fitted as [`SplineFit`] says); the data are never filtered. Body names must be bodies of the model or
 //!   its ground (OpenSim falls back to ground with a warning for an unknown expressed-in body;
 //!   here that is an error).
 //! - **Applying** ([`ExternalLoads::forces_into`]): at time t and configuration q, force and
@@ -33,7 +33,7 @@ use super::motion::{read_storage, IoError, MotionTable};
 use super::osim::{read_tree, Ctx};
 use crate::algorithms::{forward_kinematics, ExternalForce};
 use crate::model::{Data, FrameId, Model};
-use crate::signal::{ColumnFunction, SignalError, SplineFit};
+use crate::signal::{ColumnFunctions, SignalError, SplineFit};
 use nalgebra::{Matrix3, Vector3};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -298,17 +298,15 @@ fn external_force(ctx: &Ctx<'_>, f: usize) -> Result<ExternalForceSpec, External
     Ok(spec)
 }
 
-/// Three data columns as functions of time.
+/// Three data columns as functions of time (sharing the data file's fit).
 #[derive(Debug, Clone, PartialEq)]
-struct Triple([ColumnFunction; 3]);
+struct Triple(ColumnFunctions);
 
 impl Triple {
     fn at(&self, t: f64) -> Result<Vector3<f64>, SignalError> {
-        Ok(Vector3::new(
-            self.0[0].value(t)?,
-            self.0[1].value(t)?,
-            self.0[2].value(t)?,
-        ))
+        let mut v = [0.0; 3];
+        self.0.values_into(t, &mut v)?;
+        Ok(Vector3::from(v))
     }
 }
 
@@ -461,7 +459,7 @@ impl ExternalLoads {
         used.sort_unstable();
         used.dedup();
         let picked: Vec<&[f64]> = used.iter().map(|&j| &data.columns[j][..]).collect();
-        let functions = ColumnFunction::many(&data.time, &picked, fit).map_err(|source| {
+        let functions = ColumnFunctions::new(&data.time, &picked, fit).map_err(|source| {
             ExternalLoadsError::Signal {
                 file: datafile.clone(),
                 force: resolved
@@ -471,8 +469,9 @@ impl ExternalLoads {
                 source,
             }
         })?;
-        let function = |j: usize| functions[used.binary_search(&j).unwrap_or(0)].clone();
-        let triple = |c: Option<[usize; 3]>| c.map(|c| Triple(c.map(function)));
+        let triple = |c: Option<[usize; 3]>| {
+            c.map(|c| Triple(functions.select(&c.map(|j| used.binary_search(&j).unwrap_or(0)))))
+        };
         let forces = resolved
             .into_iter()
             .map(|r| BoundForce {
@@ -548,9 +547,8 @@ impl ExternalLoads {
     }
 
     /// The loads at time `t` and configuration `q` as engine forces, written into `out` (length
-    /// [`ExternalLoads::len`]): runs [`forward_kinematics`] on `data`, then, as
-    /// `ExternalForce::implProduceForces`, expresses force and torque in ground and carries the
-    /// point into the applied-to body. Allocates nothing.
+    /// [`ExternalLoads::len`]): runs [`forward_kinematics`] on `data`, then
+    /// [`ExternalLoads::forces_at`] with its frame placements. Allocates nothing.
     ///
     /// # Errors
     /// [`ExternalLoadsError::Engine`] for a `q` of the wrong length or not finite, or an `out`
@@ -563,25 +561,40 @@ impl ExternalLoads {
         t: f64,
         out: &mut [ExternalForce],
     ) -> Result<(), ExternalLoadsError> {
-        if out.len() != self.forces.len() {
-            return Err(crate::error::Error::Dimension {
-                what: "external forces out",
-                expected: self.forces.len(),
-                got: out.len(),
-            }
-            .into());
-        }
+        self.check_out(out)?;
         forward_kinematics(model, data, q)?;
+        self.forces_at(
+            t,
+            |id| data.frame_rotation(id).zip(data.frame_position(id)),
+            out,
+        )
+    }
+
+    /// The loads at time `t` as engine forces, written into `out` (length
+    /// [`ExternalLoads::len`]), with the world placement (rotation, origin) of each frame given
+    /// by `placement` (as [`Data::frame_rotation`] and [`Data::frame_position`] give them after
+    /// [`forward_kinematics`], e.g. computed earlier for this frame's q). As
+    /// `ExternalForce::implProduceForces`: force and torque expressed in ground, the point
+    /// carried into the applied-to body. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`ExternalLoadsError::Engine`] for an `out` of the wrong length or a frame `placement`
+    /// does not give; those of [`ExternalLoads::values`].
+    pub fn forces_at(
+        &self,
+        t: f64,
+        placement: impl Fn(FrameId) -> Option<(Matrix3<f64>, Vector3<f64>)>,
+        out: &mut [ExternalForce],
+    ) -> Result<(), ExternalLoadsError> {
+        self.check_out(out)?;
         let pose = |id: FrameId| -> Result<(Matrix3<f64>, Vector3<f64>), ExternalLoadsError> {
-            data.frame_rotation(id)
-                .zip(data.frame_position(id))
-                .ok_or_else(|| {
-                    crate::error::Error::UnknownName {
-                        kind: crate::error::NameKind::Frame,
-                        name: format!("#{} (a workspace of another model?)", id.0),
-                    }
-                    .into()
-                })
+            placement(id).ok_or_else(|| {
+                crate::error::Error::UnknownName {
+                    kind: crate::error::NameKind::Frame,
+                    name: format!("#{} (a workspace of another model?)", id.0),
+                }
+                .into()
+            })
         };
         for (k, (f, o)) in self.forces.iter().zip(out.iter_mut()).enumerate() {
             let v = self.values(k, t)?;
@@ -598,6 +611,18 @@ impl ExternalLoads {
                 }
             };
             *o = ExternalForce::new(f.applied, point, force).with_couple(couple);
+        }
+        Ok(())
+    }
+
+    fn check_out(&self, out: &[ExternalForce]) -> Result<(), ExternalLoadsError> {
+        if out.len() != self.forces.len() {
+            return Err(crate::error::Error::Dimension {
+                what: "external forces out",
+                expected: self.forces.len(),
+                got: out.len(),
+            }
+            .into());
         }
         Ok(())
     }

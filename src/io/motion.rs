@@ -412,30 +412,113 @@ fn is_degrees(unit: &str) -> bool {
 /// Lines with their 1-based numbers, BOM and line ends removed. A line ends at `\n`, `\r\n`
 /// or a lone `\r` (classic Mac OS line ends: without it such a file is one line whose "header"
 /// holds every row).
-fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let mut rest = Some(text);
-    std::iter::from_fn(move || {
-        let t = rest?;
-        match t.find(['\n', '\r']) {
+fn numbered_lines(text: &str) -> Lines<'_> {
+    Lines {
+        rest: Some(text.strip_prefix('\u{feff}').unwrap_or(text)),
+        line: 0,
+    }
+}
+
+/// The iterator of [`numbered_lines`], which also gives the text not yet read.
+struct Lines<'a> {
+    /// The text after the last line returned (`None` at the end).
+    rest: Option<&'a str>,
+    /// The number of the last line returned.
+    line: usize,
+}
+
+impl<'a> Iterator for Lines<'a> {
+    type Item = (usize, &'a str);
+
+    fn next(&mut self) -> Option<(usize, &'a str)> {
+        let t = self.rest?;
+        let l = match line_end(t) {
             Some(i) => {
                 let skip = if t[i..].starts_with("\r\n") { 2 } else { 1 };
-                rest = Some(&t[i + skip..]);
-                Some(&t[..i])
+                self.rest = Some(&t[i + skip..]);
+                &t[..i]
             }
             None => {
-                rest = None;
-                (!t.is_empty()).then_some(t)
+                self.rest = None;
+                if t.is_empty() {
+                    return None;
+                }
+                t
             }
-        }
-    })
-    .enumerate()
-    .map(|(i, l)| (i + 1, l.trim_end()))
+        };
+        self.line += 1;
+        Some((self.line, l.trim_end()))
+    }
+}
+
+/// The byte offset of the first `\n` or `\r` in `t`. Two single-byte searches (std's `memchr`
+/// for one ASCII character) instead of one search for either character, which decodes `t`
+/// character by character: on a 1501-row GRF file this was a tenth of the whole tool's run.
+fn line_end(t: &str) -> Option<usize> {
+    let newline = t.find('\n');
+    let upto = newline.unwrap_or(t.len());
+    t[..upto].find('\r').or(newline)
 }
 
 fn skip_line(l: &str) -> bool {
     let t = l.trim();
     t.is_empty() || t.starts_with('#')
+}
+
+/// 10^k for k = 0 … 22, each exact in binary64.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// `text.parse::<f64>()` for the plain decimals motion files hold (`[+-]digits[.digits]`, at
+/// most 19 digits), `None` for any other text (exponents, more digits, `inf`, `NaN`,
+/// surrounding spaces, non-numbers: those go to std's parser). The digits as an integer
+/// m ≤ 2⁵³ and 10^k with k ≤ 22 are exact doubles, so their IEEE quotient is the correctly
+/// rounded value of the decimal, which is what std's parser returns (Clinger's fast path,
+/// *PLDI* 1990), without std's general scanning.
+fn fast_decimal(b: &[u8]) -> Option<f64> {
+    decimal_prefix(b, 0).and_then(|(v, end)| (end == b.len()).then_some(v))
+}
+
+/// The plain decimal `[+-]digits[.digits]` starting at `b[i]` (see [`fast_decimal`]) and the
+/// index just past it; `None` when there is none or it is outside the fast path's bounds.
+fn decimal_prefix(b: &[u8], mut i: usize) -> Option<(f64, usize)> {
+    let negative = b.get(i) == Some(&b'-');
+    if negative || b.get(i) == Some(&b'+') {
+        i += 1;
+    }
+    let mut m = 0_u64;
+    let start = i;
+    while i < b.len() {
+        let d = b[i].wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        i += 1;
+    }
+    let mut digits = i - start;
+    let mut fraction = 0;
+    if i < b.len() && b[i] == b'.' {
+        i += 1;
+        let from = i;
+        while i < b.len() {
+            let d = b[i].wrapping_sub(b'0');
+            if d > 9 {
+                break;
+            }
+            m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+            i += 1;
+        }
+        fraction = i - from;
+        digits += fraction;
+    }
+    if digits == 0 || digits > 19 || m > 1 << 53 || fraction >= POW10.len() {
+        return None;
+    }
+    let v = m as f64 / POW10[fraction];
+    Some((if negative { -v } else { v }, i))
 }
 
 /// Shared body: given the header line and data lines, builds the table.
@@ -446,79 +529,224 @@ struct TableSpec<'a> {
     /// Per column: multiply by this (π/180 for degrees, else 1).
     scale: Vec<f64>,
     time_col: usize,
+    /// Rows to reserve room for (a storage file's `nRows`, bounded by the text's size).
+    rows_hint: usize,
+}
+
+/// How the fields of a data row are separated.
+#[derive(Clone, Copy)]
+enum Separator {
+    /// Runs of ASCII whitespace (`str::split_ascii_whitespace`): OpenSim storage.
+    Whitespace,
+    /// Commas, each field trimmed: CSV.
+    Comma,
+}
+
+/// Calls `each` with every field of `l` as `sep` splits it; returns the number of fields.
+/// Byte loops, not `str` iterators: the whitespace split of a GRF file's 28 000 fields was a
+/// fifth of the reading.
+fn for_each_field<'a>(l: &'a str, sep: Separator, mut each: impl FnMut(&'a str)) -> usize {
+    let b = l.as_bytes();
+    let mut count = 0;
+    match sep {
+        Separator::Whitespace => {
+            let mut i = 0;
+            loop {
+                while i < b.len() && b[i].is_ascii_whitespace() {
+                    i += 1;
+                }
+                if i == b.len() {
+                    return count;
+                }
+                let start = i;
+                while i < b.len() && !b[i].is_ascii_whitespace() {
+                    i += 1;
+                }
+                // Both ends are ASCII bytes or the ends of `l`: character boundaries.
+                each(&l[start..i]);
+                count += 1;
+            }
+        }
+        Separator::Comma => {
+            for f in l.split(',') {
+                each(f);
+                count += 1;
+            }
+            count
+        }
+    }
 }
 
 /// Data rows under a header of `labels` (on line `header_line`): blank and `#` lines skipped,
-/// each row split by `split` and every field parsed as a finite number, then handed to `each`
-/// as `(line, values)`, in file order; the one row parser of every table reader here.
-fn number_rows<'a>(
+/// each row split as `sep` says and every field parsed as a finite number, then handed to
+/// `each` as `(line, values)`, in file order; the one row parser of every table reader here.
+/// A row with the wrong number of fields is refused as such before its numbers are judged.
+///
+/// Whitespace-separated rows of plain decimals (every storage file OpenSim writes) are split
+/// and parsed in one pass over their bytes ([`fast_row`]); any other row (exponents, `#`,
+/// non-ASCII bytes, …) goes through [`row_values`], which defines what a row means.
+fn number_rows(
     path: &str,
     header_line: usize,
     labels: &[String],
-    rows: impl Iterator<Item = (usize, &'a str)>,
-    split: impl Fn(&'a str, &mut Vec<&'a str>),
+    mut rows: Lines<'_>,
+    sep: Separator,
     mut each: impl FnMut(usize, &[f64]) -> Result<(), IoError>,
 ) -> Result<(), IoError> {
     let ncol = labels.len();
-    // One buffer of fields and one of values for all rows (GRF files have thousands).
-    let mut fields = Vec::with_capacity(ncol);
+    // One buffer of values for all rows (GRF files have thousands).
     let mut values = Vec::with_capacity(ncol);
-    for (line, l) in rows {
-        if skip_line(l) {
-            continue;
-        }
-        fields.clear();
-        split(l, &mut fields);
-        if fields.len() != ncol {
-            return Err(IoError::Ragged {
-                path: path.into(),
-                line,
-                expected: ncol,
-                found: fields.len(),
-                header_line,
-            });
-        }
-        values.clear();
-        for (j, f) in fields.iter().enumerate() {
-            let text = f.trim();
-            let v: f64 = text.parse().map_err(|_| IoError::BadNumber {
-                path: path.into(),
-                line,
-                column: j + 1,
-                name: labels[j].clone(),
-                text: excerpt(text),
-            })?;
-            if !v.is_finite() {
-                return Err(IoError::NonFinite {
-                    path: path.into(),
-                    line,
-                    column: j + 1,
-                    name: labels[j].clone(),
-                    text: excerpt(text),
-                });
+    loop {
+        if let (Separator::Whitespace, Some(text)) = (sep, rows.rest) {
+            values.clear();
+            if let Some((fields, used)) = fast_row(text.as_bytes(), &mut values) {
+                rows.line += 1;
+                rows.rest = (used < text.len()).then(|| &text[used..]);
+                if fields == 0 {
+                    continue; // a blank line
+                }
+                if fields != ncol {
+                    return Err(IoError::Ragged {
+                        path: path.into(),
+                        line: rows.line,
+                        expected: ncol,
+                        found: fields,
+                        header_line,
+                    });
+                }
+                each(rows.line, &values)?;
+                continue;
             }
-            values.push(v);
         }
-        each(line, &values)?;
+        let Some((line, l)) = rows.next() else {
+            return Ok(());
+        };
+        if row_values(path, header_line, labels, line, l, sep, &mut values)? {
+            each(line, &values)?;
+        }
     }
-    Ok(())
 }
 
-fn parse_rows<'a>(
+/// One row of `text`'s start when it is ASCII spaces, tabs and form feeds around plain
+/// decimals (as [`fast_decimal`] reads them) up to its line end: its values appended to
+/// `values`, the number of fields and the bytes used (line end included). `None` for any
+/// other row, left to [`row_values`].
+fn fast_row(b: &[u8], values: &mut Vec<f64>) -> Option<(usize, usize)> {
+    let mut i = 0;
+    let mut fields = 0;
+    loop {
+        while i < b.len() && matches!(b[i], b' ' | b'\t' | b'\x0C') {
+            i += 1;
+        }
+        match b.get(i) {
+            None => return Some((fields, i)),
+            Some(b'\n') => return Some((fields, i + 1)),
+            Some(b'\r') => {
+                let end = if b.get(i + 1) == Some(&b'\n') { 2 } else { 1 };
+                return Some((fields, i + end));
+            }
+            _ => {}
+        }
+        let (v, end) = decimal_prefix(b, i)?;
+        values.push(v);
+        i = end;
+        fields += 1;
+        if !matches!(
+            b.get(i),
+            None | Some(b' ' | b'\t' | b'\x0C' | b'\n' | b'\r')
+        ) {
+            return None;
+        }
+    }
+}
+
+/// Parses one (trimmed) data line `l` into `values` as `sep` splits it; `false` for a line
+/// to skip (blank or `#`).
+///
+/// # Errors
+/// [`IoError::Ragged`] for a field count other than the header's, else
+/// [`IoError::BadNumber`] or [`IoError::NonFinite`] for the first field that is not a finite
+/// number.
+fn row_values(
+    path: &str,
+    header_line: usize,
+    labels: &[String],
+    line: usize,
+    l: &str,
+    sep: Separator,
+    values: &mut Vec<f64>,
+) -> Result<bool, IoError> {
+    if skip_line(l) {
+        return Ok(false);
+    }
+    values.clear();
+    // The first field that is not a finite number: its index, text, and whether it parsed.
+    let mut bad: Option<(usize, &str, bool)> = None;
+    let found = for_each_field(l, sep, |f| {
+        let j = values.len();
+        let v = fast_decimal(f.as_bytes()).or_else(|| {
+            let text = f.trim();
+            match text.parse::<f64>() {
+                Ok(v) if v.is_finite() => Some(v),
+                parsed => {
+                    if bad.is_none() {
+                        bad = Some((j, text, parsed.is_ok()));
+                    }
+                    None
+                }
+            }
+        });
+        values.push(v.unwrap_or(f64::NAN));
+    });
+    if found != labels.len() {
+        return Err(IoError::Ragged {
+            path: path.into(),
+            line,
+            expected: labels.len(),
+            found,
+            header_line,
+        });
+    }
+    if let Some((j, text, parsed)) = bad {
+        let (path, column, name, text) = (path.into(), j + 1, labels[j].clone(), excerpt(text));
+        return Err(if parsed {
+            IoError::NonFinite {
+                path,
+                line,
+                column,
+                name,
+                text,
+            }
+        } else {
+            IoError::BadNumber {
+                path,
+                line,
+                column,
+                name,
+                text,
+            }
+        });
+    }
+    Ok(true)
+}
+
+fn parse_rows(
     spec: TableSpec<'_>,
-    rows: impl Iterator<Item = (usize, &'a str)>,
-    split: impl Fn(&'a str, &mut Vec<&'a str>),
+    rows: Lines<'_>,
+    sep: Separator,
 ) -> Result<MotionTable, IoError> {
     let path = spec.path;
     let ncol = spec.labels.len();
-    let mut time: Vec<f64> = Vec::new();
-    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); ncol];
+    let mut time: Vec<f64> = Vec::with_capacity(spec.rows_hint);
+    let mut columns: Vec<Vec<f64>> = (0..ncol)
+        .map(|_| Vec::with_capacity(spec.rows_hint))
+        .collect();
     number_rows(
         path,
         spec.header_line,
         &spec.labels,
         rows,
-        split,
+        sep,
         |line, values| {
             let t = values[spec.time_col];
             if let Some(&previous) = time.last() {
@@ -629,11 +857,6 @@ pub struct RawTable {
     pub rows: Vec<(usize, Vec<f64>)>,
 }
 
-/// Splits a CSV line into fields (quoted commas are not supported).
-fn split_csv<'a>(l: &'a str, out: &mut Vec<&'a str>) {
-    out.extend(l.split(','));
-}
-
 /// The CSV header read from `lines` (which are left after it): its line and its fields
 /// (trimmed of spaces and double quotes).
 fn csv_header<'a>(
@@ -672,7 +895,7 @@ pub fn parse_csv_raw(text: &str, path: &str) -> Result<RawTable, IoError> {
         header_line,
         &header,
         lines,
-        split_csv,
+        Separator::Comma,
         |line, values| {
             rows.push((line, values.to_vec()));
             Ok(())
@@ -723,8 +946,9 @@ pub fn parse_csv(text: &str, path: &str, opts: &ReadOptions) -> Result<MotionTab
         labels,
         scale,
         time_col,
+        rows_hint: 0,
     };
-    parse_rows(spec, lines, split_csv)
+    parse_rows(spec, lines, Separator::Comma)
 }
 
 /// Parses OpenSim `.mot`/`.sto` text (see the module docs); `path` names the source in errors.
@@ -884,14 +1108,18 @@ fn parse_storage_with(
             }
         })
         .collect();
+    // A row holds at least two bytes per field, so a false `nRows` cannot reserve more than
+    // the text could fill.
+    let rows_hint = declared_rows.map_or(0, |(n, _)| n.min(text.len() / (2 * labels.len())));
     let spec = TableSpec {
         path,
         header_line,
         labels,
         scale,
         time_col,
+        rows_hint,
     };
-    let table = parse_rows(spec, lines, |l, out| out.extend(l.split_ascii_whitespace()))?;
+    let table = parse_rows(spec, lines, Separator::Whitespace)?;
     if let Some((n, line)) = declared_rows {
         if n != table.len() {
             return Err(IoError::Header {
@@ -1199,6 +1427,136 @@ mod tests {
             let mut s = String::new();
             push_number(&mut s, v);
             assert_eq!(s.parse::<f64>().ok(), Some(v), "{s}");
+        }
+    }
+
+    /// The fast decimal path returns std's value bit for bit where it applies (every other
+    /// text goes to std's parser).
+    #[test]
+    fn fast_number_parse_is_std_parse() {
+        let mut texts: Vec<String> = [
+            "0",
+            "-0",
+            "+0",
+            "-0.00000000",
+            "0.0017",
+            "101.5119767",
+            "-47.44870554",
+            ".5",
+            "5.",
+            "-.5",
+            ".",
+            "-",
+            "+",
+            "",
+            "1.2.3",
+            "1e5",
+            "1E-5",
+            "inf",
+            "-infinity",
+            "NaN",
+            " 1.0",
+            "1.0 ",
+            "1,0",
+            "9007199254740992",
+            "9007199254740993",
+            "18446744073709551615",
+            "1234567890123456789",
+            "12345678901234567890",
+            "0.0000000000000000000001",
+            "0.00000000000000000000001",
+            "1.7976931348623157",
+            "00000000000000000001.5",
+            "0x10",
+            "1_000",
+            "٣",
+            "1.0\u{a0}",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        // Pseudo-random decimals of 1..=20 digits, the point anywhere (a fixed LCG: reproducible).
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..20_000 {
+            x = x.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            let digits = 1 + (x >> 59) as usize % 20;
+            let mut s = String::new();
+            if x & 1 == 1 {
+                s.push('-');
+            }
+            let point = (x >> 40) as usize % (digits + 1);
+            let mut y = x;
+            for k in 0..digits {
+                if k == point {
+                    s.push('.');
+                }
+                y = y
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1442695040888963407);
+                s.push(char::from(b'0' + (y >> 60) as u8 % 10));
+            }
+            texts.push(s);
+        }
+        let mut fast = 0;
+        for t in &texts {
+            if let Some(a) = fast_decimal(t.as_bytes()) {
+                let b = t
+                    .parse::<f64>()
+                    .expect("std parses what the fast path parses");
+                assert_eq!(a.to_bits(), b.to_bits(), "{t}: {a} vs {b}");
+                fast += 1;
+            }
+        }
+        assert!(fast > 10_000, "the fast path took only {fast} texts");
+        for t in ["101.5119767", "-0.00000000", "0.0017", ".5", "5."] {
+            assert!(fast_decimal(t.as_bytes()).is_some(), "{t}");
+        }
+    }
+
+    /// Rows of plain decimals (the fused scanner) read as the same rows written with exponents
+    /// (which go through the general row reader): same tables, same errors on the same lines.
+    #[test]
+    fn fast_rows_read_as_general_rows() {
+        let header = "trial\nversion=1\ninDegrees=no\nendheader\ntime\ta\tb\n";
+        let bodies = [
+            "0.0\t1.5\t-2\n0.1\t.25\t3.\n",
+            "0.0 1.5 -2\r\n\r\n  0.1 \t 0.25 3\r\n",
+            "0.0\t1.5\t-2\r0.1\t0.25\t3\r",
+            "0.0\t1.5\t-2\n# note\n\n   \n0.1\t0.25\t3",
+            "0.0\t1.5\t-2\n0.1\t0.25\n",
+            "0.0\t1.5\t-2\n0.1\t0.25\t3\t4\n",
+            "0.0\t1.5\t-2\n0.1\t0.2.5\t3\n",
+            "0.0\t1.5\t-2\n0.1\t-\t3\n",
+            "0.1\t1.5\t-2\n0.0\t0.25\t3\n",
+            "0.0\t1.5\t-2\n0.1\t0.25\t3\x0C\n",
+        ];
+        let with_exponents = |body: &str| -> String {
+            body.split_inclusive(|c: char| c.is_ascii_whitespace())
+                .map(|f| {
+                    let t = f.trim_end_matches(|c: char| c.is_ascii_whitespace());
+                    let end = &f[t.len()..];
+                    if t.parse::<f64>().is_ok() {
+                        format!("{t}e0{end}")
+                    } else {
+                        f.to_string()
+                    }
+                })
+                .collect()
+        };
+        for body in bodies {
+            let slow = with_exponents(body);
+            assert_ne!(slow, body);
+            let a = parse_storage(&format!("{header}{body}"), "f.sto");
+            let b = parse_storage(&format!("{header}{slow}"), "f.sto");
+            match (a, b) {
+                (Ok(a), Ok(b)) => assert_eq!(a, b, "{body:?}"),
+                (Err(a), Err(b)) => assert_eq!(
+                    a.to_string().replace("e0", ""),
+                    b.to_string().replace("e0", ""),
+                    "{body:?}"
+                ),
+                (a, b) => panic!("{body:?}: {a:?} vs {b:?}"),
+            }
         }
     }
 

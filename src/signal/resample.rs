@@ -2,7 +2,7 @@
 
 use super::butterworth::lowpass_iir_into;
 use super::error::{check_columns, check_increasing, SignalError};
-use super::gcv_spline::{GcvSpline, SplineFit};
+use super::gcv_spline::{GcvSplineSet, SplineFit};
 
 /// `SimTK::Eps`, the tolerance `Storage::lowpassIIR` compares time steps with.
 const SIMTK_EPS: f64 = f64::EPSILON;
@@ -38,7 +38,7 @@ pub struct Resampled {
     pub dt: f64,
 }
 
-/// `Storage::resample(dt, degree)`: fits each column with [`GcvSpline::interpolating`] of
+/// `Storage::resample(dt, degree)`: fits each column with [`super::GcvSpline::interpolating`] of
 /// `degree` and evaluates it from the first time in steps of `dt`, accumulated by repeated
 /// addition, while the time is ≤ the last time (so the grid may stop short of the last time by
 /// up to one step, and its points differ from `t₀ + i·dt` by rounding).
@@ -89,21 +89,22 @@ pub fn resample_with(
     if (last - first) / dt > MAX_RESAMPLE_SIZE {
         dt = (last - first) / MAX_RESAMPLE_SIZE;
     }
-    let splines = GcvSpline::interpolating_many(degree, time, columns, how)?;
+    let splines = GcvSplineSet::interpolating(degree, time, columns, how)?;
     let mut grid = Vec::new();
     let mut x = first;
     while x <= last {
         grid.push(x);
         x += dt;
     }
-    let columns = splines
-        .iter()
-        .map(|s| {
-            grid.iter()
-                .map(|&t| s.value(t))
-                .collect::<Result<Vec<_>, _>>()
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    // All columns at each grid time (one interval search per time), then stored by column.
+    let mut columns = vec![vec![0.0; grid.len()]; splines.len()];
+    let mut row = vec![0.0; splines.len()];
+    for (i, &t) in grid.iter().enumerate() {
+        splines.derivatives_into(0, t, &mut row)?;
+        for (c, v) in columns.iter_mut().zip(&row) {
+            c[i] = *v;
+        }
+    }
     Ok(Resampled {
         time: grid,
         columns,
