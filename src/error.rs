@@ -216,6 +216,20 @@ pub enum Error {
         /// The input of largest magnitude, named (`v[1] = 1e200`).
         largest: String,
     },
+    /// A joint with angular-velocity speeds ([`crate::model::JointSpeeds::AngularVelocity`]) is
+    /// at the gimbal lock of its X-Y-Z Euler angles (`|cos q₁| <` [`crate::model::GIMBAL_LOCK_COS`]):
+    /// no coordinate rates give its angular velocity there.
+    #[error("joint '{joint}' is at the gimbal lock of its X-Y-Z angles: coordinate '{coordinate}' = {angle} rad (cos = {cos:e}), where the angles' rates q̇ = N(q)·u do not exist; use another parametrization or keep the second angle away from ±90°")]
+    GimbalLock {
+        /// The joint.
+        joint: String,
+        /// Its second coordinate (the Y angle).
+        coordinate: String,
+        /// Its value.
+        angle: f64,
+        /// Its cosine.
+        cos: f64,
+    },
     /// A value given to a model edit is larger in magnitude than the bound the file loaders
     /// apply ([`crate::model::MAX_MAGNITUDE`]).
     #[error("{what} = {value:e} is larger in magnitude than {bound:e}, the bound model files are held to")]

@@ -52,8 +52,9 @@
 //! in F (and `v_FM` in F) even with the Euler-angle option OpenSim turns on
 //! (`Model::initializeState` → `setUseEulerAngles(true)`; `MobilizedBody_Ball.h`,
 //! `MobilizedBody_Free.h`): the configuration equals the transform above, the speeds and so the
-//! generalized forces do not. Those joints carry [`Speeds::AngularVelocity`], and
-//! [`OsimModel::require_coordinate_rates`] refuses them by name.
+//! generalized forces do not. Those joints carry [`Speeds::AngularVelocity`] and become custom
+//! joints with [`crate::model::JointSpeeds::AngularVelocity`] (`Model::from_osim`);
+//! [`OsimModel::require_coordinate_rates`] refuses them by name for a caller that needs `u = q̇`.
 //!
 //! # Refusals
 //!
@@ -424,8 +425,9 @@ impl OsimModel {
     }
 
     /// Refuses, by name, a joint whose generalized speeds are not its coordinates' rates
-    /// (BallJoint, FreeJoint): an engine with `u = q̇` joints would compute other generalized
-    /// forces than OpenSim for them. `file` names the model in the error.
+    /// (BallJoint, FreeJoint), for a caller that treats every speed as a coordinate's rate.
+    /// `Model::from_osim` does not need it: it builds those joints with angular-velocity speeds.
+    /// `file` names the model in the error.
     ///
     /// # Errors
     /// [`LoadError::Unsupported`] naming the first BallJoint or FreeJoint.

@@ -5,8 +5,9 @@
 //!   (OpenSim's CustomJoint as written; Pin, Slider, Universal, Gimbal and Planar joints as the
 //!   Simbody mobilizers they are), from its parent frame F (`socket_parent_frame`, offsets
 //!   composed) to its child frame M (`socket_child_frame`), M's placement on the child body
-//!   carried as the joint's `child_offset`. Ball and Free joints are refused: their generalized
-//!   speeds are angular velocities, not coordinate rates (see [`OsimModel::require_coordinate_rates`]).
+//!   carried as the joint's `child_offset`. Ball and Free joints are custom joints with
+//!   [`JointSpeeds::AngularVelocity`]: their generalized speeds are `ω_FM` (and `v_FM`) in F, as
+//!   Simbody's Ball and Free mobilizers have them.
 //! - Coordinates: one model coordinate (joint name) per OpenSim coordinate, same name, rad and
 //!   m, in OpenSim's multibody-tree order — the order of Simbody's q and u, of the ID tool's
 //!   columns: mobilizers level by level from ground, joints in file order within a level
@@ -23,11 +24,13 @@
 // file is read once, so returning it by value costs nothing that matters.
 #![allow(clippy::result_large_err)]
 
-use super::osim::{BodyRef, JointType, MotionType, OsimModel, Position};
+use super::osim::{BodyRef, JointType, MotionType, OsimModel, Position, Speeds};
 use super::LoadError;
 use crate::error::Error;
 use crate::model::build::{self, DescKind, Description, JointDesc, LinkDesc};
-use crate::model::{CoordinateMotion, CustomAxis, CustomCoordinate, CustomJoint, Model};
+use crate::model::{
+    CoordinateMotion, CustomAxis, CustomCoordinate, CustomJoint, JointSpeeds, Model,
+};
 use crate::spatial::{Inertia, Transform};
 use nalgebra::Vector3;
 use std::path::Path;
@@ -174,7 +177,6 @@ fn motion(m: MotionType) -> CoordinateMotion {
 }
 
 fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Model, LoadError> {
-    osim.require_coordinate_rates(file)?;
     let mut links = Vec::with_capacity(osim.bodies.len() + 1);
     links.push(LinkDesc {
         name: osim.ground.clone(),
@@ -221,6 +223,10 @@ fn from_osim_model(osim: &OsimModel, file: &str) -> Result<Model, LoadError> {
                 coordinates,
                 axes,
                 child_offset: b_x_m,
+                speeds: match oj.speeds {
+                    Speeds::CoordinateRates => JointSpeeds::CoordinateRates,
+                    Speeds::AngularVelocity => JointSpeeds::AngularVelocity,
+                },
             };
             let cj = cj.clone().validated().map_err(|p| {
                 unsupported(

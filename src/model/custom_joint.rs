@@ -12,7 +12,8 @@
 //! - `p_FM = θ₄a₄ + θ₅a₅ + θ₆a₆`: translations along the three translation axes **fixed in F**.
 //!
 //! Axes are normalised, never orthogonalised (Simbody does neither more nor less). The
-//! generalized speeds are the coordinates' rates, `u = q̇`.
+//! generalized speeds are the coordinates' rates, `u = q̇`, except in a joint with
+//! [`JointSpeeds::AngularVelocity`] (below).
 //!
 //! # Motion subspace and velocity product (RBDA §4.4, eqs. 4.18–4.20)
 //!
@@ -25,6 +26,21 @@
 //! `c_J = (Σᵢ fᵢ″q̇²uᵢ + Σ_{i<l} θ̇ᵢuᵢ × θ̇ₗuₗ ; Σⱼ fⱼ″q̇²tⱼ − ω × Σⱼ θ̇ⱼtⱼ)`.
 //!
 //! Both are carried from M to the body frame B by the constant `B_X_M`.
+//!
+//! # Angular-velocity speeds (Simbody's Ball and Free mobilizers: OpenSim's BallJoint, FreeJoint)
+//!
+//! With [`JointSpeeds::AngularVelocity`] the configuration is the same transform, with the
+//! rotations `Rot(x, q₀)·Rot(y, q₁)·Rot(z, q₂)` (body-fixed X-Y-Z angles: Simbody's
+//! `setUseEulerAngles(true)`, which OpenSim turns on), but the first three generalized speeds
+//! are the angular velocity `ω_FM` of M in F, **expressed in F** (`MobilizedBody_Ball.h`,
+//! `MobilizedBody_Free.h`, `BallImpl`/`FreeImpl` in `MobilizedBodyImpl.h`); translations keep
+//! `u = q̇` (for a FreeJoint `v_FM` in F). Then the rotational columns of `S(q)` are the fixed F
+//! axes seen from M, `S_k = (E eₖ; 0)` with `E = R_FMᵀ`, and since `d/dt(E eₖ) = −ω × E eₖ` in M
+//! the angular part of `c_J = Ṡu` is `−ω × ω = 0`: `c_J = (0; −ω × Σⱼ θ̇ⱼtⱼ)` (RBDA §4.4,
+//! eq. 4.20 with `S` of this joint). The generalized forces of the three speeds are the
+//! moments about F's axes. The coordinates follow `q̇ = N(q)·u` ([`CustomJoint::coordinate_rates`];
+//! `ω = W(q)·q̇` with `W = [eₓ, Rₓ(q₀)e_y, Rₓ(q₀)R_y(q₁)e_z]`, `det W = cos q₁`, singular at
+//! the Euler angles' gimbal lock `cos q₁ = 0`).
 
 use super::function::Function;
 use crate::spatial::{Motion, Transform};
@@ -32,6 +48,10 @@ use nalgebra::{Matrix3, Matrix6, Rotation3, Unit, Vector3, Vector6};
 
 /// Most coordinates a custom joint can have.
 pub const MAX_CUSTOM_COORDINATES: usize = 6;
+
+/// `|cos q₁|` below which [`JointSpeeds::AngularVelocity`] joints are at gimbal lock (the
+/// rates `q̇ = N(q)u` are then refused rather than huge or infinite).
+pub const GIMBAL_LOCK_COS: f64 = 1e-12;
 
 /// One of a custom joint's six axes.
 #[derive(Clone, Debug, PartialEq)]
@@ -58,6 +78,21 @@ pub struct CustomCoordinate {
     pub motion: super::CoordinateMotion,
 }
 
+/// What a custom joint's generalized speeds are (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum JointSpeeds {
+    /// The coordinates' rates, `u = q̇` (OpenSim's CustomJoint, PinJoint, …, GimbalJoint;
+    /// URDF `floating` and `planar`).
+    #[default]
+    CoordinateRates,
+    /// The first three speeds are the angular velocity `ω_FM` expressed in F, the others the
+    /// translations' rates (OpenSim's BallJoint and FreeJoint, Simbody's Ball and Free
+    /// mobilizers with Euler angles). The joint's rotation axes must be x, y, z driven by
+    /// coordinates 0, 1, 2 by `Linear(1, 0)`, each translation constant or `Linear(1, 0)` of a
+    /// later coordinate.
+    AngularVelocity,
+}
+
 /// A joint whose transform is a function of its coordinates (see the module docs).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CustomJoint {
@@ -68,6 +103,8 @@ pub struct CustomJoint {
     /// The child frame M's placement on the child body B, as `B_X_M` (identity when the body
     /// frame is the joint frame).
     pub child_offset: Transform,
+    /// What the generalized speeds are.
+    pub speeds: JointSpeeds,
 }
 
 /// A custom joint's kinematics at one configuration, in the child body's frame B.
@@ -116,6 +153,7 @@ pub(crate) enum CustomJointProblem {
     CoordinateIndex(usize),
     UnusedCoordinate(usize),
     Limits(usize),
+    AngularVelocityAxes,
 }
 
 impl CustomJointProblem {
@@ -140,6 +178,10 @@ impl CustomJointProblem {
                 "coordinate '{}' has limits [{}, {}]",
                 j.coordinates[c].name, j.coordinates[c].lower, j.coordinates[c].upper
             ),
+            CustomJointProblem::AngularVelocityAxes => "angular-velocity speeds need rotations \
+                about x, y, z driven by coordinates 1, 2, 3 as Linear(1, 0) and translations \
+                constant or Linear(1, 0) of a later coordinate"
+                .into(),
         }
     }
 }
@@ -182,7 +224,77 @@ impl CustomJoint {
                 return Err(CustomJointProblem::UnusedCoordinate(c));
             }
         }
+        if self.speeds == JointSpeeds::AngularVelocity && !self.euler_xyz_axes() {
+            return Err(CustomJointProblem::AngularVelocityAxes);
+        }
         Ok(self)
+    }
+
+    /// Whether the axes are those [`JointSpeeds::AngularVelocity`] needs.
+    fn euler_xyz_axes(&self) -> bool {
+        let unit = |f: &Function| {
+            matches!(f, Function::Linear { slope, intercept } if *slope == 1.0 && *intercept == 0.0)
+        };
+        let rotations = self.axes[..3].iter().enumerate().all(|(i, a)| {
+            a.coordinate == Some(i) && unit(&a.function) && a.axis == Vector3::ith(i, 1.0)
+        });
+        let translations = self.axes[3..].iter().all(|a| match a.coordinate {
+            None => true,
+            Some(c) => c >= 3 && unit(&a.function),
+        });
+        rotations && translations
+    }
+
+    /// The coordinates' rates `q̇ = N(q)·u` for speeds `u` (both of the joint's length).
+    /// `u = q̇` for [`JointSpeeds::CoordinateRates`]; for [`JointSpeeds::AngularVelocity`]
+    /// (`ω = u₀..₂` in F, `W` in the module docs, `c = cos`, `s = sin`):
+    ///
+    /// `q̇₀ = ω₀ + s₁(s₀ω₁ − c₀ω₂)/c₁`, `q̇₁ = c₀ω₁ + s₀ω₂`, `q̇₂ = (c₀ω₂ − s₀ω₁)/c₁`
+    ///
+    /// (Simbody's `Rotation::convertAngVelInParentToBodyXYZDot`). `Err(cos q₁)` at gimbal lock,
+    /// `|cos q₁| < 1e-12`, where no rates give the angular velocity.
+    pub fn coordinate_rates(&self, q: &[f64], u: &[f64], qdot: &mut [f64]) -> Result<(), f64> {
+        qdot.copy_from_slice(u);
+        if self.speeds == JointSpeeds::AngularVelocity {
+            let (s0, c0) = q[0].sin_cos();
+            let (s1, c1) = q[1].sin_cos();
+            if c1.abs() < GIMBAL_LOCK_COS {
+                return Err(c1);
+            }
+            let z = (c0 * u[2] - s0 * u[1]) / c1;
+            qdot[0] = u[0] - s1 * z;
+            qdot[1] = c0 * u[1] + s0 * u[2];
+            qdot[2] = z;
+        }
+        Ok(())
+    }
+
+    /// The speeds `u = W(q)·q̇` that move the coordinates at rates `qdot` (the inverse of
+    /// [`CustomJoint::coordinate_rates`], defined everywhere), and `u̇ = W q̈ + Ẇ q̇` for the
+    /// accelerations `qddot`: `ω = (q̇₀ + s₁q̇₂, c₀q̇₁ − s₀c₁q̇₂, s₀q̇₁ + c₀c₁q̇₂)`.
+    pub fn speeds_from_rates(
+        &self,
+        q: &[f64],
+        qdot: &[f64],
+        qddot: &[f64],
+        u: &mut [f64],
+        udot: &mut [f64],
+    ) {
+        u.copy_from_slice(qdot);
+        udot.copy_from_slice(qddot);
+        if self.speeds == JointSpeeds::AngularVelocity {
+            let (s0, c0) = q[0].sin_cos();
+            let (s1, c1) = q[1].sin_cos();
+            let (d0, d1, d2) = (qdot[0], qdot[1], qdot[2]);
+            let (a0, a1, a2) = (qddot[0], qddot[1], qddot[2]);
+            u[0] = d0 + s1 * d2;
+            u[1] = c0 * d1 - s0 * c1 * d2;
+            u[2] = s0 * d1 + c0 * c1 * d2;
+            // Ẇ q̇ from d/dt of each entry of W.
+            udot[0] = a0 + s1 * a2 + c1 * d1 * d2;
+            udot[1] = c0 * a1 - s0 * c1 * a2 - s0 * d0 * d1 - c0 * c1 * d0 * d2 + s0 * s1 * d1 * d2;
+            udot[2] = s0 * a1 + c0 * c1 * a2 + c0 * d0 * d1 - s0 * c1 * d0 * d2 - c0 * s1 * d1 * d2;
+        }
     }
 
     /// The joint transform `B_X_F(q)` (joint coordinates `q`, length [`CustomJoint::ncoords`]).
@@ -263,6 +375,12 @@ impl CustomJoint {
                 Matrix3::identity()
             }
         };
+        if self.speeds == JointSpeeds::AngularVelocity {
+            // The speeds are ω in F: the rotational columns are F's axes seen from M.
+            for i in 0..3 {
+                out.u[i] = e.column(i).into_owned();
+            }
+        }
         let x_mf = Transform::new(e, p);
         let offset = !self.offset_is_identity();
         out.x_j = if offset {
@@ -309,11 +427,17 @@ impl CustomJoint {
         let w = [k.u[0] * rate[0], k.u[1] * rate[1], k.u[2] * rate[2]];
         let omega = w[0] + w[1] + w[2];
         let lin = k.t[0] * rate[3] + k.t[1] * rate[4] + k.t[2] * rate[5];
-        let c_ang = k.u[0] * curv[0]
-            + k.u[1] * curv[1]
-            + k.u[2] * curv[2]
-            + w[0].cross(&(w[1] + w[2]))
-            + w[1].cross(&w[2]);
+        // With ω speeds `c_J`'s angular part is −ω × ω = 0 (module docs); d2 = 0 there.
+        let c_ang = match self.speeds {
+            JointSpeeds::CoordinateRates => {
+                k.u[0] * curv[0]
+                    + k.u[1] * curv[1]
+                    + k.u[2] * curv[2]
+                    + w[0].cross(&(w[1] + w[2]))
+                    + w[1].cross(&w[2])
+            }
+            JointSpeeds::AngularVelocity => Vector3::zeros(),
+        };
         let c_lin = k.t[0] * curv[3] + k.t[1] * curv[4] + k.t[2] * curv[5] - omega.cross(&lin);
         let (vj, cj) = (Motion::new(omega, lin), Motion::new(c_ang, c_lin));
         if self.offset_is_identity() {
@@ -332,6 +456,11 @@ impl CustomJoint {
             return None;
         }
         let mut j = self.clone();
+        // Without one of its angles the rotation has two degrees of freedom, which no two
+        // components of ω describe: the remaining angles' speeds become their rates.
+        if c < 3 {
+            j.speeds = JointSpeeds::CoordinateRates;
+        }
         j.coordinates.remove(c);
         for a in j.axes.iter_mut() {
             match a.coordinate {
@@ -378,6 +507,7 @@ impl CustomJoint {
                 axis(trans_axes[2], translations[2]),
             ],
             child_offset: Transform::identity(),
+            speeds: JointSpeeds::CoordinateRates,
         }
     }
 }
@@ -413,7 +543,10 @@ impl CustomJoint {
     /// mtp, a PinJoint) and three-rotation joints (hip, lumbar) are of this kind.
     pub(crate) fn revolute_form(&self) -> Option<RevoluteForm> {
         let n = self.coordinates.len();
-        if n > 3 || self.child_offset.trans != Vector3::zeros() {
+        if n > 3
+            || self.child_offset.trans != Vector3::zeros()
+            || self.speeds != JointSpeeds::CoordinateRates
+        {
             return None;
         }
         // Constant angle of an axis, or `(coordinate, sign, intercept)` of a driven one.
@@ -578,6 +711,7 @@ mod tests {
                 &Vector3::new(0.01, 0.2, -0.03),
             )
             .inverse(),
+            speeds: JointSpeeds::CoordinateRates,
         }
         .validated()
         .unwrap()
@@ -699,6 +833,7 @@ mod tests {
                     &Vector3::zeros(),
                 )
                 .inverse(),
+                speeds: JointSpeeds::CoordinateRates,
             }
             .validated()
             .unwrap();

@@ -25,7 +25,9 @@ pub mod function;
 mod reduce;
 mod simbody_hdot;
 
-pub use custom_joint::{CustomAxis, CustomCoordinate, CustomJoint, MAX_CUSTOM_COORDINATES};
+pub use custom_joint::{
+    CustomAxis, CustomCoordinate, CustomJoint, JointSpeeds, GIMBAL_LOCK_COS, MAX_CUSTOM_COORDINATES,
+};
 pub use data::{Data, DEFAULT_PIVOT_TOLERANCE};
 
 use crate::error::{Error, NameKind, Result};
@@ -477,6 +479,92 @@ impl Model {
 
     pub(crate) fn check_q(&self, what: &'static str, x: &[f64]) -> Result<()> {
         check_vector(what, x, self.nq())
+    }
+
+    /// Whether every generalized speed is its coordinate's rate (`v = q̇`): false when a joint
+    /// has [`JointSpeeds::AngularVelocity`] (OpenSim's BallJoint and FreeJoint).
+    pub fn speeds_are_rates(&self) -> bool {
+        self.customs
+            .iter()
+            .all(|c| c.joint.speeds == JointSpeeds::CoordinateRates)
+    }
+
+    /// The coordinates' rates `q̇ = N(q)·v` for generalized speeds `v` (writes `qdot`, length
+    /// [`Model::nq`]): `q̇ = v` except for joints with [`JointSpeeds::AngularVelocity`], whose
+    /// angles' rates come from their angular velocity ([`CustomJoint::coordinate_rates`]). An
+    /// integrator of `(q, v)` must step `q` with these rates. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] / [`Error::NonFiniteInput`] for bad inputs, [`Error::GimbalLock`]
+    /// naming the joint whose second angle is at ±90° (mod 180°).
+    pub fn coordinate_rates_into(&self, q: &[f64], v: &[f64], qdot: &mut [f64]) -> Result<()> {
+        self.check_q("q", q)?;
+        check_vector("v", v, self.nv())?;
+        check_out("qdot", qdot, self.nq())?;
+        qdot.copy_from_slice(v);
+        for mc in &self.customs {
+            if mc.joint.speeds == JointSpeeds::CoordinateRates {
+                continue;
+            }
+            let r = mc.first..mc.first + mc.joint.ncoords();
+            if let Err(cos) = mc
+                .joint
+                .coordinate_rates(&q[r.clone()], &v[r.clone()], &mut qdot[r])
+            {
+                let coordinate = mc.first + 1;
+                return Err(Error::GimbalLock {
+                    joint: mc.name.clone(),
+                    coordinate: self.joint_names[coordinate].clone(),
+                    angle: q[coordinate],
+                    cos,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Allocating form of [`Model::coordinate_rates_into`].
+    ///
+    /// # Errors
+    /// As [`Model::coordinate_rates_into`].
+    pub fn coordinate_rates(&self, q: &[f64], v: &[f64]) -> Result<Vec<f64>> {
+        let mut qdot = vec![0.0; self.nq()];
+        self.coordinate_rates_into(q, v, &mut qdot)?;
+        Ok(qdot)
+    }
+
+    /// The generalized speeds and accelerations of a motion given by its coordinates' rates
+    /// `qdot` and second derivatives `qddot`: `v = W(q)·q̇`, `v̇ = W q̈ + Ẇ q̇` for joints with
+    /// [`JointSpeeds::AngularVelocity`] ([`CustomJoint::speeds_from_rates`]), `v = q̇`, `v̇ = q̈`
+    /// elsewhere. Defined at every `q`. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] / [`Error::NonFiniteInput`] for bad inputs.
+    pub fn speeds_from_rates_into(
+        &self,
+        q: &[f64],
+        qdot: &[f64],
+        qddot: &[f64],
+        v: &mut [f64],
+        vdot: &mut [f64],
+    ) -> Result<()> {
+        self.check_q("q", q)?;
+        check_vector("qdot", qdot, self.nq())?;
+        check_vector("qddot", qddot, self.nq())?;
+        check_out("v", v, self.nv())?;
+        check_out("vdot", vdot, self.nv())?;
+        v.copy_from_slice(qdot);
+        vdot.copy_from_slice(qddot);
+        for mc in &self.customs {
+            if mc.joint.speeds == JointSpeeds::CoordinateRates {
+                continue;
+            }
+            let r = mc.first..mc.first + mc.joint.ncoords();
+            let (v, vdot) = (&mut v[r.clone()], &mut vdot[r.clone()]);
+            mc.joint
+                .speeds_from_rates(&q[r.clone()], &qdot[r.clone()], &qddot[r], v, vdot);
+        }
+        Ok(())
     }
 }
 
