@@ -153,3 +153,22 @@ fn gait2354_matches_opensim() {
     let w = check("gait2354", "data/opensim_gait2354/subject01_simbody.osim");
     assert_close("gait2354", w);
 }
+
+/// A FreeJoint from ground, a BallJoint below it, a PinJoint below that, all frames offset and
+/// rotated (`tests/reference/opensim/angular_velocity.py`): the speeds of the Free and Ball
+/// joints are Simbody's `ω_FM` and `v_FM` in F, set in OpenSim with `setSpeedValue`.
+#[test]
+fn ball_and_free_joints_match_opensim() {
+    let w = check("ball_free", "tests/data/opensim/ball_free.osim");
+    assert_close("ball_free", w);
+}
+
+/// The public BouncingBlock (a FreeJoint block, two PinJoints).
+#[test]
+fn bouncing_block_matches_opensim() {
+    let w = check(
+        "bouncing_block",
+        "tests/data/opensim/models/bouncing_block.osim",
+    );
+    assert_close("bouncing_block", w);
+}

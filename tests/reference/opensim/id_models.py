@@ -46,18 +46,16 @@ def motion(model, path):
             f.write("\t".join(f"{v:.10f}" for v in [t] + [c[i] for c in cols]) + "\n")
 
 
-def main():
-    quiet()
-    os.makedirs(DIR, exist_ok=True)
-    for file in FILES:
-        name = os.path.splitext(os.path.basename(file))[0]
-        model = osim.Model(file)
-        model.initSystem()
-        mot = os.path.join(DIR, f"{name}_motion.mot")
-        motion(model, mot)
-        setup = os.path.join(DIR, f"{name}_setup.xml")
-        with open(setup, "w") as f:
-            f.write(f"""<?xml version="1.0" encoding="UTF-8"?>
+def run(file):
+    """Writes the motion and setup for one model, runs OpenSim's tool on them."""
+    name = os.path.splitext(os.path.basename(file))[0]
+    model = osim.Model(file)
+    model.initSystem()
+    mot = os.path.join(DIR, f"{name}_motion.mot")
+    motion(model, mot)
+    setup = os.path.join(DIR, f"{name}_setup.xml")
+    with open(setup, "w") as f:
+        f.write(f"""<?xml version="1.0" encoding="UTF-8"?>
 <!-- Made by tests/reference/opensim/{SCRIPT} ({OPENSIM_VERSION}). -->
 <OpenSimDocument Version="40000">
 \t<InverseDynamicsTool name="{name}">
@@ -70,19 +68,26 @@ def main():
 \t</InverseDynamicsTool>
 </OpenSimDocument>
 """)
-        cwd = os.getcwd()
-        os.chdir(DIR)
-        try:
-            ok = osim.InverseDynamicsTool(setup).run()
-        except Exception as e:  # noqa: BLE001 - report and go on
-            ok = False
-            print(f"{name}: OpenSim failed: {e}")
-        finally:
-            os.chdir(cwd)
-        print(f"{name}: {'ok' if ok else 'FAILED'}")
+    cwd = os.getcwd()
+    os.chdir(DIR)
+    try:
+        ok = osim.InverseDynamicsTool(setup).run()
+    except Exception as e:  # noqa: BLE001 - report and go on
+        ok = False
+        print(f"{name}: OpenSim failed: {e}")
+    finally:
+        os.chdir(cwd)
+    print(f"{name}: {'ok' if ok else 'FAILED'}")
     log = os.path.join(DIR, "opensim.log")
     if os.path.exists(log):
         os.remove(log)
+
+
+def main():
+    quiet()
+    os.makedirs(DIR, exist_ok=True)
+    for file in FILES:
+        run(file)
 
 
 if __name__ == "__main__":

@@ -110,19 +110,21 @@ def reference(label, path, force_body, force, extra_states=()):
     cs = mg.getCoordinateSet()
     names = [cs.get(i).getName() for i in range(cs.getSize())]
     tree = tree_order(mg)
-    nq, nu = sg.getNQ(), sg.getNU()
-    assert nq == nu == len(names), "every coordinate one q and one u"
+    nu = sg.getNU()
+    # Simbody's Ball and Free mobilizers keep a fourth q slot, unused with Euler angles: one u
+    # per coordinate, not always one q.
+    assert nu == len(names), "every coordinate one u"
 
     # The u index of each coordinate, found from the state itself (not assumed).
     q_index = []
     for name in names:
         for other in names:
-            cs.get(other).setValue(sg, 0.0, False)
-        cs.get(name).setValue(sg, 0.125, False)
-        hits = [k for k in range(nq) if sg.getQ().get(k) == 0.125]
+            cs.get(other).setSpeedValue(sg, 0.0)
+        cs.get(name).setSpeedValue(sg, 0.125)
+        hits = [k for k in range(nu) if sg.getU().get(k) == 0.125]
         assert len(hits) == 1
         q_index.append(hits[0])
-    assert [tree[k] for k in q_index] == names, "tree order = Simbody's q order"
+    assert [tree[k] for k in q_index] == names, "tree order = Simbody's u order"
 
     coords = []
     for i, name in enumerate(names):
