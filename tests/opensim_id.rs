@@ -297,7 +297,7 @@ fn public_models_equal_opensim_46_or_are_refused() {
         })
         .collect();
     names.sort();
-    assert_eq!(names.len(), 10, "{names:?}");
+    assert_eq!(names.len(), 12, "{names:?}");
     let mut compared = 0;
     for name in &names {
         let setup = IdSetup::from_file(dir.join(format!("{name}_setup.xml"))).unwrap();
@@ -332,8 +332,9 @@ fn public_models_equal_opensim_46_or_are_refused() {
                 let e = e.to_string();
                 eprintln!("{name}: refused: {e}");
                 match name.as_str() {
+                    // leg6dof9musc's leg, with its toes, under a FreeJoint ball.
                     "SoccerKickingModel" => assert!(
-                        e.contains("FreeJoint 'free'") && e.contains("angular velocity"),
+                        e.contains("'toes_r'") && e.contains("triangle inequality"),
                         "{e}"
                     ),
                     "WalkerModel" => assert!(
@@ -349,7 +350,7 @@ fn public_models_equal_opensim_46_or_are_refused() {
             }
         }
     }
-    assert_eq!(compared, 7);
+    assert_eq!(compared, 9);
 }
 
 /// With OpenSim's own spline search the written `.sto` is OpenSim 4.6's file byte for byte; the
