@@ -61,7 +61,11 @@ fn body_strategy(index: usize) -> impl Strategy<Value = BodySpec> {
             Just(Kind::Pin),
             Just(Kind::Knee)
         ],
-        (0.5..5.0f64, vec3(), [0.05..0.1f64, 0.05..0.1f64, 0.05..0.1f64]),
+        (
+            0.5..5.0f64,
+            vec3(),
+            [0.05..0.1f64, 0.05..0.1f64, 0.05..0.1f64],
+        ),
         ((vec3(), vec3()), (vec3(), vec3())),
     )
         .prop_map(
@@ -80,10 +84,13 @@ fn body_strategy(index: usize) -> impl Strategy<Value = BodySpec> {
 /// 1–4 bodies; the first joint is a Ball or Free joint (the case under test is always there).
 fn tree_strategy() -> impl Strategy<Value = Vec<BodySpec>> {
     (1..=4usize, any::<bool>()).prop_flat_map(|(n, free)| {
-        (0..n).map(body_strategy).collect::<Vec<_>>().prop_map(move |mut t| {
-            t[0].kind = if free { Kind::Free } else { Kind::Ball };
-            t
-        })
+        (0..n)
+            .map(body_strategy)
+            .collect::<Vec<_>>()
+            .prop_map(move |mut t| {
+                t[0].kind = if free { Kind::Free } else { Kind::Ball };
+                t
+            })
     })
 }
 
@@ -250,7 +257,11 @@ fn identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), Test
     let tau = rnea(model, &mut data, q, v, a).unwrap().to_vec();
     let a2 = aba(model, &mut data, q, v, &tau).unwrap().to_vec();
     let tol = 1e-10 + 1e3 * f64::EPSILON * cond;
-    prop_assert!(rel_err(&a2, a) < tol, "ABA(RNEA) off by {:e}", rel_err(&a2, a));
+    prop_assert!(
+        rel_err(&a2, a) < tol,
+        "ABA(RNEA) off by {:e}",
+        rel_err(&a2, a)
+    );
     let nle = nonlinear_effects(model, &mut data, q, v).unwrap().to_vec();
     let m = crba(model, &mut data, q).unwrap().clone_owned();
     let expect = &m * DVector::from_column_slice(a) + DVector::from_vec(nle);
@@ -323,7 +334,11 @@ fn same_as_twin(
         .unwrap();
     // Rates back from the speeds: N(q)·W(q) = I.
     let back = model.coordinate_rates(q, &u).unwrap();
-    prop_assert!(rel_err(&back, qd) < 1e-12, "N·W ≠ I: {}", rel_err(&back, qd));
+    prop_assert!(
+        rel_err(&back, qd) < 1e-12,
+        "N·W ≠ I: {}",
+        rel_err(&back, qd)
+    );
     let (mut d, mut dt) = (model.data(), twin.data());
     let tau_w = rnea(model, &mut d, q, &u, &ud).unwrap().to_vec();
     let tau_r = rnea(twin, &mut dt, q, qd, qdd).unwrap().to_vec();
@@ -343,7 +358,10 @@ fn same_as_twin(
         kinetic_energy(model, &mut d, q, &u).unwrap(),
         kinetic_energy(twin, &mut dt, q, qd).unwrap(),
     );
-    prop_assert!((tw - tr).abs() <= 1e-12 * (1.0 + tr.abs()), "T {tw} vs {tr}");
+    prop_assert!(
+        (tw - tr).abs() <= 1e-12 * (1.0 + tr.abs()),
+        "T {tw} vs {tr}"
+    );
     Ok(())
 }
 
@@ -432,7 +450,9 @@ fn ball_speeds_are_the_angular_velocity_in_the_parent() {
     // u̇ from the formula against d/dt of W(q(t)) q̇(t) along q(t) = q + t q̇ + t²/2 q̈.
     let qdd = [1.5, -0.4, 2.2];
     let speeds = |t: f64| {
-        let qt: Vec<f64> = (0..3).map(|i| q[i] + t * qd[i] + 0.5 * t * t * qdd[i]).collect();
+        let qt: Vec<f64> = (0..3)
+            .map(|i| q[i] + t * qd[i] + 0.5 * t * t * qdd[i])
+            .collect();
         let qdt: Vec<f64> = (0..3).map(|i| qd[i] + t * qdd[i]).collect();
         let (mut u, mut ud) = (vec![0.0; 3], vec![0.0; 3]);
         model
@@ -484,4 +504,78 @@ fn gimbal_lock_is_a_named_error() {
         .unwrap()
         .iter()
         .all(|x| x.is_finite()));
+}
+
+/// OpenSim's ID tool puts each coordinate's spline derivative into its speed, also for Ball and
+/// Free joints (`InverseDynamicsSolver::solve` with `coordinatesToSpeedsIndexMap`: u = q̇,
+/// u̇ = q̈); gait_dyn's tool does the same, so it equals OpenSim's file
+/// (`tests/opensim_id.rs`). Those are the forces of the state (q, u = q̇, u̇ = q̈), not of the
+/// motion in the file, whose speeds are u = W(q)q̇, u̇ = W q̈ + Ẇ q̇: on the synthetic
+/// `ball_free` motion the two differ by a large fraction of a column's peak.
+/// `IdSpeeds::OfTheMotion` computes the latter.
+#[test]
+fn opensims_tool_takes_the_angle_rates_as_angular_velocity() {
+    use gait_dyn::io::read_storage;
+    use gait_dyn::signal::{id_coordinates, IdSignalOptions, SplineFit};
+    use gait_dyn::tools::inverse_dynamics::{run_setup, IdSetup, IdSpeeds};
+    use std::path::Path;
+    let dir = Path::new("tests/data/opensim/id/models");
+    let setup = IdSetup::from_file(dir.join("ball_free_setup.xml")).unwrap();
+    let result = run_setup(&setup).unwrap();
+    let mut motion_setup = setup.clone();
+    motion_setup.speeds = IdSpeeds::OfTheMotion;
+    let of_motion = run_setup(&motion_setup).unwrap();
+    let model = Model::from_osim("tests/data/opensim/ball_free.osim").unwrap();
+    let storage = read_storage(&dir.join("ball_free_motion.mot")).unwrap();
+    let columns: Vec<Vec<f64>> = model
+        .joint_names()
+        .iter()
+        .map(|n| storage.table.column(n).unwrap().to_vec())
+        .collect();
+    let rotational: Vec<bool> = model
+        .joint_names()
+        .iter()
+        .map(|n| n.contains("_r"))
+        .collect();
+    let options = IdSignalOptions {
+        time_range: (f64::NEG_INFINITY, f64::INFINITY),
+        lowpass_cutoff: None,
+        in_degrees: false,
+        splines: SplineFit::Direct,
+    };
+    let c = id_coordinates(&storage.table.time, &columns, &rotational, &options).unwrap();
+    assert_eq!(c.times.len(), result.times.len());
+    let n = model.nv();
+    let mut data = model.data();
+    let (mut u, mut ud) = (vec![0.0; n], vec![0.0; n]);
+    let (mut as_tool, mut physical, mut motion_tool) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut peak = vec![0.0f64; n];
+    for f in 0..c.times.len() {
+        let tau = rnea(&model, &mut data, &c.q[f], &c.qdot[f], &c.qddot[f]).unwrap();
+        for k in 0..n {
+            as_tool[k] = f64::max(as_tool[k], (tau[k] - result.frame(f)[k]).abs());
+            peak[k] = peak[k].max(result.frame(f)[k].abs());
+        }
+        model
+            .speeds_from_rates_into(&c.q[f], &c.qdot[f], &c.qddot[f], &mut u, &mut ud)
+            .unwrap();
+        let tau = rnea(&model, &mut data, &c.q[f], &u, &ud).unwrap();
+        for k in 0..n {
+            physical[k] = f64::max(physical[k], (tau[k] - result.frame(f)[k]).abs());
+            motion_tool[k] = f64::max(motion_tool[k], (tau[k] - of_motion.frame(f)[k]).abs());
+        }
+    }
+    let worst = |d: &[f64]| (0..n).map(|k| d[k] / peak[k]).fold(0.0, f64::max);
+    eprintln!(
+        "ball_free: tool vs u = q̇ {:.2e}, tool vs the motion's forces {:.2e} of a column's peak",
+        worst(&as_tool),
+        worst(&physical)
+    );
+    let columns: Vec<String> = (0..n)
+        .map(|k| format!("{} {:.1e}", result.labels[k], physical[k] / peak[k]))
+        .collect();
+    eprintln!("per column: {}", columns.join(", "));
+    assert!(worst(&as_tool) < 1e-12);
+    assert!(worst(&motion_tool) < 1e-12);
+    assert!(worst(&physical) > 1e-2);
 }

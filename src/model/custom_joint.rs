@@ -232,9 +232,7 @@ impl CustomJoint {
 
     /// Whether the axes are those [`JointSpeeds::AngularVelocity`] needs.
     fn euler_xyz_axes(&self) -> bool {
-        let unit = |f: &Function| {
-            matches!(f, Function::Linear { slope, intercept } if *slope == 1.0 && *intercept == 0.0)
-        };
+        let unit = |f: &Function| matches!(f, Function::Linear { slope, intercept } if *slope == 1.0 && *intercept == 0.0);
         let rotations = self.axes[..3].iter().enumerate().all(|(i, a)| {
             a.coordinate == Some(i) && unit(&a.function) && a.axis == Vector3::ith(i, 1.0)
         });

@@ -97,9 +97,31 @@ pub struct IdSetup {
     /// [`SplineFit::OpenSimSearch`] for OpenSim's own search (bit-identical splines, ~100×
     /// the spline work).
     pub splines: SplineFit,
+    /// The generalized speeds and accelerations from the coordinates' splines (not a setup
+    /// element): [`IdSpeeds::AsOpenSim`] by default. They differ only for joints whose speeds
+    /// are the angular velocity (BallJoint, FreeJoint).
+    pub speeds: IdSpeeds,
     /// The setup file and where `forces_to_exclude` and `coordinates_in_degrees` are, for
     /// errors (`None` for a setup made from arguments).
     pub origin: Option<SetupOrigin>,
+}
+
+/// How the inverse dynamics tool makes the generalized speeds `u` and accelerations `u̇` of a
+/// frame from the coordinates' splines (`q̇`, `q̈`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum IdSpeeds {
+    /// As OpenSim 4.6's tool: each speed is its coordinate's spline derivative, `u = q̇`,
+    /// `u̇ = q̈` (`InverseDynamicsSolver::solve` with `coordinatesToSpeedsIndexMap`), also for
+    /// a BallJoint's or FreeJoint's angles, whose speeds are the angular velocity in the
+    /// parent: their rates are taken as that angular velocity. This reproduces OpenSim's files;
+    /// where those joints turn about more than one axis it is not the motion of the file.
+    #[default]
+    AsOpenSim,
+    /// The speeds of the motion in the file: `u = W(q)q̇`, `u̇ = W q̈ + Ẇ q̇`
+    /// ([`Model::speeds_from_rates_into`](crate::model::Model::speeds_from_rates_into)); the
+    /// generalized forces are then those that produce the coordinates' motion (moments about
+    /// the parent frame's axes for the BallJoint and FreeJoint angles).
+    OfTheMotion,
 }
 
 /// Where a setup came from, for error messages.
@@ -128,6 +150,7 @@ impl IdSetup {
             coordinates_in_degrees: None,
             output: None,
             splines: SplineFit::default(),
+            speeds: IdSpeeds::default(),
             origin: None,
         }
     }
@@ -706,6 +729,8 @@ pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdTool
     let nf = id.times.len();
     let mut data = model.data();
     let (mut q, mut v, mut a) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+    let convert = setup.speeds == IdSpeeds::OfTheMotion && !model.speeds_are_rates();
+    let (mut qd, mut qdd) = (vec![0.0; nv], vec![0.0; nv]);
     let nloads = loads.as_ref().map_or(0, ExternalLoads::len);
     let mut fext = vec![ExternalForce::new(FrameId(0), Vector3::zeros(), Vector3::zeros()); nloads];
     let mut forces = vec![0.0; nf * nv];
@@ -723,6 +748,11 @@ pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdTool
                     a[k] = 0.0;
                 }
             }
+        }
+        if convert {
+            qd.copy_from_slice(&v);
+            qdd.copy_from_slice(&a);
+            model.speeds_from_rates_into(&q, &qd, &qdd, &mut v, &mut a)?;
         }
         if let Some(l) = &loads {
             l.forces_into(model, &mut data, &q, t, &mut fext)?;
