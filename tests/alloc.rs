@@ -56,13 +56,18 @@ fn count(mut f: impl FnMut()) -> usize {
 type Call<'a> = (&'a str, Box<dyn FnMut(&mut gait_dyn::model::Data) + 'a>);
 
 fn check(model: &Model) {
+    check_with(model, "shoulder", "swing_toe");
+}
+
+/// [`check`] with external forces and Jacobians at frames `first` and `second`.
+fn check_with(model: &Model, first: &str, second: &str) {
     let n = model.nv();
     let mut data = model.data();
     let q: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64 + 1.0).sin()).collect();
     let v: Vec<f64> = (0..n).map(|i| 0.5 * (i as f64 + 2.0).cos()).collect();
     let a: Vec<f64> = (0..n).map(|i| 0.2 * i as f64 - 0.4).collect();
-    let frame = model.frame_id("shoulder").expect("shoulder frame");
-    let toe = model.frame_id("swing_toe").expect("toe frame");
+    let frame = model.frame_id(first).expect("first frame");
+    let toe = model.frame_id(second).expect("second frame");
     let forces = [
         ExternalForce::new(
             frame,
@@ -316,4 +321,30 @@ fn id_tool_frames_do_not_allocate() {
 
 fn loads_frame(model: &Model) -> gait_dyn::model::FrameId {
     model.frame_id("ground").expect("ground")
+}
+
+/// Joints with angular-velocity speeds (a FreeJoint, a BallJoint, a PinJoint): the hot paths,
+/// and the maps between speeds and coordinate rates.
+#[test]
+fn angular_velocity_joints_do_not_allocate() {
+    let path = format!(
+        "{}/tests/data/opensim/ball_free.osim",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let model = Model::from_osim(&path).expect("ball_free loads");
+    check_with(&model, "torso", "arm");
+    let n = model.nv();
+    let q: Vec<f64> = (0..n).map(|i| 0.3 * (i as f64 + 1.0).sin()).collect();
+    let v: Vec<f64> = (0..n).map(|i| 0.5 * (i as f64 + 2.0).cos()).collect();
+    let a: Vec<f64> = (0..n).map(|i| 0.2 * i as f64 - 0.4).collect();
+    let (mut qd, mut u, mut ud) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let allocs = count(|| {
+        for _ in 0..10 {
+            model.coordinate_rates_into(&q, &v, &mut qd).expect("rates");
+            model
+                .speeds_from_rates_into(&q, &qd, &a, &mut u, &mut ud)
+                .expect("speeds");
+        }
+    });
+    assert_eq!(allocs, 0, "the speed maps allocated {allocs} times");
 }
