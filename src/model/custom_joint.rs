@@ -840,11 +840,11 @@ mod tests {
             let q = [0.7, -1.1];
             // E = Rot(b_n, q_n)ᵀ inner_n ⋯ Rot(b_1, q_1)ᵀ E_pre, trans p.
             let mut e = rf.pre.rot;
-            for k in 0..n {
+            for (k, &qk) in q.iter().enumerate().take(n) {
                 if let Some(r) = rf.inner_rot[k] {
                     e = r * e;
                 }
-                let r = Rotation3::from_axis_angle(&Unit::new_normalize(rf.axes[k]), q[k]);
+                let r = Rotation3::from_axis_angle(&Unit::new_normalize(rf.axes[k]), qk);
                 e = r.matrix().transpose() * e;
             }
             let x = j.transform(&q[..n]);
