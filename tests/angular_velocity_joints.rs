@@ -215,10 +215,10 @@ fn state() -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>)> {
 /// the gimbal lock at ±π/2, where `N(q)` does not exist).
 fn away_from_gimbal_lock(model: &Model, q: &[f64]) -> Vec<f64> {
     let mut q = q[..model.nq()].to_vec();
-    for i in 0..model.nq() {
+    for (i, qi) in q.iter_mut().enumerate() {
         if let Some((_, j, first)) = model.custom_joint_of(i) {
             if j.speeds == JointSpeeds::AngularVelocity && i == first + 1 {
-                q[i] = q[i].clamp(-1.3, 1.3);
+                *qi = qi.clamp(-1.3, 1.3);
             }
         }
     }
