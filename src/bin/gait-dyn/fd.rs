@@ -238,7 +238,8 @@ pub(crate) fn forward(args: &[String]) -> Result<(), CliError> {
         interpolate(time, &tau_cols, t, &mut tau);
         let (q, v) = y.split_at(nv);
         aba_into(&model, &mut data, q, v, &tau, &[], &mut dy[nv..])?;
-        dy[..nv].copy_from_slice(v);
+        // q̇ = v, except for joints whose speeds are the angular velocity (q̇ = N(q)·v).
+        model.coordinate_rates_into(q, v, &mut dy[..nv])?;
         Ok(())
     };
     let y0: Vec<f64> = q0.iter().chain(&v0).copied().collect();
