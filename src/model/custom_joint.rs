@@ -374,10 +374,7 @@ impl CustomJoint {
             }
         };
         if self.speeds == JointSpeeds::AngularVelocity {
-            // The speeds are ω in F: the rotational columns are F's axes seen from M.
-            for i in 0..3 {
-                out.u[i] = e.column(i).into_owned();
-            }
+            angular_velocity_axes(&e, out);
         }
         let x_mf = Transform::new(e, p);
         let offset = !self.offset_is_identity();
@@ -414,6 +411,9 @@ impl CustomJoint {
     /// `(v_J, c_J)` in B coordinates for joint rates `qd`, from [`CustomJoint::kinematics`].
     #[inline]
     pub(crate) fn velocity(&self, k: &CustomKinematics, qd: &[f64]) -> (Motion, Motion) {
+        if self.speeds == JointSpeeds::AngularVelocity {
+            return self.angular_velocity_velocity(k, qd);
+        }
         let mut rate = [0.0; 6];
         let mut curv = [0.0; 6];
         for i in 0..6 {
@@ -425,19 +425,42 @@ impl CustomJoint {
         let w = [k.u[0] * rate[0], k.u[1] * rate[1], k.u[2] * rate[2]];
         let omega = w[0] + w[1] + w[2];
         let lin = k.t[0] * rate[3] + k.t[1] * rate[4] + k.t[2] * rate[5];
-        // With ω speeds `c_J`'s angular part is −ω × ω = 0 (module docs); d2 = 0 there.
-        let c_ang = match self.speeds {
-            JointSpeeds::CoordinateRates => {
-                k.u[0] * curv[0]
-                    + k.u[1] * curv[1]
-                    + k.u[2] * curv[2]
-                    + w[0].cross(&(w[1] + w[2]))
-                    + w[1].cross(&w[2])
-            }
-            JointSpeeds::AngularVelocity => Vector3::zeros(),
-        };
+        let c_ang = k.u[0] * curv[0]
+            + k.u[1] * curv[1]
+            + k.u[2] * curv[2]
+            + w[0].cross(&(w[1] + w[2]))
+            + w[1].cross(&w[2]);
         let c_lin = k.t[0] * curv[3] + k.t[1] * curv[4] + k.t[2] * curv[5] - omega.cross(&lin);
         let (vj, cj) = (Motion::new(omega, lin), Motion::new(c_ang, c_lin));
+        if self.offset_is_identity() {
+            return (vj, cj);
+        }
+        (
+            self.child_offset.apply_motion(&vj),
+            self.child_offset.apply_motion(&cj),
+        )
+    }
+
+    /// [`CustomJoint::velocity`] for [`JointSpeeds::AngularVelocity`]: `ω = Σ uᵢ qdᵢ` with the
+    /// rotational columns `uᵢ = E eᵢ`, and `c_J`'s angular part `−ω × ω = 0` (module docs).
+    /// Out of line, so that the common joints' path stays as it was.
+    #[cold]
+    #[inline(never)]
+    fn angular_velocity_velocity(&self, k: &CustomKinematics, qd: &[f64]) -> (Motion, Motion) {
+        let omega = k.u[0] * qd[0] + k.u[1] * qd[1] + k.u[2] * qd[2];
+        let mut lin = Vector3::zeros();
+        let mut c_lin = Vector3::zeros();
+        for j in 0..3 {
+            if let Some(c) = self.axes[3 + j].coordinate {
+                lin += k.t[j] * (k.d1[3 + j] * qd[c]);
+                c_lin += k.t[j] * (k.d2[3 + j] * qd[c] * qd[c]);
+            }
+        }
+        c_lin -= omega.cross(&lin);
+        let (vj, cj) = (
+            Motion::new(omega, lin),
+            Motion::new(Vector3::zeros(), c_lin),
+        );
         if self.offset_is_identity() {
             return (vj, cj);
         }
@@ -618,6 +641,16 @@ impl CustomJoint {
             inner_rot,
             pre: Transform::new(e_pre.unwrap_or_else(Matrix3::identity), p),
         })
+    }
+}
+
+/// The rotational columns of a [`JointSpeeds::AngularVelocity`] joint: F's axes seen from M,
+/// `uᵢ = E eᵢ` (`E = R_FMᵀ`). Out of line (see [`CustomJoint::velocity`]).
+#[cold]
+#[inline(never)]
+fn angular_velocity_axes(e: &Matrix3<f64>, out: &mut CustomKinematics) {
+    for i in 0..3 {
+        out.u[i] = e.column(i).into_owned();
     }
 }
 
