@@ -9,7 +9,10 @@
 //! `time_range`; the ExternalLoads are evaluated at each frame time
 //! ([`crate::io::ExternalLoads`]); the generalized forces are the engine's RNEA with gravity and
 //! those loads ([`crate::algorithms::rnea_into`]), constraints ignored as OpenSim's solver
-//! ignores them. Per frame nothing is allocated: one [`Data`](crate::model::Data) and fixed buffers serve all frames.
+//! ignores them. Per frame nothing is allocated: one [`Data`](crate::model::Data) and fixed buffers
+//! serve all the frames of a thread. The loads are read and fitted on a second thread while the
+//! coordinates are processed and the frames' kinematics computed; the frames' RNEA runs in two
+//! halves on two threads (results equal to one thread's, bit for bit).
 //!
 //! **Setup elements** (`<InverseDynamicsTool>`): `model_file`, `coordinates_file`,
 //! `external_loads_file`, `time_range`, `lowpass_cutoff_frequency_for_coordinates` (negative:
@@ -28,15 +31,14 @@
 // Errors carry file, line, column and component, as `io::osim`'s.
 #![allow(clippy::result_large_err)]
 
-use crate::algorithms::{rnea_into, ExternalForce};
+use crate::algorithms::{forward_kinematics, rnea_into, ExternalForce};
 use crate::io::external_loads::{ExternalLoads, ExternalLoadsError, ExternalLoadsSpec};
 use crate::io::osim::{read_tree, Component, Ctx, MotionType, OsimModel};
 use crate::io::{read_storage, write_csv, IoError, MotionTable, OutputColumn};
 use crate::io::{LoadError, Position};
 use crate::model::{FrameId, Model};
-use crate::signal::{id_coordinates, IdSignalOptions, SignalError, SplineFit};
-use nalgebra::Vector3;
-use std::fmt::Write as _;
+use crate::signal::{id_coordinates, IdCoordinates, IdSignalOptions, SignalError, SplineFit};
+use nalgebra::{Matrix3, Vector3};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -414,7 +416,9 @@ impl IdResult {
     /// # Errors
     /// [`IoError`] when writing to `out` fails.
     pub fn write_sto<W: Write>(&self, mut out: W) -> Result<(), IoError> {
-        let mut s = String::with_capacity(32 + 17 * (self.ncols() + 1) * (self.times.len() + 1));
+        // One buffer, handed to `out` in one write.
+        let mut s: Vec<u8> =
+            Vec::with_capacity(64 + 17 * (self.ncols() + 1) * (self.times.len() + 1));
         let _ = write!(
             s,
             "Inverse Dynamics Generalized Forces\nversion=1\nnRows={}\nnColumns={}\n\
@@ -423,22 +427,23 @@ impl IdResult {
             self.ncols() + 1
         );
         for l in &self.labels {
-            s.push('\t');
-            s.push_str(l);
+            s.push(b'\t');
+            s.extend_from_slice(l.as_bytes());
         }
-        s.push('\n');
-        for (i, t) in self.times.iter().enumerate() {
-            let _ = write!(s, "{t:16.8}");
-            for v in self.frame(i) {
-                let _ = write!(s, "\t{v:16.8}");
+        s.push(b'\n');
+        for (i, &t) in self.times.iter().enumerate() {
+            push_fixed8(&mut s, t);
+            for &v in self.frame(i) {
+                s.push(b'\t');
+                push_fixed8(&mut s, v);
             }
-            s.push('\n');
+            s.push(b'\n');
         }
         let io = |source| IoError::Io {
             path: "<output>".into(),
             source,
         };
-        out.write_all(s.as_bytes()).map_err(io)?;
+        out.write_all(&s).map_err(io)?;
         out.flush().map_err(io)
     }
 
@@ -490,6 +495,70 @@ impl IdResult {
         })?;
         Ok(())
     }
+}
+
+/// Appends `v` as `format!("{v:16.8}")` writes it (OpenSim's `%16.8f`): eight decimals of the
+/// exact binary value rounded half to even, the sign kept (also of a value that rounds to
+/// zero), right-aligned in 16 characters. For |v| < 10¹⁰ the rounding is done in integers:
+/// v = m·2^e exactly, so v·10⁸ = m·10⁸·2^e (m·10⁸ < 2⁸⁰) shifted right by −e with the
+/// remainder compared to half; larger or non-finite values go through `core::fmt`, which gives
+/// the same digits at ~10× the cost (the 1 700 fields of the gait2354 result were a tenth of
+/// the tool's run).
+fn push_fixed8(s: &mut Vec<u8>, v: f64) {
+    // (NaN fails the comparison too.)
+    if v.is_nan() || v.abs() >= 1e10 {
+        let _ = write!(s, "{v:16.8}");
+        return;
+    }
+    let bits = v.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1 << 52) - 1);
+    let (m, e) = if exponent == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1 << 52), exponent - 1075)
+    };
+    let x = u128::from(m) * 100_000_000;
+    let scaled: u128 = if e >= 0 {
+        x << e
+    } else {
+        let shift = (-e) as u32;
+        if shift >= 128 {
+            0 // below 2⁻⁷⁴ · 10⁸: far under half of the last decimal
+        } else {
+            let (q, r) = (x >> shift, x & ((1_u128 << shift) - 1));
+            let half = 1_u128 << (shift - 1);
+            q + u128::from(r > half || (r == half && q & 1 == 1))
+        }
+    };
+    // |v| < 10¹⁰, so v·10⁸ rounded is below 10¹⁸ + 1: a u64.
+    let scaled = scaled as u64;
+    let (int, mut frac) = (scaled / 100_000_000, scaled % 100_000_000);
+    let mut digits = [0_u8; 32];
+    let mut at = digits.len();
+    for _ in 0..8 {
+        at -= 1;
+        digits[at] = b'0' + (frac % 10) as u8;
+        frac /= 10;
+    }
+    at -= 1;
+    digits[at] = b'.';
+    let mut rest = int;
+    loop {
+        at -= 1;
+        digits[at] = b'0' + (rest % 10) as u8;
+        rest /= 10;
+        if rest == 0 {
+            break;
+        }
+    }
+    if v.is_sign_negative() {
+        at -= 1;
+        digits[at] = b'-';
+    }
+    let width = digits.len() - at;
+    s.resize(s.len() + 16_usize.saturating_sub(width), b' ');
+    s.extend_from_slice(&digits[at..]);
 }
 
 /// `true` for `.sto`, `false` for `.csv`, else an error naming the path.
@@ -712,57 +781,234 @@ pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdTool
         )?))
     };
     // The two inputs are independent: read and fit the loads on a second thread while this one
-    // runs the coordinates' pipeline (results are the same either way).
-    let (id, loads) = std::thread::scope(|scope| {
+    // runs the coordinates' pipeline and the frames' kinematics (results are the same either
+    // way).
+    let with_loads = setup.external_loads_file.is_some();
+    let (states, loads) = std::thread::scope(|scope| {
         let handle = scope.spawn(external);
-        let id = coordinates();
+        let states = coordinates().and_then(|id| {
+            let mut states = FrameStates::new(m, &slot, id);
+            if setup.speeds == IdSpeeds::OfTheMotion && !model.speeds_are_rates() {
+                states.to_speeds_of_the_motion(model)?;
+            }
+            let poses = if with_loads {
+                frame_placements(model, &states)?
+            } else {
+                Vec::new()
+            };
+            Ok((states, poses))
+        });
         let loads = handle.join().unwrap_or_else(|_| {
             Err(IdToolError::Invalid(
                 "reading the external loads failed (thread panicked)".into(),
             ))
         });
-        (id, loads)
+        (states, loads)
     });
-    let (id, loads) = (id?, loads?);
-
-    let nv = model.nv();
-    let nf = id.times.len();
-    let mut data = model.data();
-    let (mut q, mut v, mut a) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
-    let convert = setup.speeds == IdSpeeds::OfTheMotion && !model.speeds_are_rates();
-    let (mut qd, mut qdd) = (vec![0.0; nv], vec![0.0; nv]);
-    let nloads = loads.as_ref().map_or(0, ExternalLoads::len);
-    let mut fext = vec![ExternalForce::new(FrameId(0), Vector3::zeros(), Vector3::zeros()); nloads];
-    let mut forces = vec![0.0; nf * nv];
-    for (i, (&t, out)) in id.times.iter().zip(forces.chunks_exact_mut(nv)).enumerate() {
-        for (k, s) in slot.iter().enumerate() {
-            match *s {
-                Some(j) => {
-                    q[k] = id.q[i][j];
-                    v[k] = id.qdot[i][j];
-                    a[k] = id.qddot[i][j];
-                }
-                None => {
-                    q[k] = m.coordinates[k].1;
-                    v[k] = 0.0;
-                    a[k] = 0.0;
-                }
-            }
-        }
-        if convert {
-            qd.copy_from_slice(&v);
-            qdd.copy_from_slice(&a);
-            model.speeds_from_rates_into(&q, &qd, &qdd, &mut v, &mut a)?;
-        }
-        if let Some(l) = &loads {
-            l.forces_into(model, &mut data, &q, t, &mut fext)?;
-        }
-        rnea_into(model, &mut data, &q, &v, &a, &fext, out)?;
-    }
+    let ((states, poses), loads) = (states?, loads?);
+    let forces = generalized_forces(model, &states, &poses, loads.as_ref())?;
     Ok(IdResult {
-        times: id.times,
+        times: states.times,
         labels: m.column_labels(),
         forces,
         missing_coordinates: missing,
     })
+}
+
+/// A frame's world placement: rotation and origin.
+type Placement = (Matrix3<f64>, Vector3<f64>);
+
+/// q, q̇, q̈ of every model coordinate at every frame (`q[frame · nv + k]`): the file's
+/// columns as the pipeline processed them, a coordinate without a column at its default value
+/// and at rest.
+struct FrameStates {
+    times: Vec<f64>,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+}
+
+impl FrameStates {
+    /// `slot[k]`: the pipeline column of model coordinate `k`, if the file has one.
+    fn new(m: &IdModel, slot: &[Option<usize>], id: IdCoordinates) -> Self {
+        let nv = slot.len();
+        let nf = id.times.len();
+        let mut states = FrameStates {
+            times: id.times,
+            q: vec![0.0; nf * nv],
+            v: vec![0.0; nf * nv],
+            a: vec![0.0; nf * nv],
+        };
+        for i in 0..nf {
+            for (k, s) in slot.iter().enumerate() {
+                let at = i * nv + k;
+                match *s {
+                    Some(j) => {
+                        states.q[at] = id.q[i][j];
+                        states.v[at] = id.qdot[i][j];
+                        states.a[at] = id.qddot[i][j];
+                    }
+                    None => states.q[at] = m.coordinates[k].1,
+                }
+            }
+        }
+        states
+    }
+
+    /// Replaces the coordinates' rates in `v`, `a` by the speeds of their motion,
+    /// `u = W(q)q̇`, `u̇ = W q̈ + Ẇ q̇` ([`IdSpeeds::OfTheMotion`]).
+    fn to_speeds_of_the_motion(&mut self, model: &Model) -> Result<(), IdToolError> {
+        let nv = model.nv();
+        let (mut qd, mut qdd) = (vec![0.0; nv], vec![0.0; nv]);
+        for ((q, v), a) in self
+            .q
+            .chunks_exact(nv.max(1))
+            .zip(self.v.chunks_exact_mut(nv.max(1)))
+            .zip(self.a.chunks_exact_mut(nv.max(1)))
+        {
+            qd.copy_from_slice(v);
+            qdd.copy_from_slice(a);
+            model.speeds_from_rates_into(q, &qd, &qdd, v, a)?;
+        }
+        Ok(())
+    }
+}
+
+/// The world placement (rotation, origin) of every frame of the model at every frame's q
+/// (`[frame · nframes + id]`), by [`forward_kinematics`]: what the external loads need to carry
+/// their points into the bodies. Computed while the loads are still being read.
+fn frame_placements(model: &Model, states: &FrameStates) -> Result<Vec<Placement>, IdToolError> {
+    let (nv, nframes) = (model.nv(), model.frames().len());
+    let mut data = model.data();
+    let mut poses = Vec::with_capacity(states.times.len() * nframes);
+    for q in states.q.chunks_exact(nv.max(1)).take(states.times.len()) {
+        forward_kinematics(model, &mut data, q)?;
+        for k in 0..nframes {
+            let id = FrameId(k);
+            let pose = data.frame_rotation(id).zip(data.frame_position(id));
+            poses.push(pose.unwrap_or((Matrix3::identity(), Vector3::zeros())));
+        }
+    }
+    Ok(poses)
+}
+
+/// The generalized forces at every frame (`[frame · nv + k]`): the external loads at the
+/// frame's time and placements, then the RNEA with gravity and those loads (RBDA §5.3, the
+/// engine's [`rnea_into`]). The frames are independent: with more than a few, the second half
+/// runs on a second thread. Nothing is allocated per frame.
+fn generalized_forces(
+    model: &Model,
+    states: &FrameStates,
+    poses: &[Placement],
+    loads: Option<&ExternalLoads>,
+) -> Result<Vec<f64>, IdToolError> {
+    let nv = model.nv();
+    let nf = states.times.len();
+    let mut forces = vec![0.0; nf * nv];
+    let half = if nf >= 16 { nf / 2 } else { nf };
+    let (first, second) = forces.split_at_mut(half * nv);
+    std::thread::scope(|scope| {
+        let later = (half < nf)
+            .then(|| scope.spawn(move || solve_frames(model, states, poses, loads, half, second)));
+        let r = solve_frames(model, states, poses, loads, 0, first);
+        let later = later.map_or(Ok(()), |h| {
+            h.join().unwrap_or_else(|_| {
+                Err(IdToolError::Invalid(
+                    "the inverse dynamics failed (thread panicked)".into(),
+                ))
+            })
+        });
+        r.and(later)
+    })?;
+    Ok(forces)
+}
+
+/// [`generalized_forces`] for the frames from `from` on, as many as `out` holds.
+fn solve_frames(
+    model: &Model,
+    states: &FrameStates,
+    poses: &[Placement],
+    loads: Option<&ExternalLoads>,
+    from: usize,
+    out: &mut [f64],
+) -> Result<(), IdToolError> {
+    let nv = model.nv();
+    let nframes = model.frames().len();
+    let mut data = model.data();
+    let nloads = loads.map_or(0, ExternalLoads::len);
+    let mut fext = vec![ExternalForce::new(FrameId(0), Vector3::zeros(), Vector3::zeros()); nloads];
+    for (k, out) in out.chunks_exact_mut(nv.max(1)).enumerate() {
+        let i = from + k;
+        let at = i * nv..(i + 1) * nv;
+        if let Some(l) = loads {
+            let placed = &poses[i * nframes..(i + 1) * nframes];
+            l.forces_at(states.times[i], |id| placed.get(id.0).copied(), &mut fext)?;
+        }
+        rnea_into(
+            model,
+            &mut data,
+            &states.q[at.clone()],
+            &states.v[at.clone()],
+            &states.a[at],
+            &fext,
+            out,
+        )?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::push_fixed8;
+
+    /// The integer formatter writes what `core::fmt`'s `{:16.8}` writes: ties of the exact
+    /// binary value (k/512 and the like), values that round to ±0, subnormals, the 10¹⁰ edge,
+    /// and pseudo-random values over the magnitudes a generalized force can take.
+    #[test]
+    fn fixed8_is_cores_16_8() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.001953125,
+            0.005859375,
+            -0.001953125,
+            2.5e-9,
+            5e-9,
+            -5e-9,
+            4.999999999e-9,
+            1e-12,
+            -1e-12,
+            5e-324,
+            -5e-324,
+            0.5,
+            1.5,
+            123_456_789.123_456_78,
+            9_999_999_999.999_998,
+            1e10,
+            -1e10,
+            1e300,
+            f64::MAX,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.39999976,
+        ];
+        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        for _ in 0..200_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let mantissa = (x >> 11) as f64 / (1_u64 << 53) as f64;
+            let power = (x % 25) as i32 - 12;
+            let v = mantissa * 10f64.powi(power);
+            values.push(if x & (1 << 5) == 0 { v } else { -v });
+            // Exact ties at the 9th decimal: odd multiples of 2⁻⁹ · 10⁰ … scaled by 2^k.
+            values.push(((x % 100_000) as f64 * 2.0 + 1.0) / 512.0);
+        }
+        for v in values {
+            let mut s = Vec::new();
+            push_fixed8(&mut s, v);
+            assert_eq!(String::from_utf8(s).unwrap(), format!("{v:16.8}"), "{v:e}");
+        }
+    }
 }
