@@ -789,7 +789,7 @@ pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdTool
         let states = coordinates().and_then(|id| {
             let mut states = FrameStates::new(m, &slot, id);
             if setup.speeds == IdSpeeds::OfTheMotion && !model.speeds_are_rates() {
-                states.to_speeds_of_the_motion(model)?;
+                states.convert_to_speeds_of_the_motion(model)?;
             }
             let poses = if with_loads {
                 frame_placements(model, &states)?
@@ -857,7 +857,7 @@ impl FrameStates {
 
     /// Replaces the coordinates' rates in `v`, `a` by the speeds of their motion,
     /// `u = W(q)q̇`, `u̇ = W q̈ + Ẇ q̇` ([`IdSpeeds::OfTheMotion`]).
-    fn to_speeds_of_the_motion(&mut self, model: &Model) -> Result<(), IdToolError> {
+    fn convert_to_speeds_of_the_motion(&mut self, model: &Model) -> Result<(), IdToolError> {
         let nv = model.nv();
         let (mut qd, mut qdd) = (vec![0.0; nv], vec![0.0; nv]);
         for ((q, v), a) in self
