@@ -99,9 +99,31 @@ pub struct IdSetup {
     /// [`SplineFit::OpenSimSearch`] for OpenSim's own search (bit-identical splines, ~100×
     /// the spline work).
     pub splines: SplineFit,
+    /// The generalized speeds and accelerations from the coordinates' splines (not a setup
+    /// element): [`IdSpeeds::AsOpenSim`] by default. They differ only for joints whose speeds
+    /// are the angular velocity (BallJoint, FreeJoint).
+    pub speeds: IdSpeeds,
     /// The setup file and where `forces_to_exclude` and `coordinates_in_degrees` are, for
     /// errors (`None` for a setup made from arguments).
     pub origin: Option<SetupOrigin>,
+}
+
+/// How the inverse dynamics tool makes the generalized speeds `u` and accelerations `u̇` of a
+/// frame from the coordinates' splines (`q̇`, `q̈`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum IdSpeeds {
+    /// As OpenSim 4.6's tool: each speed is its coordinate's spline derivative, `u = q̇`,
+    /// `u̇ = q̈` (`InverseDynamicsSolver::solve` with `coordinatesToSpeedsIndexMap`), also for
+    /// a BallJoint's or FreeJoint's angles, whose speeds are the angular velocity in the
+    /// parent: their rates are taken as that angular velocity. This reproduces OpenSim's files;
+    /// where those joints turn about more than one axis it is not the motion of the file.
+    #[default]
+    AsOpenSim,
+    /// The speeds of the motion in the file: `u = W(q)q̇`, `u̇ = W q̈ + Ẇ q̇`
+    /// ([`Model::speeds_from_rates_into`](crate::model::Model::speeds_from_rates_into)); the
+    /// generalized forces are then those that produce the coordinates' motion (moments about
+    /// the parent frame's axes for the BallJoint and FreeJoint angles).
+    OfTheMotion,
 }
 
 /// Where a setup came from, for error messages.
@@ -130,6 +152,7 @@ impl IdSetup {
             coordinates_in_degrees: None,
             output: None,
             splines: SplineFit::default(),
+            speeds: IdSpeeds::default(),
             origin: None,
         }
     }
@@ -764,7 +787,10 @@ pub fn inverse_dynamics(m: &IdModel, setup: &IdSetup) -> Result<IdResult, IdTool
     let (states, loads) = std::thread::scope(|scope| {
         let handle = scope.spawn(external);
         let states = coordinates().and_then(|id| {
-            let states = FrameStates::new(m, &slot, id);
+            let mut states = FrameStates::new(m, &slot, id);
+            if setup.speeds == IdSpeeds::OfTheMotion && !model.speeds_are_rates() {
+                states.convert_to_speeds_of_the_motion(model)?;
+            }
             let poses = if with_loads {
                 frame_placements(model, &states)?
             } else {
@@ -827,6 +853,24 @@ impl FrameStates {
             }
         }
         states
+    }
+
+    /// Replaces the coordinates' rates in `v`, `a` by the speeds of their motion,
+    /// `u = W(q)q̇`, `u̇ = W q̈ + Ẇ q̇` ([`IdSpeeds::OfTheMotion`]).
+    fn convert_to_speeds_of_the_motion(&mut self, model: &Model) -> Result<(), IdToolError> {
+        let nv = model.nv();
+        let (mut qd, mut qdd) = (vec![0.0; nv], vec![0.0; nv]);
+        for ((q, v), a) in self
+            .q
+            .chunks_exact(nv.max(1))
+            .zip(self.v.chunks_exact_mut(nv.max(1)))
+            .zip(self.a.chunks_exact_mut(nv.max(1)))
+        {
+            qd.copy_from_slice(v);
+            qdd.copy_from_slice(a);
+            model.speeds_from_rates_into(q, &qd, &qdd, v, a)?;
+        }
+        Ok(())
     }
 }
 
