@@ -520,7 +520,13 @@ fn opensims_tool_takes_the_angle_rates_as_angular_velocity() {
     use gait_dyn::tools::inverse_dynamics::{run_setup, IdSetup, IdSpeeds};
     use std::path::Path;
     let dir = Path::new("tests/data/opensim/id/models");
-    let setup = IdSetup::from_file(dir.join("ball_free_setup.xml")).unwrap();
+    let mut setup = IdSetup::from_file(dir.join("ball_free_setup.xml")).unwrap();
+    assert_eq!(
+        setup.speeds,
+        IdSpeeds::OfTheMotion,
+        "the default is the physics"
+    );
+    setup.speeds = IdSpeeds::AsOpenSim;
     let result = run_setup(&setup).unwrap();
     let mut motion_setup = setup.clone();
     motion_setup.speeds = IdSpeeds::OfTheMotion;

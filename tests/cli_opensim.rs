@@ -226,3 +226,68 @@ fn inspect_lists_what_an_osim_file_skips_and_where_opensim_differs() {
         .iter()
         .any(|c| c["type"] == "Thelen2003Muscle"));
 }
+
+/// A model with a FreeJoint and a BallJoint: by default the forces of the file's motion, with
+/// a note naming the joints; `--speeds opensim` gives OpenSim 4.6's file (in every printed
+/// digit, as `tests/opensim_id.rs` checks for the library); another value is a usage error.
+#[test]
+fn speeds_choose_between_the_motion_and_opensims_convention() {
+    let d = Dir::new("speeds");
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/opensim/id/models");
+    let setup = format!("{dir}/ball_free_setup.xml");
+    let theirs = std::fs::read_to_string(format!("{dir}/ball_free_opensim46.sto")).unwrap();
+    let (their_labels, their_rows) = storage(&theirs);
+    let worst = |path: &str| {
+        let (labels, rows) = storage(&std::fs::read_to_string(path).unwrap());
+        assert_eq!(labels, their_labels);
+        let mut worst = 0.0_f64;
+        for k in 1..labels.len() {
+            let peak = their_rows.iter().fold(0.0_f64, |m, r| m.max(r[k].abs()));
+            for (a, b) in rows.iter().zip(&their_rows) {
+                worst = worst.max((a[k] - b[k]).abs() / peak.max(1e-300));
+            }
+        }
+        worst
+    };
+    let o = run(&["id", "--setup", &setup, "-o", &d.path("motion.sto")]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let err = stderr(&o);
+    let note: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains("angular-velocity speeds"))
+        .collect();
+    assert_eq!(note.len(), 1, "{err}");
+    assert!(note[0].contains("--speeds opensim"), "{err}");
+    assert!(
+        worst(&d.path("motion.sto")) > 0.1,
+        "the motion's forces differ from OpenSim's"
+    );
+    let o = run(&[
+        "id",
+        "--setup",
+        &setup,
+        "--speeds",
+        "opensim",
+        "-o",
+        &d.path("os.sto"),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("as OpenSim 4.6's tool"),
+        "{}",
+        stderr(&o)
+    );
+    let w = worst(&d.path("os.sto"));
+    assert!(w < 1e-6, "OpenSim's convention: {w:e} of a column's peak");
+    let o = run(&[
+        "id",
+        "--setup",
+        &setup,
+        "--speeds",
+        "rates",
+        "-o",
+        &d.path("x.sto"),
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(stderr(&o).contains("--speeds: `rates`"), "{}", stderr(&o));
+}

@@ -6,7 +6,7 @@
 
 use gait_dyn::io::{parse_storage, StorageFile};
 use gait_dyn::tools::inverse_dynamics::{
-    inverse_dynamics, run_setup, IdModel, IdResult, IdSetup, IdToolError,
+    inverse_dynamics, run_setup, IdModel, IdResult, IdSetup, IdSpeeds, IdToolError,
 };
 use std::path::Path;
 
@@ -300,7 +300,11 @@ fn public_models_equal_opensim_46_or_are_refused() {
     assert_eq!(names.len(), 12, "{names:?}");
     let mut compared = 0;
     for name in &names {
-        let setup = IdSetup::from_file(dir.join(format!("{name}_setup.xml"))).unwrap();
+        let mut setup = IdSetup::from_file(dir.join(format!("{name}_setup.xml"))).unwrap();
+        // OpenSim's convention for BallJoint/FreeJoint speeds (BouncingBlock, ball_free; no
+        // effect on the other models): the default, the file's motion, differs from it
+        // (tests/angular_velocity_joints.rs).
+        setup.speeds = IdSpeeds::AsOpenSim;
         match run_setup(&setup) {
             Ok(result) if name.starts_with("Rajagopal") => {
                 // Its walker_knee rotates about axes that are SimmSplines of the knee angle:

@@ -490,6 +490,17 @@ impl Model {
             .all(|c| c.joint.speeds == JointSpeeds::CoordinateRates)
     }
 
+    /// The joints (by name) whose generalized speeds are the angular velocity
+    /// ([`JointSpeeds::AngularVelocity`]: OpenSim's BallJoint and FreeJoint), in tree order;
+    /// empty when [`Model::speeds_are_rates`].
+    pub fn angular_velocity_joints(&self) -> Vec<&str> {
+        self.customs
+            .iter()
+            .filter(|c| c.joint.speeds == JointSpeeds::AngularVelocity)
+            .map(|c| c.name.as_str())
+            .collect()
+    }
+
     /// The coordinates' rates `q̇ = N(q)·v` for generalized speeds `v` (writes `qdot`, length
     /// [`Model::nq`]): `q̇ = v` except for joints with [`JointSpeeds::AngularVelocity`], whose
     /// angles' rates come from their angular velocity ([`CustomJoint::coordinate_rates`]). An

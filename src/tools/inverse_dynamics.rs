@@ -100,8 +100,9 @@ pub struct IdSetup {
     /// the spline work).
     pub splines: SplineFit,
     /// The generalized speeds and accelerations from the coordinates' splines (not a setup
-    /// element): [`IdSpeeds::AsOpenSim`] by default. They differ only for joints whose speeds
-    /// are the angular velocity (BallJoint, FreeJoint).
+    /// element): [`IdSpeeds::OfTheMotion`] (the physics) by default, [`IdSpeeds::AsOpenSim`]
+    /// for OpenSim 4.6's numbers. They differ only for joints whose speeds are the angular
+    /// velocity (BallJoint, FreeJoint).
     pub speeds: IdSpeeds,
     /// The setup file and where `forces_to_exclude` and `coordinates_in_degrees` are, for
     /// errors (`None` for a setup made from arguments).
@@ -116,13 +117,16 @@ pub enum IdSpeeds {
     /// `u̇ = q̈` (`InverseDynamicsSolver::solve` with `coordinatesToSpeedsIndexMap`), also for
     /// a BallJoint's or FreeJoint's angles, whose speeds are the angular velocity in the
     /// parent: their rates are taken as that angular velocity. This reproduces OpenSim's files;
-    /// where those joints turn about more than one axis it is not the motion of the file.
-    #[default]
+    /// where those joints turn about more than one axis it is not the motion of the file
+    /// (`gait-dyn id --speeds opensim`).
     AsOpenSim,
     /// The speeds of the motion in the file: `u = W(q)q̇`, `u̇ = W q̈ + Ẇ q̇`
     /// ([`Model::speeds_from_rates_into`](crate::model::Model::speeds_from_rates_into)); the
     /// generalized forces are then those that produce the coordinates' motion (moments about
-    /// the parent frame's axes for the BallJoint and FreeJoint angles).
+    /// the parent frame's axes for the BallJoint and FreeJoint angles). The default: the
+    /// physics of the file's motion, as everywhere else in gait_dyn (`gait-dyn id --speeds
+    /// motion`).
+    #[default]
     OfTheMotion,
 }
 

@@ -26,6 +26,8 @@ order. Options (they override a setup's values):
     --time-range START END   frames in this range (default: all)
     --exclude NAMES          forces_to_exclude, comma-separated (default All: the
                              model's forces are not computed; external loads stay)
+    --speeds motion|opensim  BallJoint/FreeJoint speeds: the file's motion (default), or
+                             OpenSim 4.6's convention (angle rates as angular velocity)
     -o, --output FILE        .sto (OpenSim storage) or .csv; other extensions are refused
                              (default: the setup's output_gen_force_file in its
                              results_directory, else .sto on standard output)

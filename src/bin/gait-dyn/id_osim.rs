@@ -5,7 +5,7 @@ use crate::args::*;
 use gait_dyn::model::Model;
 use gait_dyn::signal::SignalError;
 use gait_dyn::tools::inverse_dynamics::{
-    inverse_dynamics, output_format, IdModel, IdSetup, IdToolError,
+    inverse_dynamics, output_format, IdModel, IdSetup, IdSpeeds, IdToolError,
 };
 use std::path::{Path, PathBuf};
 
@@ -32,6 +32,27 @@ pub(crate) fn opensim_velocity_note(model: &Model) -> Option<String> {
              OpenSim breaks there); see docs/opensim.md",
             joints.join(", ")
         )
+    })
+}
+
+/// One line for a model with BallJoints or FreeJoints: which speeds the run used, and how to
+/// get the other convention.
+pub(crate) fn opensim_speeds_note(model: &Model, speeds: IdSpeeds) -> Option<String> {
+    let joints = model.angular_velocity_joints();
+    (!joints.is_empty()).then(|| match speeds {
+        IdSpeeds::OfTheMotion => format!(
+            "{} have angular-velocity speeds: their generalized forces here are those of the \
+             file's motion (u = W(q)q̇); OpenSim 4.6's tool takes their angles' rates as the \
+             angular velocity and differs wherever they turn about more than one axis \
+             (`--speeds opensim` reproduces it; see docs/opensim.md)",
+            joints.join(", ")
+        ),
+        IdSpeeds::AsOpenSim => format!(
+            "{} have angular-velocity speeds: as OpenSim 4.6's tool (`--speeds opensim`), their \
+             angles' rates are taken as the angular velocity, which is not the file's motion \
+             wherever they turn about more than one axis (see docs/opensim.md)",
+            joints.join(", ")
+        ),
     })
 }
 
@@ -76,6 +97,7 @@ pub(crate) fn inverse_osim(args: &[String]) -> Result<(), CliError> {
             "time-range",
             "exclude",
             "output",
+            "speeds",
         ],
         &[],
     )?;
@@ -101,6 +123,16 @@ pub(crate) fn inverse_osim(args: &[String]) -> Result<(), CliError> {
     if let Some(o) = a.one("output") {
         output_format(Path::new(o)).map_err(|e| usage(e.to_string()))?;
     }
+    let speeds = match a.one("speeds") {
+        None | Some("motion") => IdSpeeds::OfTheMotion,
+        Some("opensim") => IdSpeeds::AsOpenSim,
+        Some(other) => {
+            return Err(usage(format!(
+                "--speeds: `{other}` is neither `motion` (the file's motion, the default) nor \
+                 `opensim` (OpenSim 4.6's convention)"
+            )))
+        }
+    };
     let mut setup = match (a.one("setup"), a.positional.as_slice()) {
         (Some(s), []) => IdSetup::from_file(s).map_err(tool_error)?,
         (Some(_), extra) => {
@@ -132,6 +164,7 @@ pub(crate) fn inverse_osim(args: &[String]) -> Result<(), CliError> {
     if let Some(r) = time_range {
         setup.time_range = r;
     }
+    setup.speeds = speeds;
     if !a.all("exclude").is_empty() {
         setup.forces_to_exclude = a
             .all("exclude")
@@ -147,6 +180,9 @@ pub(crate) fn inverse_osim(args: &[String]) -> Result<(), CliError> {
     }
     let model = IdModel::from_osim(&setup.model_file).map_err(tool_error)?;
     if let Some(note) = opensim_velocity_note(&model.model) {
+        eprintln!("gait-dyn: note: {note}");
+    }
+    if let Some(note) = opensim_speeds_note(&model.model, setup.speeds) {
         eprintln!("gait-dyn: note: {note}");
     }
     let result = inverse_dynamics(&model, &setup).map_err(tool_error)?;
