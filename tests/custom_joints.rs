@@ -480,30 +480,8 @@ fn identities(model: &Model, q: &[f64], v: &[f64], a: &[f64]) -> Result<(), Test
         kinetic_energy(model, data, &qt, &vt).unwrap() + potential_energy(model, data, &qt).unwrap()
     };
     let rate = (energy(h, &mut data) - energy(-h, &mut data)) / (2.0 * h);
-    let power: f64 = (0..n).map(|i| v[i] * tau[i]).sum();
-    let scale = 1.0
-        + power.abs()
-        + tau.iter().fold(0.0f64, |m, x| m.max(x.abs()))
-            * v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    prop_assert!(
-        (rate - power).abs() < 1e-6 * scale,
-        "dE/dt {rate} vs power {power}"
-    );
-    // An external force at a point of the last body's frame acts as Jᵀ f.
-    let frame = FrameId(model.frames().len() - 1);
-    let point = Vector3::new(0.1, -0.2, 0.05);
-    let f = Vector3::new(12.0, -30.0, 7.0);
-    let couple = Vector3::new(0.5, 1.5, -2.0);
-    let ext = ExternalForce::new(frame, point, f).with_couple(couple);
-    let tau_ext = rnea_ext(model, &mut data, q, v, a, &[ext])
-        .unwrap()
-        .to_vec();
-    let j = frame_jacobian(model, &mut data, q, frame, &point)
-        .unwrap()
-        .clone_owned();
-    let jt = j.rows(0, 3).transpose() * couple + j.rows(3, 3).transpose() * f;
-    let expect = DVector::from_column_slice(&tau) - jt;
-    prop_assert!(rel_err(tau_ext.as_slice(), expect.as_slice()) < 1e-10);
+    common::check_power_balance(rate, v, &tau)?;
+    common::check_external_force_is_jacobian_transpose(model, &mut data, (q, v, a), &tau)?;
     Ok(())
 }
 

@@ -363,3 +363,45 @@ pub fn random_multiaxis_tree_urdf(rng: &mut Rng, n: usize) -> String {
     s.push_str("</robot>");
     s
 }
+
+/// The power balance `dE/dt = uᵀτ` (E = T + V along the motion, `rate` its central difference
+/// over a step `h` small enough for 1e-6 of the scale of `uᵀτ`), for the property suites.
+pub fn check_power_balance(
+    rate: f64,
+    v: &[f64],
+    tau: &[f64],
+) -> Result<(), proptest::test_runner::TestCaseError> {
+    let power: f64 = v.iter().zip(tau).map(|(v, t)| v * t).sum();
+    let largest = |x: &[f64]| x.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let scale = 1.0 + power.abs() + largest(tau) * largest(v);
+    proptest::prop_assert!(
+        (rate - power).abs() < 1e-6 * scale,
+        "dE/dt {rate} vs power {power}"
+    );
+    Ok(())
+}
+
+/// An external force and couple at a point of the model's last frame acts on RNEA as `−Jᵀf`
+/// (`tau` is RNEA without it at the same state), for the property suites.
+pub fn check_external_force_is_jacobian_transpose(
+    model: &gait_dyn::model::Model,
+    data: &mut gait_dyn::model::Data,
+    (q, v, a): (&[f64], &[f64], &[f64]),
+    tau: &[f64],
+) -> Result<(), proptest::test_runner::TestCaseError> {
+    use gait_dyn::algorithms::{frame_jacobian, rnea_ext, ExternalForce};
+    use nalgebra::{DVector, Vector3};
+    let frame = gait_dyn::model::FrameId(model.frames().len() - 1);
+    let point = Vector3::new(0.1, -0.2, 0.05);
+    let f = Vector3::new(12.0, -30.0, 7.0);
+    let couple = Vector3::new(0.5, 1.5, -2.0);
+    let ext = ExternalForce::new(frame, point, f).with_couple(couple);
+    let tau_ext = rnea_ext(model, data, q, v, a, &[ext]).unwrap().to_vec();
+    let j = frame_jacobian(model, data, q, frame, &point)
+        .unwrap()
+        .clone_owned();
+    let jt = j.rows(0, 3).transpose() * couple + j.rows(3, 3).transpose() * f;
+    let expect = DVector::from_column_slice(tau) - jt;
+    proptest::prop_assert!(rel_err(tau_ext.as_slice(), expect.as_slice()) < 1e-10);
+    Ok(())
+}
