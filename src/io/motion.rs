@@ -488,29 +488,13 @@ fn decimal_prefix(b: &[u8], mut i: usize) -> Option<(f64, usize)> {
     if negative || b.get(i) == Some(&b'+') {
         i += 1;
     }
-    let mut m = 0_u64;
     let start = i;
-    while i < b.len() {
-        let d = b[i].wrapping_sub(b'0');
-        if d > 9 {
-            break;
-        }
-        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
-        i += 1;
-    }
+    let (mut i, mut m) = accumulate_digits(b, i, 0);
     let mut digits = i - start;
     let mut fraction = 0;
     if i < b.len() && b[i] == b'.' {
-        i += 1;
-        let from = i;
-        while i < b.len() {
-            let d = b[i].wrapping_sub(b'0');
-            if d > 9 {
-                break;
-            }
-            m = m.wrapping_mul(10).wrapping_add(u64::from(d));
-            i += 1;
-        }
+        let from = i + 1;
+        (i, m) = accumulate_digits(b, from, m);
         fraction = i - from;
         digits += fraction;
     }
@@ -519,6 +503,21 @@ fn decimal_prefix(b: &[u8], mut i: usize) -> Option<(f64, usize)> {
     }
     let v = m as f64 / POW10[fraction];
     Some((if negative { -v } else { v }, i))
+}
+
+/// Appends the ASCII digits from `b[i]` on to `m` (wrapping: the caller bounds the count);
+/// the index past them and the new `m`.
+#[inline(always)]
+fn accumulate_digits(b: &[u8], mut i: usize, mut m: u64) -> (usize, u64) {
+    while i < b.len() {
+        let d = b[i].wrapping_sub(b'0');
+        if d > 9 {
+            break;
+        }
+        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        i += 1;
+    }
+    (i, m)
 }
 
 /// Shared body: given the header line and data lines, builds the table.

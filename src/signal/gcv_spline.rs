@@ -55,6 +55,22 @@ pub struct GcvSpline {
 /// Largest half-order OpenSim accepts (degree 7).
 const MAX_HALF_ORDER: usize = 4;
 
+/// Simbody's first guess for the knot interval of `t` (`search` corrects it: the interval
+/// found does not depend on the guess), after checking that `t` lies within the knots, where
+/// Simbody asserts it does.
+fn first_interval_guess(x: &[f64], t: f64) -> Result<isize, SignalError> {
+    let (min, max) = (x[0], x[x.len() - 1]);
+    if !(t >= min && t <= max) {
+        return Err(SignalError::OutOfRange {
+            what: "GCVSpline",
+            t,
+            min,
+            max,
+        });
+    }
+    Ok((x.len() as f64 * (t - min) / (max - min)).ceil() as isize)
+}
+
 impl GcvSpline {
     /// OpenSim's `GCVSpline(degree, n, x, y)` (error variance 0): the spline the ID tool uses.
     ///
@@ -204,19 +220,8 @@ impl GcvSpline {
     /// [`SignalError::OutOfRange`] for a derivative order the spline's degree does not have,
     /// [`SignalError::NumericalFailure`] for a non-finite result.
     pub fn derivative(&self, order: usize, t: f64) -> Result<f64, SignalError> {
-        let (min, max) = self.range();
-        if !(t >= min && t <= max) {
-            return Err(SignalError::OutOfRange {
-                what: "GCVSpline",
-                t,
-                min,
-                max,
-            });
-        }
         let n = self.x.len();
-        // Simbody's first guess for the interval; `search` corrects it (the interval found does
-        // not depend on the guess).
-        let mut l = (n as f64 * (t - min) / (max - min)).ceil() as isize;
+        let mut l = first_interval_guess(&self.x, t)?;
         let mut q = [0.0; 2 * MAX_HALF_ORDER + 1];
         let mut v = [0.0];
         splder(
@@ -419,18 +424,8 @@ impl GcvSplineSet {
                 reason: "needs one entry per spline of the set",
             });
         }
-        let (min, max) = self.range();
-        if !(t >= min && t <= max) {
-            return Err(SignalError::OutOfRange {
-                what: "GCVSpline",
-                t,
-                min,
-                max,
-            });
-        }
         let n = self.x.len();
-        // Simbody's first guess for the interval, as `GcvSpline::derivative`.
-        let mut l = (n as f64 * (t - min) / (max - min)).ceil() as isize;
+        let mut l = first_interval_guess(&self.x, t)?;
         let mut q = [0.0; (2 * MAX_HALF_ORDER + 1) * SET_CHUNK];
         for (k, chunk) in out.chunks_mut(SET_CHUNK).enumerate() {
             let nc = chunk.len();
